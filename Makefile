@@ -1,0 +1,62 @@
+# vdi — top-level Makefile. One explicit, non-recursive build: each folder
+# adds its own rules in its module.mk. Targets:
+#   make            libraries, the vdi tool and the samples
+#   make test       every test, then the sanitizer, 32-bit and valgrind passes
+#   make demo       install missing packages (as root), encode, render, compare
+#   make bench      the error-against-run-time report (bench/results/)
+#   make fuzz       libFuzzer targets for FUZZ_SECONDS each (default 60)
+#   make install    PREFIX=/usr/local
+# Sanitizer builds are a build folder, not an edit: make BUILD=build/asan SAN=1
+
+CC      ?= cc
+BUILD   ?= build
+PREFIX  ?= /usr/local
+SAN     ?= 0
+OPT     ?= -O2
+
+WARN     := -std=c99 -Wall -Wextra -pedantic -Werror
+CPPFLAGS := -D_POSIX_C_SOURCE=200809L -Iformat -Iencoder -Iruntime-cpu \
+            -Iruntime-gles2 -Iimage
+CFLAGS   := $(WARN) $(OPT) -g -fPIC
+LDFLAGS  :=
+ifeq ($(SAN),1)
+CFLAGS   += -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+LDFLAGS  += -fsanitize=address,undefined
+endif
+
+LIB  := $(BUILD)/lib
+BIN  := $(BUILD)/bin
+OBJ  := $(BUILD)/obj
+TBIN := $(BUILD)/tests
+
+# Filled by the module files.
+ALL_TARGETS :=
+UNIT_TESTS  :=   # programs or scripts run by tests/run.sh, in order
+INSTALL_LIBS :=
+
+.PHONY: all test test-unit demo bench fuzz install clean
+all:
+
+include format/module.mk
+include image/module.mk
+include encoder/module.mk
+include runtime-cpu/module.mk
+include runtime-gles2/module.mk
+include samples/module.mk
+include tests/module.mk
+include bench/module.mk
+
+all: $(ALL_TARGETS)
+
+$(OBJ)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
+
+-include $(shell find $(OBJ) -name '*.d' 2>/dev/null)
+
+# The unit and integration tests of this build folder only.
+test-unit: all $(UNIT_TESTS)
+	@BUILD=$(BUILD) sh tests/run.sh $(UNIT_TESTS)
+
+clean:
+	rm -rf build out

@@ -1,0 +1,1 @@
+# encoder/ — rules added by its owner.

@@ -1,0 +1,343 @@
+/* vdi.h — the .vdi container: in-memory model, reader, writer, validator,
+ * and the camera model shared by the encoder and the runtimes.
+ *
+ * A Volumetric Depth Image (Frey, Sadlo, Ertl 2013) is a W x H array of
+ * lists of supersegments seen from one camera. A supersegment is a depth
+ * range [front, back] along its pixel's ray with a colour and an opacity
+ * composited over that range. On disk: spec/vdi-format.md (normative).
+ *
+ * How to use it
+ *   - Build:   vdi_image_create() with a filled vdi_header, then
+ *              vdi_image_alloc() for the segment arrays, fill offsets[] and
+ *              seg[] (float form) or qseg[] (quantized form).
+ *   - Convert: vdi_image_quantize() / vdi_image_dequantize() follow the
+ *              spec's formulas exactly (spec §6, §7).
+ *   - Write:   vdi_write_size() then vdi_write_memory(), or vdi_write_path()
+ *              (temporary file + rename: an existing file is never left
+ *              half-overwritten).
+ *   - Read:    vdi_read_memory() / vdi_read_path(), or a vdi_reader for
+ *              tile-level access without decoding the whole image.
+ *   - Check:   vdi_validate() reports the first broken rule (R-xxxx).
+ *
+ * What it does not do: render, raycast, or print. It never exits, aborts or
+ * asserts on input data; every error comes back as a vdi_result, with the
+ * rule id and a message in a caller-owned vdi_error when one is passed.
+ *
+ * Conventions: matrices are column-major (OpenGL), element (row r, col c) is
+ * m[c * 4 + r]. Eye space looks down -z; the planar eye depth of a point is
+ * d = -z_eye. Pixel (x, y) has row y = 0 at the top of the image.
+ */
+#ifndef VDI_H
+#define VDI_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define VDI_VERSION_MAJOR 1
+#define VDI_VERSION_MINOR 0
+#define VDI_VERSION_STRING "1.0.0"
+
+/* ---- results ----------------------------------------------------------- */
+
+typedef enum vdi_result {
+    VDI_OK = 0,
+    VDI_ERR_ARG,          /* a caller passed an invalid argument */
+    VDI_ERR_NOMEM,        /* an allocation failed */
+    VDI_ERR_IO,           /* the operating system failed a read or write */
+    VDI_ERR_TRUNCATED,    /* the input ended early */
+    VDI_ERR_SIGNATURE,    /* not a .vdi file, or damaged by a text-mode transfer */
+    VDI_ERR_VERSION,      /* a major version this library does not read */
+    VDI_ERR_CRC,          /* a chunk's CRC-32 does not match */
+    VDI_ERR_CHUNK,        /* chunk structure: order, length, unknown critical chunk */
+    VDI_ERR_HEADER,       /* a header field is out of range */
+    VDI_ERR_COMPRESSION,  /* a zlib stream is corrupt, short or followed by bytes */
+    VDI_ERR_SIZE,         /* packed/unpacked/count sizes disagree */
+    VDI_ERR_OVERFLOW,     /* a size computation overflows 64 bits (or size_t) */
+    VDI_ERR_LIMIT,        /* the input exceeds a reader limit */
+    VDI_ERR_INVALID,      /* the data breaks a validity rule (see vdi_error.rule) */
+    VDI_ERR_BUFFER,       /* the caller's output buffer is too small */
+    VDI_RESULT_COUNT
+} vdi_result;
+
+/* A string for every code; "unknown result code" for anything else. */
+const char *vdi_result_string(vdi_result r);
+
+/* Caller-owned detail of the last failure of one call. */
+typedef struct vdi_error {
+    vdi_result code;
+    char rule[8];          /* "R-0301", or "" when no spec rule applies */
+    int64_t chunk;         /* index of the chunk in the file, -1 if none */
+    int64_t pixel;         /* pixel index y * width + x, -1 if none */
+    char message[256];
+} vdi_error;
+
+/* Optional callback that receives the same detail as it is produced. */
+typedef void (*vdi_message_fn)(void *user, const vdi_error *err);
+
+/* Allocator hooks; zlib's allocations go through them too.
+ * A zero-filled struct means malloc/realloc/free. */
+typedef struct vdi_allocator {
+    void *(*alloc)(void *user, size_t size);
+    void *(*realloc)(void *user, void *ptr, size_t size);
+    void (*free)(void *user, void *ptr);
+    void *user;
+} vdi_allocator;
+
+/* ---- the model --------------------------------------------------------- */
+
+typedef enum vdi_projection {
+    VDI_PERSPECTIVE = 0,
+    VDI_ORTHOGRAPHIC = 1
+} vdi_projection;
+
+/* Layout flags (spec §5.4). The writer picks the smallest layout that holds
+ * the data without loss; readers report the layout the file used. */
+#define VDI_LAYOUT_GREY       0x01u /* L+A: every supersegment has r == g == b */
+#define VDI_LAYOUT_CONTIGUOUS 0x02u /* one depth per supersegment: back[i] == front[i+1] */
+
+#define VDI_DEFAULT_TILE 32u
+
+typedef struct vdi_header {
+    uint32_t width, height;        /* pixels, >= 1 */
+    uint32_t tile_width;           /* default: VDI_DEFAULT_TILE */
+    uint32_t tile_height;          /* default: VDI_DEFAULT_TILE */
+    vdi_projection projection;
+    double view[16];               /* world -> eye of the generating camera */
+    double proj[16];               /* eye -> clip of the generating camera */
+    double bounds_min[3];          /* the scene's box in world space */
+    double bounds_max[3];
+    double up[3];                  /* the world up axis the camera orbits about */
+    double depth_near, depth_far;  /* planar eye depths of codes 0 and 65535 */
+    uint32_t layout;               /* VDI_LAYOUT_* (set by the writer/reader) */
+} vdi_header;
+
+/* Float form: depths are planar eye depths (world units), colour is
+ * non-premultiplied in [0, 1], a is the opacity of the whole supersegment. */
+typedef struct vdi_segment {
+    float front, back;
+    float r, g, b, a;
+} vdi_segment;
+
+/* Quantized form: the exact codes of the file (spec §6, §7). */
+typedef struct vdi_qsegment {
+    uint16_t front, back;
+    uint8_t r, g, b, a;
+} vdi_qsegment;
+
+typedef struct vdi_meta {
+    char *key;    /* UTF-8, NUL-terminated */
+    char *value;
+} vdi_meta;
+
+typedef struct vdi_image {
+    vdi_header h;
+    uint64_t *offsets;     /* width*height + 1 entries; list p is [offsets[p], offsets[p+1]) */
+    uint64_t count;        /* supersegments in total == offsets[width*height] */
+    vdi_segment *seg;      /* float form, or NULL */
+    vdi_qsegment *qseg;    /* quantized form, or NULL */
+    vdi_meta *meta;
+    size_t meta_count;
+    vdi_allocator alloc;   /* the hooks the image was made with */
+} vdi_image;
+
+/* Fills defaults for zero fields (tile size). Returns VDI_ERR_ARG for a
+ * header that cannot describe an image (zero size, bad projection). */
+vdi_result vdi_header_resolve(vdi_header *h);
+
+/* Creates an image with offsets[] zeroed and no segments. */
+vdi_result vdi_image_create(const vdi_header *h, const vdi_allocator *alloc,
+                            vdi_image **out);
+void vdi_image_destroy(vdi_image *img);
+
+/* (Re)allocates seg[] and/or qseg[] for `count` supersegments and sets
+ * img->count. want_float / want_quant select the forms. */
+vdi_result vdi_image_alloc(vdi_image *img, uint64_t count, int want_float,
+                           int want_quant);
+
+/* Adds (or replaces) a metadata pair. */
+vdi_result vdi_image_set_meta(vdi_image *img, const char *key, const char *value);
+const char *vdi_image_get_meta(const vdi_image *img, const char *key);
+
+/* float -> codes (allocates qseg if needed) and codes -> float (allocates
+ * seg if needed), by the formulas of spec §6 and §7. */
+vdi_result vdi_image_quantize(vdi_image *img);
+vdi_result vdi_image_dequantize(vdi_image *img);
+
+/* Deep copy (both forms, metadata). */
+vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out);
+
+/* The encodings, one value at a time (spec §6 depth, §7 colour/opacity). */
+uint16_t vdi_depth_encode(const vdi_header *h, double depth);
+double   vdi_depth_decode(const vdi_header *h, uint16_t code);
+uint8_t  vdi_colour_encode(double v);
+float    vdi_colour_decode(uint8_t code);
+uint8_t  vdi_alpha_encode(double a);
+float    vdi_alpha_decode(uint8_t code);
+
+/* ---- reading ----------------------------------------------------------- */
+
+typedef struct vdi_limits {
+    uint32_t max_width;            /* default 16384 */
+    uint32_t max_height;           /* default 16384 */
+    uint32_t max_per_list;         /* default 65535 (the format's own bound) */
+    uint64_t max_supersegments;    /* default 1 << 27 */
+    uint64_t max_unpacked_bytes;   /* default 1 GiB, all chunks together */
+    uint32_t max_meta_bytes;       /* default 1 MiB */
+} vdi_limits;
+
+typedef struct vdi_read_options {
+    vdi_limits limits;             /* zero fields: defaults */
+    vdi_allocator alloc;           /* zero: malloc */
+    vdi_message_fn on_error;       /* optional */
+    void *user;
+    int want_float;                /* also fill seg[] (default: only qseg[]) */
+} vdi_read_options;
+
+/* Parses and decodes a whole file. Structural checks only; call
+ * vdi_validate() for the semantic rules. */
+vdi_result vdi_read_memory(const void *data, size_t size,
+                           const vdi_read_options *opt, vdi_image **out,
+                           vdi_error *err);
+vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
+                         vdi_image **out, vdi_error *err);
+
+/* Tile-level access. The reader keeps a pointer to `data`, which must stay
+ * valid until vdi_reader_close(). */
+typedef struct vdi_reader vdi_reader;
+
+typedef struct vdi_tile_info {
+    uint32_t index;              /* tile index in row-major tile order */
+    uint32_t x0, y0, w, h;       /* pixel rectangle (clipped to the image) */
+    uint64_t supersegments;
+} vdi_tile_info;
+
+typedef struct vdi_tile {
+    vdi_tile_info info;
+    const uint32_t *counts;      /* w*h list lengths, row-major in the tile */
+    const vdi_qsegment *qseg;    /* info.supersegments codes, list by list */
+} vdi_tile;
+
+vdi_result vdi_reader_open(const void *data, size_t size,
+                           const vdi_read_options *opt, vdi_reader **out,
+                           vdi_error *err);
+const vdi_header *vdi_reader_header(const vdi_reader *rd);
+uint64_t vdi_reader_supersegments(const vdi_reader *rd);
+uint32_t vdi_reader_max_per_list(const vdi_reader *rd);
+size_t vdi_reader_meta_count(const vdi_reader *rd);
+const vdi_meta *vdi_reader_meta(const vdi_reader *rd, size_t i);
+uint32_t vdi_reader_tile_count(const vdi_reader *rd);  /* present tiles */
+vdi_result vdi_reader_tile_info(const vdi_reader *rd, uint32_t i,
+                                vdi_tile_info *info);
+/* Decodes present tile i into reader-owned memory, valid until the next
+ * decode or close. */
+vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
+                                  vdi_error *err);
+
+/* Chunk listing for `vdi info`. */
+typedef struct vdi_chunk_info {
+    char type[5];
+    uint64_t offset;       /* of the chunk's length field in the file */
+    uint64_t packed;       /* payload bytes on disk */
+    uint64_t unpacked;     /* payload bytes after decompression */
+} vdi_chunk_info;
+size_t vdi_reader_chunk_count(const vdi_reader *rd);
+const vdi_chunk_info *vdi_reader_chunk(const vdi_reader *rd, size_t i);
+void vdi_reader_close(vdi_reader *rd);
+
+/* ---- validation -------------------------------------------------------- */
+
+/* Checks every semantic rule of the spec (front <= back, sorted and
+ * non-overlapping lists, counts, finite invertible matrices, ...) on the
+ * quantized form when present, otherwise the float form. */
+vdi_result vdi_validate(const vdi_image *img, vdi_error *err);
+
+/* Parse + validate in one call, as `vdi validate` does. */
+vdi_result vdi_validate_memory(const void *data, size_t size,
+                               const vdi_read_options *opt, vdi_error *err);
+
+/* ---- writing ----------------------------------------------------------- */
+
+typedef struct vdi_write_options {
+    int level;              /* zlib level 0..9; default (0 here) means 6. Use
+                               VDI_LEVEL_STORE for no compression */
+    int no_meta;            /* leave the metadata chunk out */
+    vdi_allocator alloc;    /* zero: the image's allocator */
+    vdi_message_fn on_error;
+    void *user;
+} vdi_write_options;
+#define VDI_LEVEL_STORE (-1)
+
+/* Quantizes from the float form if qseg is NULL. */
+vdi_result vdi_write_size(const vdi_image *img, const vdi_write_options *opt,
+                          size_t *size, vdi_error *err);
+vdi_result vdi_write_memory(const vdi_image *img, const vdi_write_options *opt,
+                            void *buf, size_t cap, size_t *written,
+                            vdi_error *err);
+vdi_result vdi_write_file(const vdi_image *img, const vdi_write_options *opt,
+                          FILE *f, vdi_error *err);
+vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
+                          const char *path, vdi_error *err);
+
+/* ---- camera model (shared by encoder and runtimes; ../shared/CLI.md) --- */
+
+typedef enum vdi_axis {
+    VDI_AXIS_Z = 0,   /* default */
+    VDI_AXIS_X, VDI_AXIS_Y, VDI_AXIS_NEG_X, VDI_AXIS_NEG_Y, VDI_AXIS_NEG_Z
+} vdi_axis;
+
+typedef struct vdi_orbit {
+    double azimuth_deg;     /* default 30 (use vdi_orbit_defaults) */
+    double elevation_deg;   /* default 20 */
+    double distance;        /* eye distance from the centre in units of r; default 2.5 */
+    double fov_deg;         /* vertical field of view; default 40 */
+    int ortho;              /* orthographic, view height 2r */
+    vdi_axis up;            /* default z */
+    double orbit_deg;       /* extra rotation about the up axis; default 0 */
+} vdi_orbit;
+
+/* The CLI defaults: 30, 20, 2.5, 40, perspective, z, 0. */
+void vdi_orbit_defaults(vdi_orbit *o);
+/* Unit vector of an axis. */
+void vdi_axis_vector(vdi_axis a, double v[3]);
+
+/* Camera for a scene box: fills view, proj, projection, up and the depth
+ * range of the header (everything but width/height/tiles/layout). */
+vdi_result vdi_camera_orbit(const vdi_orbit *o, const double bmin[3],
+                            const double bmax[3], uint32_t width,
+                            uint32_t height, vdi_header *cam);
+
+/* Rotates a camera about the axis `up` through the centre of the box by
+ * `deg` (the `--orbit` of CLI.md), keeping its projection. view_out may
+ * alias view. */
+void vdi_camera_rotate(const double view[16], const double up[3],
+                       const double bmin[3], const double bmax[3], double deg,
+                       double view_out[16]);
+
+/* Projection for the same camera kind at another image aspect: keeps the
+ * vertical extent, near and far of `proj`. */
+void vdi_camera_reaspect(const double proj[16], vdi_projection p,
+                         uint32_t width, uint32_t height, double proj_out[16]);
+
+/* 4x4 helpers (column-major). */
+void vdi_mat4_identity(double m[16]);
+void vdi_mat4_mul(const double a[16], const double b[16], double out[16]);
+int  vdi_mat4_invert(const double m[16], double out[16]); /* 0: singular */
+void vdi_mat4_transform(const double m[16], const double v[4], double out[4]);
+void vdi_mat4_lookat(const double eye[3], const double centre[3],
+                     const double up[3], double m[16]);
+void vdi_mat4_perspective(double fovy_deg, double aspect, double znear,
+                          double zfar, double m[16]);
+void vdi_mat4_ortho(double left, double right, double bottom, double top,
+                    double znear, double zfar, double m[16]);
+/* Eye position in world space of a view matrix. */
+void vdi_view_eye(const double view[16], double eye[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VDI_H */

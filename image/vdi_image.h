@@ -1,0 +1,58 @@
+/* vdi_image.h — RGB images for the tools and tests: PNG I/O through libpng,
+ * compositing a float RGBA image over a background, and the image metrics of
+ * ../shared/CLI.md (`vdi diff`). Internal to the project (not installed). */
+#ifndef VDI_IMAGE_H
+#define VDI_IMAGE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vdi_img_result {
+    VDI_IMG_OK = 0,
+    VDI_IMG_ERR_ARG,
+    VDI_IMG_ERR_NOMEM,
+    VDI_IMG_ERR_IO,
+    VDI_IMG_ERR_PNG,       /* libpng rejected the file */
+    VDI_IMG_ERR_SIZE,      /* the two images differ in size */
+    VDI_IMG_RESULT_COUNT
+} vdi_img_result;
+const char *vdi_img_result_string(vdi_img_result r);
+
+/* 8-bit RGB, row-major, row 0 at the top. */
+typedef struct vdi_rgb8 {
+    uint32_t width, height;
+    uint8_t *pixels;       /* width*height*3 */
+} vdi_rgb8;
+
+vdi_img_result vdi_rgb8_alloc(vdi_rgb8 *img, uint32_t width, uint32_t height);
+void vdi_rgb8_free(vdi_rgb8 *img);
+
+/* Reads any PNG (converted to 8-bit RGB; alpha composited over black). */
+vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out);
+/* Writes 8-bit RGB through a temporary file renamed on success. */
+vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img);
+
+/* Premultiplied float RGBA (row 0 at the top) composited over an 8-bit
+ * background: out = c + (1 - a) bg, rounded to nearest, clamped. */
+void vdi_rgba_to_rgb8(const float *rgba, uint32_t width, uint32_t height,
+                      const uint8_t background[3], vdi_rgb8 *out);
+
+typedef struct vdi_metrics {
+    double rmse;     /* 8-bit units, over all R, G, B samples */
+    double psnr;     /* dB, peak 255, capped at 100 (identical images: 100) */
+    double ssim;     /* Wang et al. 2004, 11x11 Gaussian sigma 1.5, K1 0.01,
+                        K2 0.03, mean of the per-channel mean SSIM */
+    double max_abs;  /* largest absolute difference of one sample */
+} vdi_metrics;
+
+vdi_img_result vdi_metrics_compute(const vdi_rgb8 *a, const vdi_rgb8 *b,
+                                   vdi_metrics *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

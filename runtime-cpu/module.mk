@@ -1,0 +1,1 @@
+# runtime-cpu/ — rules added by its owner.

@@ -1,0 +1,1 @@
+# runtime-gles2/ — rules added by its owner.

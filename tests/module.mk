@@ -1,0 +1,6 @@
+# tests/ — `make test` runs the unit/integration tests of the normal build,
+# then the same suite under ASan+UBSan, then the reliability passes.
+.PHONY: test-san
+test: all
+	$(MAKE) --no-print-directory test-unit
+	$(MAKE) --no-print-directory BUILD=build/asan SAN=1 OPT=-O1 test-unit
