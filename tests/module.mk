@@ -1,6 +1,8 @@
 # tests/ — `make test` runs the unit/integration tests of the normal build,
 # then the same suite under ASan+UBSan, then the reliability passes.
-.PHONY: test-san
+# Each area's test rules live in tests/<area>/module.mk.
+include $(wildcard tests/*/module.mk)
+
 test: all
 	$(MAKE) --no-print-directory test-unit
 	$(MAKE) --no-print-directory BUILD=build/asan SAN=1 OPT=-O1 test-unit
