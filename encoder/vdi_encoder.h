@@ -1,0 +1,288 @@
+/* vdi_encoder.h — making VDIs: volumes, transfer functions, a streaming
+ * segmenter that any raycaster can feed, and a CPU raycaster that produces
+ * the ground-truth image and the VDI of one view in one pass.
+ *
+ * How to use it
+ *   1. Load a volume:  vdi_volume_load("phantom:shepp-logan:128", NULL, &vol, &err)
+ *      (NRRD .nrrd/.nhdr, NIfTI-1 .nii/.nii.gz, "raw:PATH:WxHxD:TYPE[:SX,SY,SZ]",
+ *      "phantom:shepp-logan[:N]", "phantom:marschner-lobb[:N]").
+ *   2. A transfer function: vdi_tf_preset("ct-bone", &tf) or vdi_tf_load(path, ...).
+ *   3. A camera: vdi_volume_bounds(vol, bmin, bmax), then vdi_camera_orbit()
+ *      of format/vdi.h fills a vdi_header (set width/height there).
+ *   4. vdi_raycast(vol, &tf, &header, &opt, &out, &err): out.rgba is the
+ *      plain image (premultiplied float RGBA, row 0 at the top), out.vdi the
+ *      VDI (float form) when opt.want_vdi.
+ *
+ * Conventions (binding on the runtimes; see ../shared/CLI.md)
+ *   - World space: voxel index x spacing, centred on the centre of the box
+ *     of voxel centres, so the volume spans [-(n-1)s/2, +(n-1)s/2] per axis.
+ *   - The ray of pixel (x, y), y = 0 at the top: NDC (-1 + (2x+1)/W,
+ *     1 - (2y+1)/H) unprojected through inverse(proj view) at NDC z = -1 and
+ *     +1 (vdi_enc_pixel_ray). Samples sit at t = k * step from the near-plane
+ *     point, k integer, so skipping empty space never moves a sample.
+ *   - Depths in the VDI are planar eye depths d = -z_eye of the generating
+ *     camera, in world units (spec §6). A sample at t covers [t, t + step];
+ *     a supersegment spans d(t_first) .. d(t_last + step). Its length mu
+ *     (Eq. 6) is (back - front) / cos(theta) with cos(theta) the cosine
+ *     between the pixel-centre ray and the view axis (1 for ortho); it is
+ *     not stored, the runtimes recompute it.
+ *   - Opacity unit: a transfer function's opacity is the opacity of a slab
+ *     ONE VOXEL thick, the voxel being the smallest spacing of the volume
+ *     (so presets behave alike on volumes of any physical size). A sample of
+ *     length s (world units) has alpha_i = 1 - (1 - a)^(s / voxel) (Eq. 2),
+ *     computed as -expm1(s / voxel * log1p(-a)).
+ *   - Compositing is front to back, premultiplied, in float:
+ *     C += (1 - A) alpha_i c_i, A += (1 - A) alpha_i; early ray termination
+ *     at A >= opt.ert (default 0.999) ends the image ray and the VDI list
+ *     together, so they agree.
+ *
+ * The segmenter (paper Alg. 1, Eq. 5)
+ *   Fed samples front to back. A sample with alpha == 0 is empty space: it
+ *   closes the open supersegment. A non-empty sample joins the open
+ *   supersegment when, for the running supersegment colour c_S (its
+ *   premultiplied colour over its opacity, Alg. 1 line 9) and its
+ *   length-corrected opacity alpha_hat_S = 1 - (1 - A_S)^(l_ref / L_S)
+ *   (Eq. 5/6: the opacity the supersegment would have over one reference
+ *   length l_ref; L_S its length along the ray),
+ *       max(|r - r_S|, |g - g_S|, |b - b_S|, |alpha_hat - alpha_hat_S|) < gamma
+ *   with alpha_hat the sample's opacity corrected to l_ref likewise
+ *   (l_ref = the first sample's length; the raycaster's step). The compare
+ *   is strict, so gamma = 0 never merges. Otherwise the supersegment closes
+ *   and the sample opens a new one. Stored colour is non-premultiplied,
+ *   opacity a = 1 - prod(1 - alpha_i). Compositing the supersegments of a
+ *   list front to back reproduces the ray's colour to float rounding
+ *   (divisibility, Eq. 4).
+ *
+ * The cap K (max_per_list) and its strategies
+ *   VDI_CAP_MERGE (default): while a list has more than K supersegments,
+ *     merge the neighbouring pair with the smallest Eq. 5 distance (pairs
+ *     separated by empty space cost 1 extra, so gaps close last).
+ *   VDI_CAP_RESEGMENT: re-segment the ray with the smallest larger gamma
+ *     (bisection) that fits K; MERGE finishes when even gamma = 1 does not.
+ *   VDI_CAP_SMEAR: the paper's behaviour, the K-th supersegment swallows the
+ *     rest of the ray. For comparison only.
+ *   Merging composites, so all three are exact at the generating view; they
+ *   differ at other views.
+ *
+ * Budget mode (budget > 0: about `budget` supersegments per non-empty list)
+ *   VDI_BUDGET_GLOBAL (default): one gamma for the whole image, found by
+ *     bisection on a 1/16 subset of the rays, then refined on all rays.
+ *   VDI_BUDGET_PER_RAY: every ray bisects its own gamma so that its list has
+ *     at most round(budget) supersegments (the scenery approach).
+ *
+ * What it does not do: shading, segmentation, GPU raycasting, printing. It
+ * never prints, exits or asserts on input data; errors come back as a
+ * vdi_enc_result with a message naming the file and the field.
+ */
+#ifndef VDI_ENCODER_H
+#define VDI_ENCODER_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "vdi.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- results ----------------------------------------------------------- */
+
+typedef enum vdi_enc_result {
+    VDI_ENC_OK = 0,
+    VDI_ENC_ERR_ARG,         /* a caller passed an invalid argument */
+    VDI_ENC_ERR_NOMEM,       /* an allocation failed */
+    VDI_ENC_ERR_IO,          /* a file could not be opened or read */
+    VDI_ENC_ERR_HEADER,      /* a volume header field is missing or bad */
+    VDI_ENC_ERR_UNSUPPORTED, /* a valid header this reader does not read */
+    VDI_ENC_ERR_TRUNCATED,   /* the voxel data ended early */
+    VDI_ENC_ERR_LIMIT,       /* the volume exceeds a reader limit */
+    VDI_ENC_ERR_TF,          /* a transfer-function file is bad */
+    VDI_ENC_ERR_THREAD,      /* a thread could not be started */
+    VDI_ENC_ERR_FORMAT,      /* the format library refused the VDI */
+    VDI_ENC_RESULT_COUNT
+} vdi_enc_result;
+
+/* A string for every code; "unknown result code" for anything else. */
+const char *vdi_enc_result_string(vdi_enc_result r);
+
+/* Caller-owned detail of one failure: "FILE: field 'sizes': ..." */
+typedef struct vdi_enc_error {
+    vdi_enc_result code;
+    char message[512];
+} vdi_enc_error;
+
+/* ---- volumes ----------------------------------------------------------- */
+
+typedef struct vdi_volume {
+    uint32_t dim[3];        /* voxels along x, y, z (x fastest in data) */
+    double spacing[3];      /* world units per voxel step, > 0 */
+    float *data;            /* dim[0]*dim[1]*dim[2] values in data units */
+    float vmin, vmax;       /* range of data[] (presets normalise over it) */
+} vdi_volume;
+
+typedef struct vdi_volume_limits {
+    uint32_t max_dim;       /* per axis; default 8192 */
+    uint64_t max_voxels;    /* default 1 << 28 (1 GiB of floats) */
+    uint64_t max_header;    /* bytes of a text header; default 1 MiB */
+} vdi_volume_limits;
+
+/* Loads INPUT as ../shared/CLI.md spells it (see the top comment). */
+vdi_enc_result vdi_volume_load(const char *input, const vdi_volume_limits *lim,
+                               vdi_volume **out, vdi_enc_error *err);
+/* The readers one by one. */
+vdi_enc_result vdi_volume_read_nrrd(const char *path, const vdi_volume_limits *lim,
+                                    vdi_volume **out, vdi_enc_error *err);
+vdi_enc_result vdi_volume_read_nifti(const char *path, const vdi_volume_limits *lim,
+                                     vdi_volume **out, vdi_enc_error *err);
+/* type: "u8", "i16", "u16" or "f32", little endian; spacing NULL: 1,1,1. */
+vdi_enc_result vdi_volume_read_raw(const char *path, const uint32_t dim[3],
+                                   const char *type, const double spacing[3],
+                                   const vdi_volume_limits *lim,
+                                   vdi_volume **out, vdi_enc_error *err);
+
+typedef enum vdi_phantom {
+    VDI_PHANTOM_SHEPP_LOGAN = 0,  /* 3D Shepp-Logan (Kak & Slaney), values 0..1 */
+    VDI_PHANTOM_MARSCHNER_LOBB    /* Marschner-Lobb (1994), f_M 6, alpha 0.25 */
+} vdi_phantom;
+/* n^3 voxels, spacing 1. */
+vdi_enc_result vdi_volume_phantom(vdi_phantom kind, uint32_t n,
+                                  vdi_volume **out, vdi_enc_error *err);
+
+/* Empty volume of the given size (data zeroed); vmin = vmax = 0. */
+vdi_enc_result vdi_volume_create(const uint32_t dim[3], const double spacing[3],
+                                 const vdi_volume_limits *lim, vdi_volume **out,
+                                 vdi_enc_error *err);
+/* Recomputes vmin/vmax after the caller changed data[]. */
+void vdi_volume_update_range(vdi_volume *vol);
+/* The world box of the voxel centres (see Conventions). */
+void vdi_volume_bounds(const vdi_volume *vol, double bmin[3], double bmax[3]);
+void vdi_volume_destroy(vdi_volume *vol);
+
+/* ---- transfer functions ------------------------------------------------ */
+
+/* One control point: colour in [0, 1], opacity per voxel length in [0, 1]. */
+typedef struct vdi_tf_point {
+    double value;
+    float r, g, b, opacity;
+} vdi_tf_point;
+
+#define VDI_TF_MAX_POINTS 256
+
+/* Piecewise linear between points (sorted by value), constant beyond the
+ * first and the last point. */
+typedef struct vdi_tf {
+    char name[64];
+    int data_units;          /* 0: values normalised to [0, 1] over vmin..vmax
+                                (presets); 1: data units */
+    uint32_t count;
+    vdi_tf_point points[VDI_TF_MAX_POINTS];
+} vdi_tf;
+
+/* Presets: "ct-bone", "ct-soft", "mri", "phantom", "ml". */
+vdi_enc_result vdi_tf_preset(const char *name, vdi_tf *tf);
+/* Text format, one item per line, '#' starts a comment:
+ *     units normalized|data        (optional; default normalized)
+ *     VALUE R G B OPACITY          (a control point; values ascending)
+ * R, G, B in [0, 1]; OPACITY in [0, 1] per voxel length (see Conventions). */
+vdi_enc_result vdi_tf_load(const char *path, vdi_tf *tf, vdi_enc_error *err);
+/* Parses the same format from a NUL-terminated string (`name` for errors). */
+vdi_enc_result vdi_tf_parse(const char *text, const char *name, vdi_tf *tf,
+                            vdi_enc_error *err);
+/* A preset name or else a file. */
+vdi_enc_result vdi_tf_resolve(const char *name_or_path, vdi_tf *tf,
+                              vdi_enc_error *err);
+/* Colour and opacity (per voxel length) at a data value; vmin/vmax give the
+ * normalisation of a normalized TF. */
+void vdi_tf_eval(const vdi_tf *tf, double value, double vmin, double vmax,
+                 float rgba[4]);
+
+/* ---- the streaming segmenter ------------------------------------------- */
+
+typedef enum vdi_cap_strategy {
+    VDI_CAP_MERGE = 0,      /* default: merge the most similar neighbours */
+    VDI_CAP_RESEGMENT,      /* re-segment the ray with a larger gamma */
+    VDI_CAP_SMEAR           /* the paper: the last one swallows the rest */
+} vdi_cap_strategy;
+
+typedef struct vdi_segmenter_options {
+    double gamma;               /* Eq. 5 threshold; 0 never merges */
+    uint32_t max_per_list;      /* K; default 0: unlimited (the format's 65535) */
+    vdi_cap_strategy cap;       /* default VDI_CAP_MERGE */
+    uint32_t per_ray_budget;    /* > 0: per-ray bisection of gamma so that a
+                                   list has at most this many (budget mode) */
+} vdi_segmenter_options;
+
+typedef struct vdi_segmenter vdi_segmenter;
+
+vdi_enc_result vdi_segmenter_create(const vdi_segmenter_options *opt,
+                                    vdi_segmenter **out);
+void vdi_segmenter_destroy(vdi_segmenter *s);
+/* Starts a ray. cos_theta: cosine between the ray and the view axis (it
+ * turns a length along the ray into a planar depth difference). */
+void vdi_segmenter_begin(vdi_segmenter *s, double cos_theta);
+/* One sample, front to back: planar eye depth of its front, its length
+ * along the ray (world units), non-premultiplied colour, opacity over the
+ * length. Returns VDI_ENC_ERR_NOMEM if its buffer cannot grow (the sample
+ * is dropped and end() reports the error again). */
+vdi_enc_result vdi_segmenter_push(vdi_segmenter *s, double depth, double length,
+                                  float r, float g, float b, float alpha);
+/* Ends the ray: applies the cap or the per-ray budget and returns the list
+ * (valid until the next begin) in *segs and its length in *count. */
+vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
+                                 uint32_t *count);
+
+/* ---- the raycaster ----------------------------------------------------- */
+
+typedef enum vdi_budget_strategy {
+    VDI_BUDGET_GLOBAL = 0,  /* default: one gamma for the image */
+    VDI_BUDGET_PER_RAY      /* each ray bisects its own gamma */
+} vdi_budget_strategy;
+
+typedef void (*vdi_progress_fn)(void *user, double fraction);
+
+typedef struct vdi_raycast_options {
+    double step;            /* sample distance in voxels of the smallest
+                               spacing; default 0.5 */
+    double ert;             /* early ray termination at A >= ert; default 0.999 */
+    int threads;            /* default 0: all online cores */
+    int want_vdi;           /* 0: plain raycast (the overhead baseline) */
+    int no_image;           /* 1: leave out.rgba NULL */
+    int no_skip;            /* 1: no empty-space skipping (tests) */
+    uint32_t block;         /* empty-space skipping block edge in voxels; default 8 */
+    vdi_segmenter_options seg;
+    double budget;          /* > 0: target mean supersegments per non-empty
+                               list (gamma is then chosen, seg.gamma ignored) */
+    vdi_budget_strategy budget_mode;
+    vdi_progress_fn progress;  /* optional; called serialised, from workers */
+    void *progress_user;
+} vdi_raycast_options;
+
+typedef struct vdi_raycast_output {
+    float *rgba;            /* W*H*4 premultiplied; free with vdi_raycast_output_free */
+    vdi_image *vdi;         /* float form, with metadata; NULL if !want_vdi */
+    uint64_t samples;       /* samples taken (skipped ones not counted) */
+    uint64_t nonempty_lists;
+    double gamma;           /* the gamma used (budget mode: the one chosen) */
+} vdi_raycast_output;
+
+/* cam: a header from vdi_camera_orbit() with width/height set (the bounds
+ * in it should be vdi_volume_bounds()). */
+vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
+                           const vdi_header *cam, const vdi_raycast_options *opt,
+                           vdi_raycast_output *out, vdi_enc_error *err);
+void vdi_raycast_output_free(vdi_raycast_output *out);
+
+/* The pixel-centre ray of (x, y) (see Conventions): origin on the near
+ * plane, unit direction, and cos_theta to the view axis. 0 if the camera
+ * matrices are singular. */
+int vdi_enc_pixel_ray(const vdi_header *cam, uint32_t x, uint32_t y,
+                      double origin[3], double dir[3], double *cos_theta);
+
+/* Composites lists of float supersegments front to back at the generating
+ * view into premultiplied RGBA (W*H*4), the check of Eq. 4. */
+void vdi_enc_composite(const vdi_image *img, float *rgba);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VDI_ENCODER_H */
