@@ -22,6 +22,10 @@ typedef enum vdi_img_result {
 } vdi_img_result;
 const char *vdi_img_result_string(vdi_img_result r);
 
+/* Largest width or height this library allocates or reads (PNG files
+ * claiming more are rejected before any allocation). */
+#define VDI_IMG_MAX_DIM 65536u
+
 /* 8-bit RGB, row-major, row 0 at the top. */
 typedef struct vdi_rgb8 {
     uint32_t width, height;
@@ -31,15 +35,21 @@ typedef struct vdi_rgb8 {
 vdi_img_result vdi_rgb8_alloc(vdi_rgb8 *img, uint32_t width, uint32_t height);
 void vdi_rgb8_free(vdi_rgb8 *img);
 
-/* Reads any PNG (converted to 8-bit RGB; alpha composited over black). */
+/* Reads any PNG (converted to 8-bit RGB: palette and grey expanded, 16-bit
+ * scaled with rounding, alpha composited over black). libpng's warnings are
+ * swallowed; errors come back as VDI_IMG_ERR_PNG. `out` is overwritten
+ * (free it with vdi_rgb8_free). */
 vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out);
 /* Writes 8-bit RGB through a temporary file renamed on success. */
 vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img);
 
 /* Premultiplied float RGBA (row 0 at the top) composited over an 8-bit
- * background: out = c + (1 - a) bg, rounded to nearest, clamped. */
-void vdi_rgba_to_rgb8(const float *rgba, uint32_t width, uint32_t height,
-                      const uint8_t background[3], vdi_rgb8 *out);
+ * background: out = c + (1 - a) bg, rounded to nearest, clamped (NaN -> 0).
+ * `out` must already be allocated at width x height (vdi_rgb8_alloc);
+ * otherwise VDI_IMG_ERR_ARG and nothing is written. background NULL: black. */
+vdi_img_result vdi_rgba_to_rgb8(const float *rgba, uint32_t width,
+                                uint32_t height, const uint8_t background[3],
+                                vdi_rgb8 *out);
 
 typedef struct vdi_metrics {
     double rmse;     /* 8-bit units, over all R, G, B samples */

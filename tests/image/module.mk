@@ -1,0 +1,7 @@
+# tests/image — libvdi_image unit tests, and `vdi diff` against ImageMagick
+# and scikit-image (skipped when those are absent).
+$(TBIN)/test_image: $(OBJ)/tests/image/test_image.o $(IMAGE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(IMAGE_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_image
