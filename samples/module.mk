@@ -12,3 +12,73 @@ $(BIN)/vdi: $(VDI_TOOL_OBJ) $(VDI_TOOL_LIBS)
 	$(CC) $(LDFLAGS) -o $@ $(VDI_TOOL_OBJ) $(VDI_TOOL_LIBS) $(VDI_TOOL_LDLIBS)
 
 ALL_TARGETS += $(BIN)/vdi
+
+# ---- installation: make install PREFIX=/usr/local [DESTDIR=...] ------------
+# For every short name N in INSTALL_LIBS (each library's module.mk adds its
+# own): lib/libvdi_N.a, lib/libvdi_N.so.VERSION with the links .so.MAJOR and
+# .so, include/vdi/<its header>, lib/pkgconfig/vdi-N.pc from
+# samples/install/vdi-N.pc.in; and bin/vdi. Headers go to include/vdi/ so
+# that the generic name vdi.h cannot collide; the .pc files' Cflags point
+# there, so the same #include "vdi_gles2.h" builds in and out of the tree.
+VDI_VERSION := $(shell sed -n 's/^\#define VDI_VERSION_STRING "\(.*\)"$$/\1/p' format/vdi.h)
+VDI_SOMAJOR := $(firstword $(subst ., ,$(VDI_VERSION)))
+
+# The public header and the link flags of each installed library.
+VDI_HEADER_format  := format/vdi.h
+VDI_HEADER_encoder := encoder/vdi_encoder.h
+VDI_HEADER_cpu     := runtime-cpu/vdi_cpu.h
+VDI_HEADER_gles2   := runtime-gles2/vdi_gles2.h
+VDI_LDLIBS_format   = $(FORMAT_LDLIBS)
+VDI_LDLIBS_encoder  = $(ENCODER_LDLIBS)
+VDI_LDLIBS_cpu      = $(CPU_LDLIBS)
+VDI_LDLIBS_gles2    = $(GLES2_LDLIBS)
+
+# Shared libraries are linked from the whole static archive (its objects are
+# -fPIC), with --no-undefined so that a missing dependency fails here and not
+# in an application; every library but format links libvdi_format.so.
+# vdi.map exports the vdi_* names only.
+VDI_SO = $(LIB)/libvdi_$(1).so.$(VDI_VERSION)
+define vdi_shared_rule
+$(call VDI_SO,$(1)): $(LIB)/libvdi_$(1).a samples/install/vdi.map $(if $(filter-out format,$(1)),$(call VDI_SO,format))
+	$$(CC) -shared $$(LDFLAGS) -Wl,-soname,libvdi_$(1).so.$(VDI_SOMAJOR) \
+	    -Wl,--no-undefined -Wl,--as-needed -Wl,--version-script=samples/install/vdi.map \
+	    -o $$@ -Wl,--whole-archive $(LIB)/libvdi_$(1).a -Wl,--no-whole-archive \
+	    $(if $(filter-out format,$(1)),$(call VDI_SO,format)) $$(VDI_LDLIBS_$(1))
+endef
+$(foreach n,$(INSTALL_LIBS),$(eval $(call vdi_shared_rule,$(n))))
+VDI_SHARED_LIBS := $(foreach n,$(INSTALL_LIBS),$(call VDI_SO,$(n)))
+
+# One library's files under the prefix $(2).
+define vdi_install_lib
+	install -m 644 $(LIB)/libvdi_$(1).a $(2)/lib/
+	install -m 755 $(call VDI_SO,$(1)) $(2)/lib/
+	ln -sf libvdi_$(1).so.$(VDI_VERSION) $(2)/lib/libvdi_$(1).so.$(VDI_SOMAJOR)
+	ln -sf libvdi_$(1).so.$(VDI_SOMAJOR) $(2)/lib/libvdi_$(1).so
+	install -m 644 $(VDI_HEADER_$(1)) $(2)/include/vdi/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VDI_VERSION)|' \
+	    -e 's|@LIBS_PRIVATE@|$(strip $(VDI_LDLIBS_$(1)))|' \
+	    samples/install/vdi-$(1).pc.in > $(2)/lib/pkgconfig/vdi-$(1).pc
+
+endef
+
+VDI_INSTALL_INPUTS = $(foreach n,$(INSTALL_LIBS),$(LIB)/libvdi_$(n).a \
+    $(VDI_HEADER_$(n)) samples/install/vdi-$(n).pc.in) $(VDI_SHARED_LIBS) $(BIN)/vdi
+
+install: $(VDI_INSTALL_INPUTS)
+	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/vdi \
+	    $(DESTDIR)$(PREFIX)/bin
+	$(foreach n,$(INSTALL_LIBS),$(call vdi_install_lib,$(n),$(DESTDIR)$(PREFIX)))
+	install -m 755 $(BIN)/vdi $(DESTDIR)$(PREFIX)/bin/
+
+# ---- the samples ------------------------------------------------------------
+# vdi-contact: the contact sheet of `make demo` (image/ only).
+$(BIN)/vdi-contact: $(OBJ)/samples/demo/contact.o $(IMAGE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(IMAGE_LDLIBS)
+
+ALL_TARGETS += $(BIN)/vdi-contact
+
+# make demo: packages first (they may be what the build needs), so the
+# script builds, not a prerequisite.
+demo:
+	MAKE="$(MAKE)" BUILD="$(BUILD)" sh samples/demo/demo.sh
