@@ -62,8 +62,7 @@ num() {
 
 # ---- 3. encode --------------------------------------------------------------
 IN="phantom:shepp-logan:$N"
-CAM="--size $SIZE"
-"$VDI" encode "$IN" -o "$OUT/phantom.vdi" $CAM --json > "$OUT/encode.json"
+"$VDI" encode "$IN" -o "$OUT/phantom.vdi" --size "$SIZE" --json > "$OUT/encode.json"
 segs=$(json supersegments "$OUT/encode.json")
 bytes=$(json bytes "$OUT/encode.json")
 enc_ms=$(json ms "$OUT/encode.json")
@@ -74,7 +73,7 @@ row_ray=""
 for d in $VIEWS; do
     "$VDI" render "$OUT/phantom.vdi" -o "$OUT/vdi_$d.png" --backend gles2 \
         --orbit "$d" --json > "$OUT/render_$d.json"
-    "$VDI" raycast "$IN" -o "$OUT/raycast_$d.png" $CAM --orbit "$d" \
+    "$VDI" raycast "$IN" -o "$OUT/raycast_$d.png" --size "$SIZE" --orbit "$d" \
         --json > "$OUT/raycast_$d.json"
     "$VDI" diff "$OUT/vdi_$d.png" "$OUT/raycast_$d.png" --json > "$OUT/diff_$d.json"
     row_vdi="$row_vdi $OUT/vdi_$d.png"
