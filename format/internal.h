@@ -28,4 +28,144 @@ void *vdi__calloc(const vdi_allocator *a, uint64_t n, uint64_t size);
 void vdi__free(const vdi_allocator *a, void *p);
 char *vdi__strdup(const vdi_allocator *a, const char *s);
 
+/* ---- byte order (spec §2: little endian everywhere) -------------------- */
+
+static inline uint16_t vdi__rd16(const unsigned char *p)
+{
+    return (uint16_t)(p[0] | (p[1] << 8));
+}
+static inline uint32_t vdi__rd32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
+           ((uint32_t)p[3] << 24);
+}
+static inline uint64_t vdi__rd64(const unsigned char *p)
+{
+    return (uint64_t)vdi__rd32(p) | ((uint64_t)vdi__rd32(p + 4) << 32);
+}
+static inline void vdi__wr16(unsigned char *p, uint16_t v)
+{
+    p[0] = (unsigned char)v;
+    p[1] = (unsigned char)(v >> 8);
+}
+static inline void vdi__wr32(unsigned char *p, uint32_t v)
+{
+    p[0] = (unsigned char)v;
+    p[1] = (unsigned char)(v >> 8);
+    p[2] = (unsigned char)(v >> 16);
+    p[3] = (unsigned char)(v >> 24);
+}
+static inline void vdi__wr64(unsigned char *p, uint64_t v)
+{
+    vdi__wr32(p, (uint32_t)v);
+    vdi__wr32(p + 4, (uint32_t)(v >> 32));
+}
+double vdi__rdf64(const unsigned char *p);
+void vdi__wrf64(unsigned char *p, double v);
+
+/* ---- errors ------------------------------------------------------------ */
+
+/* Where one public call reports to: the caller's vdi_error (may be NULL)
+ * and the optional callback. */
+typedef struct vdi__ctx {
+    vdi_error *err;
+    vdi_message_fn fn;
+    void *user;
+    vdi_allocator a;
+} vdi__ctx;
+
+void vdi__ctx_init(vdi__ctx *c, vdi_error *err, vdi_message_fn fn, void *user,
+                   const vdi_allocator *a);
+/* Records a failure (code, rule "R-xxxx" or "", chunk, pixel, message) and
+ * returns code. */
+vdi_result vdi__fail(const vdi__ctx *c, vdi_result code, const char *rule,
+                     int64_t chunk, int64_t pixel, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+
+/* ---- framing (chunk.c, spec §3) ---------------------------------------- */
+
+extern const unsigned char vdi__signature[8];
+#define VDI__SIG_LEN 8u
+#define VDI__CHUNK_OVERHEAD 12u   /* length + type + CRC */
+#define VDI__HEAD_LEN 376u        /* spec §4 */
+#define VDI__TILE_HDR_LEN 24u     /* spec §9 */
+#define VDI__TIDX_FIXED 12u       /* spec §8 */
+#define VDI__TIDX_ENTRY 24u
+
+uint32_t vdi__crc(const unsigned char *type, const unsigned char *payload,
+                  uint32_t len);
+int vdi__type_is(const unsigned char *type, const char *name);
+/* spec §7: well-formed UTF-8 without NUL. */
+int vdi__utf8_ok(const unsigned char *s, uint64_t n);
+
+/* A growable output buffer through the allocator hooks. */
+typedef struct vdi__buf {
+    unsigned char *p;
+    size_t len, cap;
+    vdi_allocator a;    /* a copy: the buffer may outlive the call's context */
+} vdi__buf;
+int vdi__buf_reserve(vdi__buf *b, size_t extra);   /* 0: out of memory/overflow */
+/* Appends a whole chunk (length, type, payload, CRC). */
+int vdi__buf_chunk(vdi__buf *b, const char *type, const unsigned char *payload,
+                   size_t len);
+void vdi__buf_free(vdi__buf *b);
+
+/* ---- header (header.c, spec §4) ---------------------------------------- */
+
+typedef struct vdi__head {
+    vdi_header h;
+    uint16_t major, minor;
+    uint64_t total;
+    uint32_t max_per_list;
+} vdi__head;
+
+void vdi__head_encode(const vdi__head *hd, unsigned char out[VDI__HEAD_LEN]);
+/* Structural checks (R-0201..R-0205, R-0701) needed before anything is
+ * sized from the header. */
+vdi_result vdi__head_decode(const vdi__ctx *c, const unsigned char *p,
+                            const vdi_limits *lim, vdi__head *out);
+/* Semantic header rules (R-0206..R-0212). */
+vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h);
+
+/* ---- tiles (tile.c, spec §9, §10) -------------------------------------- */
+
+/* Tile geometry for tile index t of an image. */
+void vdi__tile_rect(const vdi_header *h, uint32_t t, uint32_t *x0, uint32_t *y0,
+                    uint32_t *w, uint32_t *h_out);
+uint32_t vdi__tiles_x(const vdi_header *h);
+uint32_t vdi__tiles_y(const vdi_header *h);
+
+/* Exact unpacked length of a tile with `pixels` lists and n supersegments of
+ * which `nonempty` lists are non-empty (spec §9.2). 0 on overflow. */
+int vdi__tile_unpacked_len(uint32_t layout, uint64_t pixels, uint64_t n,
+                           uint64_t nonempty, uint64_t *len);
+
+/* Encodes one tile's payload (24-byte header + packed bytes) into *out. */
+vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
+                            uint32_t layout, uint32_t tile, int level,
+                            const uint64_t *offsets, const vdi_qsegment *q,
+                            vdi__buf *out);
+
+/* Inflates (or copies) packed bytes into exactly `unpacked` bytes at dst
+ * (spec §10): R-0504, R-0505, R-0506. */
+vdi_result vdi__inflate_exact(const vdi__ctx *c, int64_t chunk,
+                              const unsigned char *src, uint64_t packed,
+                              unsigned char *dst, uint64_t unpacked);
+
+/* Undoes the filter and splits the unpacked tile into counts and codes.
+ * counts: pixels entries; q: room for n codes. */
+vdi_result vdi__tile_unfilter(const vdi__ctx *c, int64_t chunk, uint32_t layout,
+                              int filter, const unsigned char *data,
+                              uint64_t len, uint64_t pixels, uint64_t n,
+                              uint32_t max_per_list, uint32_t *counts,
+                              vdi_qsegment *q);
+
+/* ---- writer without the validity check (for the conformance generator,
+ * which must be able to write files that break semantic rules) --------- */
+vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
+                          int check, vdi__buf *out, vdi_error *err);
+
 #endif

@@ -230,10 +230,11 @@ vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out)
     vdi_image *img;
     vdi_result r;
     size_t i;
-    uint64_t pixels = (uint64_t)src->h.width * src->h.height;
+    uint64_t pixels;
 
     if (!src || !out)
         return VDI_ERR_ARG;
+    pixels = (uint64_t)src->h.width * src->h.height;
     r = vdi_image_create(&src->h, &src->alloc, &img);
     if (r != VDI_OK)
         return r;

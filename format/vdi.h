@@ -188,7 +188,13 @@ typedef struct vdi_limits {
     uint64_t max_supersegments;    /* default 1 << 27 */
     uint64_t max_unpacked_bytes;   /* default 1 GiB, all chunks together */
     uint32_t max_meta_bytes;       /* default 1 MiB */
+    uint64_t max_pixels;           /* width*height; default 1 << 26 (the
+                                      whole-image reader allocates 8 bytes
+                                      of offsets per pixel) */
 } vdi_limits;
+
+/* The defaults above, for a caller that wants to change one field. */
+void vdi_limits_defaults(vdi_limits *lim);
 
 typedef struct vdi_read_options {
     vdi_limits limits;             /* zero fields: defaults */

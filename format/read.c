@@ -1,0 +1,735 @@
+/* read.c — the reader (spec §3–§11): walks the chunks, checks the
+ * structural rules before anything is sized from the file, and decodes
+ * tiles one at a time (vdi_reader) or all of them (vdi_read_memory). */
+#include "internal.h"
+
+#include <string.h>
+
+/* A TILE chunk as the index and its 24-byte header describe it. */
+typedef struct tile_ref {
+    uint32_t index;
+    uint64_t supersegments;
+    uint64_t offset;          /* of the chunk's length field */
+    int64_t chunk;            /* chunk number in the file */
+    int compression, filter;
+    uint64_t unpacked, packed;
+} tile_ref;
+
+struct vdi_reader {
+    vdi__ctx ctx;             /* allocator; err/fn are per call */
+    vdi_message_fn fn;
+    void *user;
+    vdi_limits lim;
+    const unsigned char *data;
+    size_t size;
+    vdi__head head;
+    vdi_meta *meta;
+    size_t meta_count;
+    vdi_chunk_info *chunks;
+    size_t chunk_count, chunk_cap;
+    tile_ref *tiles;
+    uint32_t tile_count;
+    /* decode buffers, reused from tile to tile */
+    unsigned char *raw;
+    size_t raw_cap;
+    uint32_t *counts;
+    size_t counts_cap;
+    vdi_qsegment *q;
+    size_t q_cap;
+};
+
+void vdi_limits_defaults(vdi_limits *lim)
+{
+    lim->max_width = 16384;
+    lim->max_height = 16384;
+    lim->max_per_list = 65535;
+    lim->max_supersegments = (uint64_t)1 << 27;
+    lim->max_unpacked_bytes = (uint64_t)1 << 30;
+    lim->max_meta_bytes = 1u << 20;
+    lim->max_pixels = (uint64_t)1 << 26;
+}
+
+static void limits_resolve(vdi_limits *out, const vdi_limits *in)
+{
+    vdi_limits d;
+    vdi_limits_defaults(&d);
+    if (!in) {
+        *out = d;
+        return;
+    }
+    out->max_width = in->max_width ? in->max_width : d.max_width;
+    out->max_height = in->max_height ? in->max_height : d.max_height;
+    out->max_per_list = in->max_per_list ? in->max_per_list : d.max_per_list;
+    out->max_supersegments = in->max_supersegments ? in->max_supersegments
+                                                   : d.max_supersegments;
+    out->max_unpacked_bytes = in->max_unpacked_bytes ? in->max_unpacked_bytes
+                                                     : d.max_unpacked_bytes;
+    out->max_meta_bytes = in->max_meta_bytes ? in->max_meta_bytes : d.max_meta_bytes;
+    out->max_pixels = in->max_pixels ? in->max_pixels : d.max_pixels;
+}
+
+/* Grows an array owned by the reader to hold `n` elements of `size`. */
+static int grow(const vdi_allocator *a, void **p, size_t *cap, uint64_t n,
+                size_t size)
+{
+    uint64_t bytes;
+    void *q;
+    if (n <= *cap)
+        return 1;
+    if (!vdi__mul_u64(n, size, &bytes) || bytes > SIZE_MAX)
+        return 0;
+    q = vdi__malloc(a, (size_t)bytes);
+    if (!q)
+        return 0;
+    vdi__free(a, *p);
+    *p = q;
+    *cap = (size_t)n;
+    return 1;
+}
+
+static int is_letter(unsigned char c)
+{
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z');
+}
+
+static char *dup_bytes(const vdi_allocator *a, const unsigned char *s, uint32_t n)
+{
+    char *d = (char *)vdi__malloc(a, (size_t)n + 1);
+    if (d) {
+        if (n)
+            memcpy(d, s, n);
+        d[n] = '\0';
+    }
+    return d;
+}
+
+/* spec §7 (meta): u32 count, then count x {u32 klen, key, u32 vlen, value}. */
+static vdi_result parse_meta(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
+                             const unsigned char *p, uint32_t len)
+{
+    uint32_t count, i, pos = 4;
+    if (len > rd->lim.max_meta_bytes)
+        return vdi__fail(c, VDI_ERR_LIMIT, "R-0706", chunk, -1,
+                         "meta: %u bytes exceed the reader limit %u", len,
+                         rd->lim.max_meta_bytes);
+    if (len < 4)
+        return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
+                         "meta: %u bytes cannot hold the pair count", len);
+    count = vdi__rd32(p);
+    /* Each pair takes at least 8 bytes, so this bounds the allocation. */
+    if (count > (len - 4) / 8)
+        return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
+                         "meta: %u pairs cannot fit %u bytes", count, len);
+    rd->meta = (vdi_meta *)vdi__calloc(&c->a, count, sizeof *rd->meta);
+    if (!rd->meta)
+        return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "meta: out of memory");
+    for (i = 0; i < count; i++) {
+        uint32_t kl, vl, j;
+        const unsigned char *k, *v;
+        if (len - pos < 4 || (kl = vdi__rd32(p + pos)) > len - pos - 4)
+            return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
+                             "meta: pair %u key overruns the chunk", i);
+        k = p + pos + 4;
+        pos += 4 + kl;
+        if (len - pos < 4 || (vl = vdi__rd32(p + pos)) > len - pos - 4)
+            return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
+                             "meta: pair %u value overruns the chunk", i);
+        v = p + pos + 4;
+        pos += 4 + vl;
+        if (kl == 0 || !vdi__utf8_ok(k, kl) || !vdi__utf8_ok(v, vl))
+            return vdi__fail(c, VDI_ERR_INVALID, "R-0602", chunk, -1,
+                             "meta: pair %u is not non-empty NUL-free UTF-8", i);
+        for (j = 0; j < rd->meta_count; j++)
+            if (strlen(rd->meta[j].key) == kl && memcmp(rd->meta[j].key, k, kl) == 0)
+                return vdi__fail(c, VDI_ERR_INVALID, "R-0603", chunk, -1,
+                                 "meta: key '%s' appears twice", rd->meta[j].key);
+        rd->meta[i].key = dup_bytes(&c->a, k, kl);
+        rd->meta[i].value = dup_bytes(&c->a, v, vl);
+        rd->meta_count++;
+        if (!rd->meta[i].key || !rd->meta[i].value)
+            return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "meta: out of memory");
+    }
+    if (pos != len)
+        return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
+                         "meta: %u bytes after the last pair", len - pos);
+    return VDI_OK;
+}
+
+/* spec §8: the tile index. */
+static vdi_result parse_tidx(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
+                             const unsigned char *p, uint32_t len)
+{
+    const vdi_header *h = &rd->head.h;
+    uint32_t tx, ty, n, i;
+    uint64_t want, total = 0, ntiles;
+    if (len < VDI__TIDX_FIXED)
+        return vdi__fail(c, VDI_ERR_CHUNK, "R-0109", chunk, -1,
+                         "TIDX: %u bytes, at least 12 needed", len);
+    tx = vdi__rd32(p);
+    ty = vdi__rd32(p + 4);
+    n = vdi__rd32(p + 8);
+    if (!vdi__mul_u64(n, VDI__TIDX_ENTRY, &want) ||
+        !vdi__add_u64(want, VDI__TIDX_FIXED, &want) || want != len)
+        return vdi__fail(c, VDI_ERR_CHUNK, "R-0109", chunk, -1,
+                         "TIDX: %u bytes, %u entries need %llu", len, n,
+                         (unsigned long long)want);
+    if (tx != vdi__tiles_x(h) || ty != vdi__tiles_y(h))
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0401", chunk, -1,
+                         "TIDX: %ux%u tiles, the header implies %ux%u", tx, ty,
+                         vdi__tiles_x(h), vdi__tiles_y(h));
+    ntiles = (uint64_t)tx * ty;
+    if (n > ntiles)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0402", chunk, -1,
+                         "TIDX: %u entries for %llu tiles", n, (unsigned long long)ntiles);
+    rd->tiles = (tile_ref *)vdi__calloc(&c->a, n, sizeof *rd->tiles);
+    if (!rd->tiles)
+        return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "TIDX: out of memory");
+    for (i = 0; i < n; i++) {
+        const unsigned char *e = p + VDI__TIDX_FIXED + (size_t)i * VDI__TIDX_ENTRY;
+        tile_ref *t = &rd->tiles[i];
+        t->index = vdi__rd32(e);
+        t->supersegments = vdi__rd64(e + 8);
+        t->offset = vdi__rd64(e + 16);
+        t->chunk = -1;
+        if (t->index >= ntiles || (i > 0 && t->index <= rd->tiles[i - 1].index) ||
+            vdi__rd32(e + 4) != 0)
+            return vdi__fail(c, VDI_ERR_SIZE, "R-0402", chunk, -1,
+                             "TIDX: entry %u (tile %u) out of range, out of order "
+                             "or with a reserved field set", i, t->index);
+        if (t->supersegments == 0)
+            return vdi__fail(c, VDI_ERR_SIZE, "R-0408", chunk, -1,
+                             "TIDX: tile %u is present with no supersegments", t->index);
+        if (!vdi__add_u64(total, t->supersegments, &total))
+            return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
+                             "TIDX: the supersegment counts overflow 64 bits");
+    }
+    rd->tile_count = n;
+    if (total != rd->head.total)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0405", chunk, -1,
+                         "TIDX: tiles hold %llu supersegments, the header says %llu",
+                         (unsigned long long)total, (unsigned long long)rd->head.total);
+    return VDI_OK;
+}
+
+/* spec §9.1: the 24-byte TILE header, checked against the index entry. */
+static vdi_result parse_tile(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
+                             uint32_t seen, uint64_t at, const unsigned char *p,
+                             uint32_t len, uint64_t *unpacked_sum)
+{
+    tile_ref *t;
+    uint32_t x0, y0, w, h;
+    uint64_t pixels, lo, hi, nmin;
+    if (seen >= rd->tile_count || rd->tiles[seen].offset != at)
+        return vdi__fail(c, VDI_ERR_CHUNK, "R-0403", chunk, -1,
+                         "TILE chunk %u at offset %llu is not where the index "
+                         "points", seen, (unsigned long long)at);
+    t = &rd->tiles[seen];
+    t->chunk = chunk;
+    if (len < VDI__TILE_HDR_LEN)
+        return vdi__fail(c, VDI_ERR_CHUNK, "R-0109", chunk, -1,
+                         "TILE: %u bytes, at least 24 needed", len);
+    if (vdi__rd32(p) != t->index)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0404", chunk, -1,
+                         "TILE: tile %u where the index says %u", vdi__rd32(p), t->index);
+    t->compression = p[4];
+    t->filter = p[5];
+    t->unpacked = vdi__rd64(p + 8);
+    t->packed = vdi__rd64(p + 16);
+    if (t->compression > 1 || t->filter > 1 || vdi__rd16(p + 6) != 0)
+        return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0501", chunk, -1,
+                         "TILE %u: compression %d / filter %d / reserved field unknown",
+                         t->index, t->compression, t->filter);
+    if (t->packed != (uint64_t)len - VDI__TILE_HDR_LEN)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0502", chunk, -1,
+                         "TILE %u: packed length %llu, the chunk holds %u", t->index,
+                         (unsigned long long)t->packed, len - VDI__TILE_HDR_LEN);
+    if (t->compression == 0 && t->unpacked != t->packed)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0503", chunk, -1,
+                         "TILE %u: stored, but unpacked %llu != packed %llu", t->index,
+                         (unsigned long long)t->unpacked, (unsigned long long)t->packed);
+    /* spec §9.2: the unpacked length is exact once the counts are known;
+     * here it must at least lie in the range the index's count allows
+     * (one non-empty list ... as many as there are pixels). */
+    vdi__tile_rect(&rd->head.h, t->index, &x0, &y0, &w, &h);
+    pixels = (uint64_t)w * h;
+    nmin = t->supersegments < pixels ? t->supersegments : pixels;
+    if (!vdi__tile_unpacked_len(rd->head.h.layout, pixels, t->supersegments, 1, &lo) ||
+        !vdi__tile_unpacked_len(rd->head.h.layout, pixels, t->supersegments, nmin, &hi))
+        return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
+                         "TILE %u: size computation overflows", t->index);
+    if (t->unpacked < lo || t->unpacked > hi)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
+                         "TILE %u: unpacked length %llu, %llu supersegments in %llu "
+                         "lists need %llu..%llu", t->index,
+                         (unsigned long long)t->unpacked,
+                         (unsigned long long)t->supersegments,
+                         (unsigned long long)pixels, (unsigned long long)lo,
+                         (unsigned long long)hi);
+    if (!vdi__add_u64(*unpacked_sum, t->unpacked, unpacked_sum))
+        return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
+                         "TILE %u: unpacked lengths overflow 64 bits", t->index);
+    if (*unpacked_sum > rd->lim.max_unpacked_bytes)
+        return vdi__fail(c, VDI_ERR_LIMIT, "R-0703", chunk, -1,
+                         "TILE %u: %llu unpacked bytes in all exceed the reader "
+                         "limit %llu", t->index, (unsigned long long)*unpacked_sum,
+                         (unsigned long long)rd->lim.max_unpacked_bytes);
+    return VDI_OK;
+}
+
+static vdi_result add_chunk(vdi_reader *rd, const vdi__ctx *c, const unsigned char *type,
+                            uint64_t at, uint64_t packed, uint64_t unpacked)
+{
+    vdi_chunk_info *ci;
+    if (rd->chunk_count == rd->chunk_cap) {
+        size_t cap = rd->chunk_cap ? rd->chunk_cap * 2 : 16;
+        vdi_chunk_info *n = (vdi_chunk_info *)vdi__calloc(&c->a, cap, sizeof *n);
+        if (!n)
+            return vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "chunk list: out of memory");
+        if (rd->chunk_count)
+            memcpy(n, rd->chunks, rd->chunk_count * sizeof *n);
+        vdi__free(&c->a, rd->chunks);
+        rd->chunks = n;
+        rd->chunk_cap = cap;
+    }
+    ci = &rd->chunks[rd->chunk_count++];
+    memcpy(ci->type, type, 4);
+    ci->type[4] = '\0';
+    ci->offset = at;
+    ci->packed = packed;
+    ci->unpacked = unpacked;
+    return VDI_OK;
+}
+
+/* Walks every chunk (spec §3): framing, CRC (except TILE payloads, which
+ * are checked when decoded so that region access stays cheap), order. */
+static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
+{
+    const unsigned char *d = rd->data;
+    size_t size = rd->size, pos = VDI__SIG_LEN;
+    int64_t chunk = 0;
+    int stage = 0, have_meta = 0;  /* 0: HEAD next, 1: before TIDX, 2: tiles */
+    uint32_t tiles_seen = 0;
+    uint64_t unpacked_sum = 0;
+    vdi_result r;
+
+    if (size < VDI__SIG_LEN || memcmp(d, vdi__signature, VDI__SIG_LEN) != 0) {
+        if (size < VDI__SIG_LEN && (size == 0 || memcmp(d, vdi__signature, size) == 0))
+            return vdi__fail(c, VDI_ERR_TRUNCATED, "R-0102", -1, -1,
+                             "file ends inside the signature (%zu bytes)", size);
+        return vdi__fail(c, VDI_ERR_SIGNATURE, "R-0101", -1, -1,
+                         "bad signature: not a .vdi file, or damaged by a "
+                         "text-mode transfer");
+    }
+    for (;; chunk++) {
+        uint32_t len;
+        const unsigned char *type, *payload;
+        int critical;
+        if (size - pos < 8)
+            return vdi__fail(c, VDI_ERR_TRUNCATED, "R-0102", chunk, -1,
+                             "file ends at byte %zu, before the VEND chunk", size);
+        len = vdi__rd32(d + pos);
+        type = d + pos + 4;
+        payload = d + pos + 8;
+        if ((uint64_t)len + VDI__CHUNK_OVERHEAD > size - pos)
+            return vdi__fail(c, VDI_ERR_TRUNCATED, "R-0102", chunk, -1,
+                             "chunk at byte %zu (%u payload bytes) runs past the "
+                             "end of the file", pos, len);
+        if (!is_letter(type[0]) || !is_letter(type[1]) || !is_letter(type[2]) ||
+            !is_letter(type[3]))
+            return vdi__fail(c, VDI_ERR_CHUNK, "R-0103", chunk, -1,
+                             "chunk at byte %zu: type is not 4 ASCII letters", pos);
+        critical = type[0] >= 'A' && type[0] <= 'Z';
+        if (!vdi__type_is(type, "TILE") &&
+            vdi__crc(type, payload, len) != vdi__rd32(payload + len))
+            return vdi__fail(c, VDI_ERR_CRC, "R-0104", chunk, -1,
+                             "%.4s chunk at byte %zu: CRC mismatch", type, pos);
+        if (stage == 0 && !vdi__type_is(type, "HEAD"))
+            return vdi__fail(c, VDI_ERR_CHUNK, "R-0106", chunk, -1,
+                             "the first chunk is %.4s, not HEAD", type);
+        if (vdi__type_is(type, "HEAD")) {
+            if (stage != 0)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0106", chunk, -1,
+                                 "a second HEAD chunk");
+            if (len != VDI__HEAD_LEN)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0109", chunk, -1,
+                                 "HEAD: %u bytes, must be %u", len, VDI__HEAD_LEN);
+            r = vdi__head_decode(c, payload, &rd->lim, &rd->head);
+            if (r != VDI_OK)
+                return r;
+            stage = 1;
+        } else if (vdi__type_is(type, "meta")) {
+            if (stage != 1 || have_meta)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0107", chunk, -1,
+                                 "meta chunk after TIDX or twice");
+            r = parse_meta(rd, c, chunk, payload, len);
+            if (r != VDI_OK)
+                return r;
+            have_meta = 1;
+        } else if (vdi__type_is(type, "TIDX")) {
+            if (stage != 1)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0107", chunk, -1,
+                                 "a second TIDX chunk");
+            r = parse_tidx(rd, c, chunk, payload, len);
+            if (r != VDI_OK)
+                return r;
+            stage = 2;
+        } else if (vdi__type_is(type, "TILE")) {
+            if (stage != 2)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0107", chunk, -1,
+                                 "TILE chunk before TIDX");
+            r = parse_tile(rd, c, chunk, tiles_seen, pos, payload, len, &unpacked_sum);
+            if (r != VDI_OK)
+                return r;
+            tiles_seen++;
+        } else if (vdi__type_is(type, "VEND")) {
+            if (stage != 2)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0107", chunk, -1,
+                                 "VEND before TIDX");
+            if (len != 0)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0109", chunk, -1,
+                                 "VEND: %u bytes, must be empty", len);
+            if (tiles_seen != rd->tile_count)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0403", chunk, -1,
+                                 "%u TILE chunks, the index lists %u", tiles_seen,
+                                 rd->tile_count);
+        } else if (critical) {
+            return vdi__fail(c, VDI_ERR_CHUNK, "R-0105", chunk, -1,
+                             "unknown critical chunk %.4s", type);
+        }
+        /* An unknown ancillary chunk is skipped (spec §3.3). */
+        r = add_chunk(rd, c, type, pos, len,
+                      vdi__type_is(type, "TILE") ? rd->tiles[tiles_seen - 1].unpacked
+                                                 : len);
+        if (r != VDI_OK)
+            return r;
+        pos += (size_t)len + VDI__CHUNK_OVERHEAD;
+        if (vdi__type_is(type, "VEND")) {
+            if (pos != size)
+                return vdi__fail(c, VDI_ERR_CHUNK, "R-0108", chunk, -1,
+                                 "%zu bytes after the VEND chunk", size - pos);
+            return VDI_OK;
+        }
+    }
+}
+
+vdi_result vdi_reader_open(const void *data, size_t size,
+                           const vdi_read_options *opt, vdi_reader **out,
+                           vdi_error *err)
+{
+    vdi__ctx c;
+    vdi_reader *rd;
+    vdi_result r;
+    vdi__ctx_init(&c, err, opt ? opt->on_error : NULL, opt ? opt->user : NULL,
+                  opt ? &opt->alloc : NULL);
+    if (!out || (!data && size))
+        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no data or no output pointer");
+    *out = NULL;
+    rd = (vdi_reader *)vdi__calloc(&c.a, 1, sizeof *rd);
+    if (!rd)
+        return vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
+    rd->ctx = c;
+    rd->ctx.err = NULL;
+    rd->fn = c.fn;
+    rd->user = c.user;
+    limits_resolve(&rd->lim, opt ? &opt->limits : NULL);
+    rd->data = (const unsigned char *)data;
+    rd->size = size;
+    r = walk(rd, &c);
+    if (r != VDI_OK) {
+        vdi_reader_close(rd);
+        return r;
+    }
+    *out = rd;
+    return VDI_OK;
+}
+
+void vdi_reader_close(vdi_reader *rd)
+{
+    const vdi_allocator *a;
+    size_t i;
+    if (!rd)
+        return;
+    a = &rd->ctx.a;
+    for (i = 0; i < rd->meta_count; i++) {
+        vdi__free(a, rd->meta[i].key);
+        vdi__free(a, rd->meta[i].value);
+    }
+    vdi__free(a, rd->meta);
+    vdi__free(a, rd->chunks);
+    vdi__free(a, rd->tiles);
+    vdi__free(a, rd->raw);
+    vdi__free(a, rd->counts);
+    vdi__free(a, rd->q);
+    {
+        vdi_allocator keep = *a;
+        vdi__free(&keep, rd);
+    }
+}
+
+const vdi_header *vdi_reader_header(const vdi_reader *rd) { return &rd->head.h; }
+uint64_t vdi_reader_supersegments(const vdi_reader *rd) { return rd->head.total; }
+uint32_t vdi_reader_max_per_list(const vdi_reader *rd) { return rd->head.max_per_list; }
+size_t vdi_reader_meta_count(const vdi_reader *rd) { return rd->meta_count; }
+uint32_t vdi_reader_tile_count(const vdi_reader *rd) { return rd->tile_count; }
+size_t vdi_reader_chunk_count(const vdi_reader *rd) { return rd->chunk_count; }
+
+const vdi_meta *vdi_reader_meta(const vdi_reader *rd, size_t i)
+{
+    return i < rd->meta_count ? &rd->meta[i] : NULL;
+}
+
+const vdi_chunk_info *vdi_reader_chunk(const vdi_reader *rd, size_t i)
+{
+    return i < rd->chunk_count ? &rd->chunks[i] : NULL;
+}
+
+vdi_result vdi_reader_tile_info(const vdi_reader *rd, uint32_t i,
+                                vdi_tile_info *info)
+{
+    const tile_ref *t;
+    if (!rd || !info || i >= rd->tile_count)
+        return VDI_ERR_ARG;
+    t = &rd->tiles[i];
+    info->index = t->index;
+    vdi__tile_rect(&rd->head.h, t->index, &info->x0, &info->y0, &info->w, &info->h);
+    info->supersegments = t->supersegments;
+    return VDI_OK;
+}
+
+vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
+                                  vdi_error *err)
+{
+    vdi__ctx c;
+    const tile_ref *t;
+    const unsigned char *chunk, *packed, *src;
+    uint64_t pixels;
+    vdi_result r;
+    if (!rd || !tile)
+        return VDI_ERR_ARG;
+    c = rd->ctx;
+    c.err = err;
+    c.fn = rd->fn;
+    c.user = rd->user;
+    if (err) {
+        memset(err, 0, sizeof *err);
+        err->chunk = err->pixel = -1;
+    }
+    if (i >= rd->tile_count)
+        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "tile %u of %u", i, rd->tile_count);
+    t = &rd->tiles[i];
+    chunk = rd->data + t->offset;
+    packed = chunk + 8 + VDI__TILE_HDR_LEN;
+    /* CRC over type + payload (spec §3.2), deferred from the walk. */
+    if (vdi__crc(chunk + 4, chunk + 8, vdi__rd32(chunk)) !=
+        vdi__rd32(chunk + 8 + vdi__rd32(chunk)))
+        return vdi__fail(&c, VDI_ERR_CRC, "R-0104", t->chunk, -1,
+                         "TILE %u: CRC mismatch", t->index);
+    if (vdi_reader_tile_info(rd, i, &tile->info) != VDI_OK)
+        return VDI_ERR_ARG;
+    pixels = (uint64_t)tile->info.w * tile->info.h;
+    if (t->compression == 1) {
+        if (!grow(&c.a, (void **)&rd->raw, &rd->raw_cap, t->unpacked, 1))
+            return vdi__fail(&c, VDI_ERR_NOMEM, "", t->chunk, -1,
+                             "TILE %u: out of memory", t->index);
+        r = vdi__inflate_exact(&c, t->chunk, packed, t->packed, rd->raw, t->unpacked);
+        if (r != VDI_OK)
+            return r;
+        src = rd->raw;
+    } else {
+        src = packed;
+    }
+    if (!grow(&c.a, (void **)&rd->counts, &rd->counts_cap, pixels, sizeof *rd->counts) ||
+        !grow(&c.a, (void **)&rd->q, &rd->q_cap, t->supersegments, sizeof *rd->q))
+        return vdi__fail(&c, VDI_ERR_NOMEM, "", t->chunk, -1, "TILE %u: out of memory",
+                         t->index);
+    r = vdi__tile_unfilter(&c, t->chunk, rd->head.h.layout, t->filter, src,
+                           t->unpacked, pixels, t->supersegments,
+                           rd->head.max_per_list, rd->counts, rd->q);
+    if (r != VDI_OK)
+        return r;
+    tile->counts = rd->counts;
+    tile->qseg = rd->q;
+    return VDI_OK;
+}
+
+/* ---- whole-file reading ------------------------------------------------ */
+
+vdi_result vdi_read_memory(const void *data, size_t size,
+                           const vdi_read_options *opt, vdi_image **out,
+                           vdi_error *err)
+{
+    vdi__ctx c;
+    vdi_reader *rd = NULL;
+    vdi_image *img = NULL;
+    vdi_qsegment *tmp = NULL;
+    uint64_t *start = NULL, pixels, p, maxlen = 0;
+    uint32_t i;
+    size_t m;
+    vdi_result r;
+
+    vdi__ctx_init(&c, err, opt ? opt->on_error : NULL, opt ? opt->user : NULL,
+                  opt ? &opt->alloc : NULL);
+    if (!out)
+        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no output pointer");
+    *out = NULL;
+    r = vdi_reader_open(data, size, opt, &rd, err);
+    if (r != VDI_OK)
+        return r;
+    r = vdi_image_create(&rd->head.h, &c.a, &img);
+    if (r != VDI_OK) {
+        r = vdi__fail(&c, r, r == VDI_ERR_OVERFLOW ? "R-0702" : "", -1, -1,
+                      "image of %ux%u: %s", rd->head.h.width, rd->head.h.height,
+                      vdi_result_string(r));
+        goto fail;
+    }
+    img->h.layout = rd->head.h.layout;
+    pixels = (uint64_t)img->h.width * img->h.height;
+    r = vdi_image_alloc(img, rd->head.total, 0, 1);
+    tmp = (vdi_qsegment *)vdi__calloc(&c.a, rd->head.total, sizeof *tmp);
+    start = (uint64_t *)vdi__calloc(&c.a, (uint64_t)rd->tile_count + 1, sizeof *start);
+    if (r != VDI_OK || !tmp || !start) {
+        r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory for %llu supersegments",
+                      (unsigned long long)rd->head.total);
+        goto fail;
+    }
+    /* Pass 1: decode each tile; its counts go to offsets[p + 1], its codes
+     * to tmp in tile order. */
+    for (i = 0; i < rd->tile_count; i++) {
+        vdi_tile t;
+        uint32_t x, y;
+        r = vdi_reader_decode_tile(rd, i, &t, err);
+        if (r != VDI_OK)
+            goto fail;
+        start[i + 1] = start[i] + t.info.supersegments;
+        memcpy(tmp + start[i], t.qseg, (size_t)t.info.supersegments * sizeof *tmp);
+        for (y = 0; y < t.info.h; y++)
+            for (x = 0; x < t.info.w; x++) {
+                uint32_t n = t.counts[(size_t)y * t.info.w + x];
+                img->offsets[(uint64_t)(t.info.y0 + y) * img->h.width + t.info.x0 + x + 1] = n;
+                if (n > maxlen)
+                    maxlen = n;
+            }
+    }
+    if (maxlen != rd->head.max_per_list) {
+        r = vdi__fail(&c, VDI_ERR_SIZE, "R-0406", 0, -1,
+                      "the longest list has %llu supersegments, the header says %u",
+                      (unsigned long long)maxlen, rd->head.max_per_list);
+        goto fail;
+    }
+    for (p = 0; p < pixels; p++)
+        img->offsets[p + 1] += img->offsets[p];
+    /* Pass 2: scatter each tile's lists to their raster-order places. */
+    for (i = 0; i < rd->tile_count; i++) {
+        vdi_tile_info ti;
+        uint64_t s = start[i];
+        uint32_t x, y;
+        vdi_reader_tile_info(rd, i, &ti);
+        for (y = 0; y < ti.h; y++)
+            for (x = 0; x < ti.w; x++) {
+                uint64_t pix = (uint64_t)(ti.y0 + y) * img->h.width + ti.x0 + x;
+                uint64_t n = img->offsets[pix + 1] - img->offsets[pix];
+                if (n)
+                    memcpy(img->qseg + img->offsets[pix], tmp + s, (size_t)n * sizeof *tmp);
+                s += n;
+            }
+    }
+    for (m = 0; m < rd->meta_count; m++) {
+        r = vdi_image_set_meta(img, rd->meta[m].key, rd->meta[m].value);
+        if (r != VDI_OK) {
+            r = vdi__fail(&c, r, "", -1, -1, "meta: %s", vdi_result_string(r));
+            goto fail;
+        }
+    }
+    if (opt && opt->want_float) {
+        r = vdi_image_dequantize(img);
+        if (r != VDI_OK) {
+            r = vdi__fail(&c, r, "", -1, -1, "dequantize: %s", vdi_result_string(r));
+            goto fail;
+        }
+    }
+    vdi__free(&c.a, tmp);
+    vdi__free(&c.a, start);
+    vdi_reader_close(rd);
+    *out = img;
+    return VDI_OK;
+fail:
+    vdi__free(&c.a, tmp);
+    vdi__free(&c.a, start);
+    vdi_image_destroy(img);
+    vdi_reader_close(rd);
+    return r;
+}
+
+/* Reads a whole file through the allocator (no size from the file system
+ * is trusted: the buffer grows as bytes arrive). */
+static vdi_result slurp(const vdi__ctx *c, const char *path, unsigned char **data,
+                        size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    vdi__buf b;
+    memset(&b, 0, sizeof b);
+    b.a = c->a;
+    *data = NULL;
+    *size = 0;
+    if (!f)
+        return vdi__fail(c, VDI_ERR_IO, "", -1, -1, "cannot open %s", path);
+    for (;;) {
+        size_t got;
+        if (!vdi__buf_reserve(&b, 65536)) {
+            fclose(f);
+            vdi__buf_free(&b);
+            return vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "%s: out of memory", path);
+        }
+        got = fread(b.p + b.len, 1, b.cap - b.len, f);
+        b.len += got;
+        if (got == 0)
+            break;
+    }
+    if (ferror(f)) {
+        fclose(f);
+        vdi__buf_free(&b);
+        return vdi__fail(c, VDI_ERR_IO, "", -1, -1, "read error on %s", path);
+    }
+    fclose(f);
+    *data = b.p;
+    *size = b.len;
+    return VDI_OK;
+}
+
+vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
+                         vdi_image **out, vdi_error *err)
+{
+    vdi__ctx c;
+    unsigned char *data;
+    size_t size;
+    vdi_result r;
+    vdi__ctx_init(&c, err, opt ? opt->on_error : NULL, opt ? opt->user : NULL,
+                  opt ? &opt->alloc : NULL);
+    if (!path || !out)
+        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no path or no output pointer");
+    r = slurp(&c, path, &data, &size);
+    if (r != VDI_OK)
+        return r;
+    r = vdi_read_memory(data, size, opt, out, err);
+    vdi__free(&c.a, data);
+    return r;
+}
+
+vdi_result vdi_validate_memory(const void *data, size_t size,
+                               const vdi_read_options *opt, vdi_error *err)
+{
+    vdi_image *img;
+    vdi_read_options o;
+    vdi_result r;
+    if (opt)
+        o = *opt;
+    else
+        memset(&o, 0, sizeof o);
+    o.want_float = 0;
+    r = vdi_read_memory(data, size, &o, &img, err);
+    if (r != VDI_OK)
+        return r;
+    r = vdi_validate(img, err);
+    vdi_image_destroy(img);
+    return r;
+}

@@ -1,0 +1,458 @@
+/* tile.c — TILE payloads (spec §9) and their compression (spec §10):
+ * the unpacked layout, the byte-plane/delta filter, zlib through the
+ * caller's allocator, and an inflate that must end exactly where the packed
+ * bytes and the declared unpacked length end. */
+#include "internal.h"
+
+#include <limits.h>
+#include <string.h>
+#include <zlib.h>
+
+uint32_t vdi__tiles_x(const vdi_header *h)
+{
+    return h->width / h->tile_width + (h->width % h->tile_width != 0);
+}
+
+uint32_t vdi__tiles_y(const vdi_header *h)
+{
+    return h->height / h->tile_height + (h->height % h->tile_height != 0);
+}
+
+void vdi__tile_rect(const vdi_header *h, uint32_t t, uint32_t *x0, uint32_t *y0,
+                    uint32_t *w, uint32_t *h_out)
+{
+    uint32_t tx = vdi__tiles_x(h);
+    *x0 = (t % tx) * h->tile_width;
+    *y0 = (t / tx) * h->tile_height;
+    *w = h->width - *x0 < h->tile_width ? h->width - *x0 : h->tile_width;
+    *h_out = h->height - *y0 < h->tile_height ? h->height - *y0 : h->tile_height;
+}
+
+/* spec §9.2: counts (2 bytes per list), depths (2 per depth: 2n, or n + 1
+ * per non-empty list when CONTIGUOUS), colours (4 or, GREY, 2 per
+ * supersegment). */
+int vdi__tile_unpacked_len(uint32_t layout, uint64_t pixels, uint64_t n,
+                           uint64_t nonempty, uint64_t *len)
+{
+    uint64_t depths, a, b, c;
+    if (layout & VDI_LAYOUT_CONTIGUOUS) {
+        if (!vdi__add_u64(n, nonempty, &depths))
+            return 0;
+    } else if (!vdi__mul_u64(n, 2, &depths)) {
+        return 0;
+    }
+    if (!vdi__mul_u64(pixels, 2, &a) || !vdi__mul_u64(depths, 2, &b) ||
+        !vdi__mul_u64(n, (layout & VDI_LAYOUT_GREY) ? 2 : 4, &c) ||
+        !vdi__add_u64(a, b, &a) || !vdi__add_u64(a, c, len))
+        return 0;
+    return 1;
+}
+
+/* ---- zlib through the allocator hooks ---------------------------------- */
+
+static voidpf z_alloc(voidpf opaque, uInt items, uInt size)
+{
+    const vdi_allocator *a = (const vdi_allocator *)opaque;
+    uint64_t bytes;
+    if (!vdi__mul_u64(items, size, &bytes) || bytes > SIZE_MAX)
+        return Z_NULL;
+    return a->alloc(a->user, (size_t)bytes);
+}
+
+static void z_free(voidpf opaque, voidpf p)
+{
+    const vdi_allocator *a = (const vdi_allocator *)opaque;
+    if (p)
+        a->free(a->user, p);
+}
+
+/* zlib counts in uInt; feed and drain in pieces no larger than this. */
+#define Z_PIECE ((uint64_t)1 << 30)
+
+/* Deflates src into *out (appended). 0 ok, 1 out of memory, 2 zlib error. */
+static int deflate_all(const vdi_allocator *a, int level, const unsigned char *src,
+                       size_t len, vdi__buf *out)
+{
+    z_stream z;
+    int zr;
+    size_t left = len;
+    memset(&z, 0, sizeof z);
+    z.zalloc = z_alloc;
+    z.zfree = z_free;
+    z.opaque = (voidpf)a;
+    if (deflateInit(&z, level) != Z_OK)
+        return 1;
+    z.next_in = (Bytef *)src;
+    do {
+        uint64_t piece;
+        if (z.avail_in == 0 && left) {
+            piece = left < Z_PIECE ? left : Z_PIECE;
+            z.avail_in = (uInt)piece;
+            left -= (size_t)piece;
+        }
+        if (!vdi__buf_reserve(out, 65536)) {
+            deflateEnd(&z);
+            return 1;
+        }
+        z.next_out = out->p + out->len;
+        z.avail_out = (uInt)(out->cap - out->len > Z_PIECE ? Z_PIECE : out->cap - out->len);
+        {
+            uInt before = z.avail_out;
+            zr = deflate(&z, left || z.avail_in > 0 ? Z_NO_FLUSH : Z_FINISH);
+            out->len += before - z.avail_out;
+        }
+        if (zr == Z_STREAM_ERROR) {
+            deflateEnd(&z);
+            return 2;
+        }
+    } while (zr != Z_STREAM_END);
+    deflateEnd(&z);
+    return 0;
+}
+
+static vdi_result inflate_fail(const vdi__ctx *c, z_stream *z, int64_t chunk,
+                               int zr)
+{
+    const char *msg = z->msg ? z->msg : "inflate error";
+    vdi_result r;
+    if (zr == Z_MEM_ERROR)
+        r = vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "inflate: out of memory");
+    else if (zr == Z_BUF_ERROR)
+        r = vdi__fail(c, VDI_ERR_COMPRESSION, "R-0505", chunk, -1,
+                      "zlib stream ends before its end marker");
+    else
+        r = vdi__fail(c, VDI_ERR_COMPRESSION, "R-0504", chunk, -1,
+                      "corrupt zlib stream (%s)", msg);
+    inflateEnd(z);
+    return r;
+}
+
+vdi_result vdi__inflate_exact(const vdi__ctx *c, int64_t chunk,
+                              const unsigned char *src, uint64_t packed,
+                              unsigned char *dst, uint64_t unpacked)
+{
+    z_stream z;
+    int zr = Z_OK, full = 0;
+    uint64_t in_left = packed, out_left = unpacked;
+    unsigned char probe;
+
+    memset(&z, 0, sizeof z);
+    z.zalloc = z_alloc;
+    z.zfree = z_free;
+    z.opaque = (voidpf)&c->a;
+    z.next_in = (Bytef *)src;
+    z.avail_in = (uInt)(in_left < Z_PIECE ? in_left : Z_PIECE);
+    in_left -= z.avail_in;
+    zr = inflateInit(&z);
+    if (zr != Z_OK)
+        return vdi__fail(c, zr == Z_MEM_ERROR ? VDI_ERR_NOMEM : VDI_ERR_COMPRESSION,
+                         "", chunk, -1, "inflateInit failed");
+    z.next_out = dst;
+    for (;;) {
+        if (z.avail_in == 0 && in_left) {
+            z.avail_in = (uInt)(in_left < Z_PIECE ? in_left : Z_PIECE);
+            in_left -= z.avail_in;
+        }
+        if (!full && z.avail_out == 0) {
+            if (out_left) {
+                z.avail_out = (uInt)(out_left < Z_PIECE ? out_left : Z_PIECE);
+                out_left -= z.avail_out;
+            } else {
+                full = 1;
+            }
+        }
+        if (full) {
+            /* The declared length is used up: the stream must end without
+             * producing another byte (spec §10.3: a stream that inflates
+             * past its declared length is a bomb and is never followed). */
+            z.next_out = &probe;
+            z.avail_out = 1;
+        }
+        zr = inflate(&z, Z_NO_FLUSH);
+        if (full && z.avail_out == 0) {
+            inflateEnd(&z);
+            return vdi__fail(c, VDI_ERR_SIZE, "R-0506", chunk, -1,
+                             "zlib stream inflates past its declared %llu bytes",
+                             (unsigned long long)unpacked);
+        }
+        if (zr == Z_STREAM_END)
+            break;
+        if (zr == Z_OK && (z.avail_in || in_left || (!full && z.avail_out == 0)))
+            continue;
+        if (zr == Z_OK)
+            zr = Z_BUF_ERROR; /* input used up before the end marker */
+        return inflate_fail(c, &z, chunk, zr);
+    }
+    /* Z_STREAM_END: the input and the declared length must both be used up. */
+    if (z.avail_in != 0 || in_left != 0) {
+        uint64_t extra = z.avail_in + in_left;
+        inflateEnd(&z);
+        return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0505", chunk, -1,
+                         "%llu bytes follow the end of the zlib stream",
+                         (unsigned long long)extra);
+    }
+    if (!full && (z.avail_out != 0 || out_left != 0)) {
+        uint64_t got = unpacked - out_left - z.avail_out;
+        inflateEnd(&z);
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0506", chunk, -1,
+                         "zlib stream inflates to %llu bytes, declared %llu",
+                         (unsigned long long)got, (unsigned long long)unpacked);
+    }
+    inflateEnd(&z);
+    return VDI_OK;
+}
+
+/* ---- the unpacked layout and its filter (spec §9.2, §10.2) -------------- */
+
+/* Where each array starts in an unpacked tile, and how long it is. */
+typedef struct tile_arrays {
+    uint64_t pixels, n, ndepth;
+    size_t counts, depths, colours, channels;
+} tile_arrays;
+
+static void arrays_of(uint32_t layout, uint64_t pixels, uint64_t n,
+                      uint64_t nonempty, tile_arrays *t)
+{
+    t->pixels = pixels;
+    t->n = n;
+    t->ndepth = (layout & VDI_LAYOUT_CONTIGUOUS) ? n + nonempty : 2 * n;
+    t->channels = (layout & VDI_LAYOUT_GREY) ? 2 : 4;
+    t->counts = 0;
+    t->depths = (size_t)(2 * pixels);
+    t->colours = t->depths + (size_t)(2 * t->ndepth);
+}
+
+/* Stores u16 value v as element i of an array of `count` u16 at base: LE
+ * pairs (filter 0) or a low plane then a high plane (filter 1). */
+static void put16(unsigned char *base, int planes, uint64_t count, uint64_t i,
+                  uint16_t v)
+{
+    if (planes) {
+        base[i] = (unsigned char)v;
+        base[count + i] = (unsigned char)(v >> 8);
+    } else {
+        vdi__wr16(base + 2 * i, v);
+    }
+}
+
+static uint16_t get16(const unsigned char *base, int planes, uint64_t count,
+                      uint64_t i)
+{
+    if (planes)
+        return (uint16_t)(base[i] | (base[count + i] << 8));
+    return vdi__rd16(base + 2 * i);
+}
+
+/* Fills the unpacked tile with `filter` (0 or 1). */
+static void tile_fill(unsigned char *d, const tile_arrays *t, uint32_t layout,
+                      int filter, const vdi_header *h, uint32_t x0, uint32_t y0,
+                      uint32_t tw, uint32_t th, const uint64_t *offsets,
+                      const vdi_qsegment *q)
+{
+    uint64_t p = 0, k = 0, s = 0;
+    uint32_t i, j;
+    unsigned char *cnt = d + t->counts, *dep = d + t->depths, *col = d + t->colours;
+    for (j = 0; j < th; j++)
+        for (i = 0; i < tw; i++, p++) {
+            uint64_t pix = (uint64_t)(y0 + j) * h->width + (x0 + i);
+            uint64_t a = offsets[pix], b = offsets[pix + 1], e;
+            uint16_t prev = 0;
+            int first = 1;
+            put16(cnt, filter, t->pixels, p, (uint16_t)(b - a));
+            for (e = a; e < b; e++) {
+                uint16_t v[2];
+                int nv = 0, m;
+                if (!(layout & VDI_LAYOUT_CONTIGUOUS) || e == a)
+                    v[nv++] = q[e].front;
+                v[nv++] = q[e].back;
+                for (m = 0; m < nv; m++) {
+                    /* Filter 1: difference from the previous depth of the
+                     * same list, mod 2^16; the first stays absolute. */
+                    uint16_t out = (filter && !first) ? (uint16_t)(v[m] - prev) : v[m];
+                    put16(dep, filter, t->ndepth, k++, out);
+                    prev = v[m];
+                    first = 0;
+                }
+                if (t->channels == 2) {
+                    unsigned char c2[2];
+                    c2[0] = q[e].r;
+                    c2[1] = q[e].a;
+                    if (filter) {
+                        col[s] = c2[0];
+                        col[t->n + s] = c2[1];
+                    } else {
+                        col[2 * s] = c2[0];
+                        col[2 * s + 1] = c2[1];
+                    }
+                } else {
+                    unsigned char c4[4];
+                    int ch;
+                    c4[0] = q[e].r;
+                    c4[1] = q[e].g;
+                    c4[2] = q[e].b;
+                    c4[3] = q[e].a;
+                    for (ch = 0; ch < 4; ch++) {
+                        if (filter)
+                            col[ch * t->n + s] = c4[ch];
+                        else
+                            col[4 * s + ch] = c4[ch];
+                    }
+                }
+                s++;
+            }
+        }
+}
+
+vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
+                            uint32_t layout, uint32_t tile, int level,
+                            const uint64_t *offsets, const vdi_qsegment *q,
+                            vdi__buf *out)
+{
+    uint32_t x0, y0, tw, th, i, j;
+    uint64_t n = 0, nonempty = 0, len;
+    tile_arrays t;
+    unsigned char *raw[2] = { NULL, NULL };
+    vdi__buf z[2];
+    int f, best_f = 0, best_comp = 0, nf;
+    const unsigned char *best;
+    uint64_t best_len;
+    vdi_result r = VDI_OK;
+    unsigned char hdr[VDI__TILE_HDR_LEN];
+
+    vdi__tile_rect(h, tile, &x0, &y0, &tw, &th);
+    for (j = 0; j < th; j++)
+        for (i = 0; i < tw; i++) {
+            uint64_t pix = (uint64_t)(y0 + j) * h->width + (x0 + i);
+            uint64_t cnt = offsets[pix + 1] - offsets[pix];
+            n += cnt;
+            nonempty += cnt != 0;
+        }
+    if (!vdi__tile_unpacked_len(layout, (uint64_t)tw * th, n, nonempty, &len) ||
+        len > SIZE_MAX / 2 || len + VDI__TILE_HDR_LEN > UINT32_MAX)
+        return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
+                         "tile %u: %llu unpacked bytes do not fit a chunk", tile,
+                         (unsigned long long)len);
+    arrays_of(layout, (uint64_t)tw * th, n, nonempty, &t);
+    memset(z, 0, sizeof z);
+    z[0].a = z[1].a = c->a;
+    nf = level == VDI_LEVEL_STORE ? 1 : 2;
+    for (f = 0; f < nf; f++) {
+        raw[f] = (unsigned char *)vdi__malloc(&c->a, (size_t)len);
+        if (!raw[f]) {
+            r = vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "tile %u: out of memory", tile);
+            goto done;
+        }
+        tile_fill(raw[f], &t, layout, f, h, x0, y0, tw, th, offsets, q);
+        if (level != VDI_LEVEL_STORE) {
+            int zr = deflate_all(&c->a, level, raw[f], (size_t)len, &z[f]);
+            if (zr) {
+                r = vdi__fail(c, zr == 1 ? VDI_ERR_NOMEM : VDI_ERR_ARG, "", -1, -1,
+                              "tile %u: deflate failed", tile);
+                goto done;
+            }
+        }
+    }
+    /* spec §10.1: keep the smallest form; store when zlib does not shrink. */
+    best = raw[0];
+    best_len = len;
+    for (f = 0; f < nf && level != VDI_LEVEL_STORE; f++)
+        if (z[f].len < best_len) {
+            best = z[f].p;
+            best_len = z[f].len;
+            best_f = f;
+            best_comp = 1;
+        }
+    if (best_len > UINT32_MAX - VDI__TILE_HDR_LEN) {
+        r = vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
+                      "tile %u: %llu packed bytes do not fit a chunk", tile,
+                      (unsigned long long)best_len);
+        goto done;
+    }
+    vdi__wr32(hdr, tile);
+    hdr[4] = (unsigned char)best_comp;
+    hdr[5] = (unsigned char)best_f;
+    vdi__wr16(hdr + 6, 0);
+    vdi__wr64(hdr + 8, len);
+    vdi__wr64(hdr + 16, best_len);
+    if (!vdi__buf_reserve(out, VDI__TILE_HDR_LEN + (size_t)best_len)) {
+        r = vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "tile %u: out of memory", tile);
+        goto done;
+    }
+    memcpy(out->p + out->len, hdr, VDI__TILE_HDR_LEN);
+    if (best_len)
+        memcpy(out->p + out->len + VDI__TILE_HDR_LEN, best, (size_t)best_len);
+    out->len += VDI__TILE_HDR_LEN + (size_t)best_len;
+done:
+    for (f = 0; f < 2; f++) {
+        vdi__free(&c->a, raw[f]);
+        vdi__buf_free(&z[f]);
+    }
+    return r;
+}
+
+vdi_result vdi__tile_unfilter(const vdi__ctx *c, int64_t chunk, uint32_t layout,
+                              int filter, const unsigned char *d, uint64_t len,
+                              uint64_t pixels, uint64_t n, uint32_t max_per_list,
+                              uint32_t *counts, vdi_qsegment *q)
+{
+    uint64_t p, sum = 0, nonempty = 0, want, k = 0, s = 0;
+    tile_arrays t;
+    const unsigned char *dep, *col;
+    if (len < 2 * pixels)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
+                         "unpacked tile of %llu bytes cannot hold %llu counts",
+                         (unsigned long long)len, (unsigned long long)pixels);
+    for (p = 0; p < pixels; p++) {
+        counts[p] = get16(d, filter, pixels, p);
+        if (counts[p] > max_per_list)
+            return vdi__fail(c, VDI_ERR_SIZE, "R-0406", chunk, -1,
+                             "a list of %u supersegments is longer than the header's "
+                             "max_per_list %u", counts[p], max_per_list);
+        sum += counts[p];
+        nonempty += counts[p] != 0;
+    }
+    if (sum != n)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0405", chunk, -1,
+                         "counts sum to %llu supersegments, the tile index says %llu",
+                         (unsigned long long)sum, (unsigned long long)n);
+    if (!vdi__tile_unpacked_len(layout, pixels, n, nonempty, &want) || want != len)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
+                         "unpacked tile is %llu bytes, its counts imply %llu",
+                         (unsigned long long)len, (unsigned long long)want);
+    arrays_of(layout, pixels, n, nonempty, &t);
+    dep = d + t.depths;
+    col = d + t.colours;
+    for (p = 0; p < pixels; p++) {
+        uint32_t e;
+        uint16_t prev = 0;
+        for (e = 0; e < counts[p]; e++, s++) {
+            vdi_qsegment *o = &q[s];
+            uint16_t v;
+            if (!(layout & VDI_LAYOUT_CONTIGUOUS) || e == 0) {
+                v = get16(dep, filter, t.ndepth, k++);
+                o->front = (filter && e != 0) ? (uint16_t)(prev + v) : v;
+                prev = o->front;
+            } else {
+                o->front = q[s - 1].back;
+            }
+            v = get16(dep, filter, t.ndepth, k++);
+            o->back = filter ? (uint16_t)(prev + v) : v;
+            prev = o->back;
+            if (t.channels == 2) {
+                o->r = o->g = o->b = filter ? col[s] : col[2 * s];
+                o->a = filter ? col[t.n + s] : col[2 * s + 1];
+            } else if (filter) {
+                o->r = col[s];
+                o->g = col[t.n + s];
+                o->b = col[2 * t.n + s];
+                o->a = col[3 * t.n + s];
+            } else {
+                o->r = col[4 * s];
+                o->g = col[4 * s + 1];
+                o->b = col[4 * s + 2];
+                o->a = col[4 * s + 3];
+            }
+        }
+    }
+    return VDI_OK;
+}

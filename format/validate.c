@@ -1,0 +1,116 @@
+/* validate.c — the semantic rules of spec §13 on an in-memory image:
+ * the header (R-02xx), the supersegment lists (R-03xx), the offsets table
+ * (R-04xx) and the metadata (R-06xx). Reports the first rule broken. */
+#include "internal.h"
+
+#include <math.h>
+#include <string.h>
+
+static vdi_result check_lists_q(const vdi__ctx *c, const vdi_image *img,
+                                uint64_t pixels)
+{
+    uint64_t p, e;
+    for (p = 0; p < pixels; p++)
+        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++) {
+            const vdi_qsegment *q = &img->qseg[e];
+            if (q->front > q->back)
+                return vdi__fail(c, VDI_ERR_INVALID, "R-0301", -1, (int64_t)p,
+                                 "pixel %llu: supersegment %llu has front %u > back %u",
+                                 (unsigned long long)p,
+                                 (unsigned long long)(e - img->offsets[p]), q->front,
+                                 q->back);
+            if (e > img->offsets[p] && q[-1].back > q->front)
+                return vdi__fail(c, VDI_ERR_INVALID, "R-0302", -1, (int64_t)p,
+                                 "pixel %llu: supersegment %llu starts at %u, before "
+                                 "the previous one ends at %u", (unsigned long long)p,
+                                 (unsigned long long)(e - img->offsets[p]), q->front,
+                                 q[-1].back);
+        }
+    return VDI_OK;
+}
+
+static int unit(float v)
+{
+    return v >= 0.0f && v <= 1.0f;
+}
+
+static vdi_result check_lists_f(const vdi__ctx *c, const vdi_image *img,
+                                uint64_t pixels)
+{
+    uint64_t p, e;
+    for (p = 0; p < pixels; p++)
+        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++) {
+            const vdi_segment *s = &img->seg[e];
+            if (!isfinite(s->front) || !isfinite(s->back) || !unit(s->r) ||
+                !unit(s->g) || !unit(s->b) || !unit(s->a))
+                return vdi__fail(c, VDI_ERR_INVALID, "R-0303", -1, (int64_t)p,
+                                 "pixel %llu: supersegment %llu has a non-finite depth "
+                                 "or a colour/opacity outside [0, 1]",
+                                 (unsigned long long)p,
+                                 (unsigned long long)(e - img->offsets[p]));
+            if (s->front > s->back)
+                return vdi__fail(c, VDI_ERR_INVALID, "R-0301", -1, (int64_t)p,
+                                 "pixel %llu: front %g > back %g", (unsigned long long)p,
+                                 s->front, s->back);
+            if (e > img->offsets[p] && s[-1].back > s->front)
+                return vdi__fail(c, VDI_ERR_INVALID, "R-0302", -1, (int64_t)p,
+                                 "pixel %llu: supersegments overlap (%g > %g)",
+                                 (unsigned long long)p, s[-1].back, s->front);
+        }
+    return VDI_OK;
+}
+
+vdi_result vdi_validate(const vdi_image *img, vdi_error *err)
+{
+    vdi__ctx c;
+    vdi_header h;
+    uint64_t pixels, p;
+    size_t i, j;
+    vdi_result r;
+
+    vdi__ctx_init(&c, err, NULL, NULL, img ? &img->alloc : NULL);
+    if (!img || !img->offsets)
+        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no image");
+    h = img->h;
+    if (h.tile_width == 0)
+        h.tile_width = VDI_DEFAULT_TILE;
+    if (h.tile_height == 0)
+        h.tile_height = VDI_DEFAULT_TILE;
+    r = vdi__header_check(&c, &h);
+    if (r != VDI_OK)
+        return r;
+    pixels = (uint64_t)h.width * h.height;
+    if (img->offsets[0] != 0 || img->offsets[pixels] != img->count)
+        return vdi__fail(&c, VDI_ERR_INVALID, "R-0409", -1, -1,
+                         "offsets table: first %llu, last %llu, count %llu",
+                         (unsigned long long)img->offsets[0],
+                         (unsigned long long)img->offsets[pixels],
+                         (unsigned long long)img->count);
+    for (p = 0; p < pixels; p++) {
+        if (img->offsets[p + 1] < img->offsets[p])
+            return vdi__fail(&c, VDI_ERR_INVALID, "R-0409", -1, (int64_t)p,
+                             "offsets decrease at pixel %llu", (unsigned long long)p);
+        if (img->offsets[p + 1] - img->offsets[p] > 65535u)
+            return vdi__fail(&c, VDI_ERR_INVALID, "R-0410", -1, (int64_t)p,
+                             "pixel %llu: %llu supersegments, at most 65535",
+                             (unsigned long long)p,
+                             (unsigned long long)(img->offsets[p + 1] - img->offsets[p]));
+    }
+    if (img->count && !img->qseg && !img->seg)
+        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no segment arrays");
+    r = img->qseg ? check_lists_q(&c, img, pixels) : check_lists_f(&c, img, pixels);
+    if (r != VDI_OK)
+        return r;
+    for (i = 0; i < img->meta_count; i++) {
+        const char *k = img->meta[i].key, *v = img->meta[i].value;
+        if (!k || !*k || !v || !vdi__utf8_ok((const unsigned char *)k, strlen(k)) ||
+            !vdi__utf8_ok((const unsigned char *)v, strlen(v)))
+            return vdi__fail(&c, VDI_ERR_INVALID, "R-0602", -1, -1,
+                             "metadata pair %zu is not non-empty UTF-8", i);
+        for (j = 0; j < i; j++)
+            if (strcmp(img->meta[j].key, k) == 0)
+                return vdi__fail(&c, VDI_ERR_INVALID, "R-0603", -1, -1,
+                                 "metadata key '%s' appears twice", k);
+    }
+    return VDI_OK;
+}
