@@ -1,0 +1,167 @@
+/* vdi_gles2.h — the OpenGL ES 2.0 runtime of Volumetric Depth Images.
+ *
+ * It draws a VDI (Frey, Sadlo, Ertl 2013) for any new camera on the
+ * weakest ES 2.0 device: every supersegment is a frustum of its pixel's
+ * pyramid (an axis-aligned box in the generating camera's clip space),
+ * rasterised through its back faces; the fragment shader intersects the new
+ * view ray with the box exactly (a slab test in box-local coordinates) and
+ * composites kappa = 1 - (1 - alpha)^(l / mu) (paper Eq. 6, Alg. 2) back to
+ * front. The back-to-front order of the lists is found per view in O(L)
+ * with no comparison sort (a sweep over the generating pixel grid from the
+ * projection of the new eye, see order.c).
+ *
+ * How to use it (the caller owns the context and the framebuffer)
+ *   1. Make a GLES2 context current (or desktop GL with
+ *      GL_ARB_ES2_compatibility, e.g. OSMesa).
+ *   2. vdi_gles2_create() from a decoded vdi_image, or
+ *      vdi_gles2_create_from_memory() from .vdi file bytes (decoded tile by
+ *      tile straight into GPU buffers; the float form is never built).
+ *   3. Per frame: vdi_gles2_set_view(), bind and clear your framebuffer,
+ *      vdi_gles2_draw(). The image is premultiplied RGBA composited over
+ *      what the framebuffer holds (blend ONE, ONE_MINUS_SRC_ALPHA).
+ *   4. vdi_gles2_get_stats() for timings, bytes and the paths chosen.
+ *   5. Context lost: vdi_gles2_release(r, 1) (no GL call is made), recreate
+ *      the context, vdi_gles2_restore(r): every GPU object is rebuilt from
+ *      the CPU-side copy of the codes.
+ *   6. vdi_gles2_destroy() with the context current (or after release).
+ *
+ * What it does not do: create contexts or windows, read PNGs, print, exit,
+ * or abort. Errors come back as vdi_gles2_result; GL errors are checked
+ * after each GL phase in debug builds (and always for GL_OUT_OF_MEMORY at
+ * load).
+ *
+ * GL entry points come from options.get_proc_address when set (one function
+ * table per renderer, so EGL's and OSMesa's copies of Mesa can live in one
+ * process), otherwise from the linked <GLES2/gl2.h> symbols.
+ *
+ * Extensions are matched as exact tokens of GL_EXTENSIONS and are all
+ * optional: OES_element_index_uint (one draw call instead of 16-bit
+ * batches), OES_texture_half_float + EXT_color_buffer_half_float (an
+ * RGBA16F accumulation target instead of drawing into the caller's RGBA8).
+ * options.ignore_extensions removes names from what the context reports,
+ * which is how the tests exercise every fallback.
+ */
+#ifndef VDI_GLES2_H
+#define VDI_GLES2_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "vdi.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum vdi_gles2_result {
+    VDI_GLES2_OK = 0,
+    VDI_GLES2_ERR_ARG,             /* a caller passed an invalid argument */
+    VDI_GLES2_ERR_NOMEM,           /* a CPU-side allocation failed */
+    VDI_GLES2_ERR_GL_OUT_OF_MEMORY,/* the GL reported GL_OUT_OF_MEMORY */
+    VDI_GLES2_ERR_GL,              /* another GL error (debug builds) */
+    VDI_GLES2_ERR_UNSUPPORTED,     /* the context lacks a required feature */
+    VDI_GLES2_ERR_SHADER,          /* a shader failed to compile or link */
+    VDI_GLES2_ERR_LIMIT,           /* the VDI exceeds a device or API limit */
+    VDI_GLES2_ERR_FORMAT,          /* the .vdi bytes were rejected (see vdi_error) */
+    VDI_GLES2_ERR_RELEASED,        /* GPU objects released: call vdi_gles2_restore */
+    VDI_GLES2_RESULT_COUNT
+} vdi_gles2_result;
+
+/* A string for every code; "unknown result code" for anything else. */
+const char *vdi_gles2_result_string(vdi_gles2_result r);
+
+typedef void (*vdi_gles2_proc)(void);
+typedef vdi_gles2_proc (*vdi_gles2_get_proc_fn)(void *user, const char *name);
+
+typedef struct vdi_gles2_options {
+    /* Resolves GL entry points by name (eglGetProcAddress,
+     * OSMesaGetProcAddress, ...). Default NULL: the linked gl2.h symbols. */
+    vdi_gles2_get_proc_fn get_proc_address;
+    void *get_proc_user;            /* passed to get_proc_address */
+    /* Space-separated extension names to treat as absent, e.g.
+     * "GL_OES_element_index_uint GL_EXT_color_buffer_half_float".
+     * Default NULL: none. The string is copied. */
+    const char *ignore_extensions;
+    /* 1: always draw straight into the caller's framebuffer, even when a
+     * half-float accumulation target is available. Default 0: use it. */
+    int direct;
+    /* Upper bound on the boxes of one 16-bit batch (rounded down to what
+     * 16-bit indices can address, 8192). Default 0: 8192. Tests use small
+     * values to exercise batching on small VDIs. */
+    uint32_t batch_boxes;
+} vdi_gles2_options;
+
+typedef struct vdi_gles2 vdi_gles2;
+
+/* Creates the renderer for the current context from a decoded image. The
+ * quantized codes (img->qseg) are used when present, else the float form is
+ * quantized by the spec's formulas (spec §6, §7). The image is not kept. */
+vdi_gles2_result vdi_gles2_create(const vdi_image *img,
+                                  const vdi_gles2_options *opt,
+                                  vdi_gles2 **out);
+
+/* Creates the renderer from .vdi file bytes, decoding tile by tile
+ * (vdi_reader_decode_tile) into the CPU-side code store and the GPU
+ * buffers. `data` is not kept. On VDI_GLES2_ERR_FORMAT, err (optional)
+ * holds the reader's detail. */
+vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
+                                              const vdi_read_options *ropt,
+                                              const vdi_gles2_options *opt,
+                                              vdi_gles2 **out, vdi_error *err);
+
+/* The new camera: world->eye view and eye->clip projection (column-major,
+ * as in vdi.h; perspective when proj's last row is (0,0,-1,0), else
+ * orthographic), and the viewport in framebuffer pixels. Cheap when only
+ * the matrices change; the list order is rebuilt only when the view moved
+ * across a cell or a depth code of the order (see stats.reordered). */
+vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
+                                    const double proj[16], int32_t x,
+                                    int32_t y, uint32_t width,
+                                    uint32_t height);
+
+/* Draws into the framebuffer bound now, over its contents. Changes GL
+ * state (blend, cull, program, buffers, viewport, active texture unit 0);
+ * restores the framebuffer binding. No allocation. */
+vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r);
+
+/* Draws the current view with a counting shader into an internal target
+ * and reads it back: fragments produced and pixels with at least one
+ * fragment. For statistics only (slow: a readback). Needs the half-float
+ * target (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
+vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
+                                           uint64_t *covered_pixels);
+
+typedef struct vdi_gles2_stats {
+    uint64_t supersegments;     /* boxes of the VDI (empty lists make none) */
+    uint64_t gpu_bytes;         /* vertex + index + target bytes held on the GPU */
+    double gpu_bytes_per_supersegment; /* vertex + index bytes / supersegments */
+    uint32_t vertex_bytes;      /* per vertex (8 vertices per box) */
+    int index_bits;             /* 16 or 32 */
+    int half_float_target;      /* 1: RGBA16F accumulation, 0: direct */
+    int highp_fragment;         /* GL_FRAGMENT_PRECISION_HIGH in the FS */
+    int desktop_gl;             /* 1: desktop GL with ES2 compatibility */
+    uint32_t draw_calls;        /* of the last draw (16-bit batches) */
+    int reordered;              /* 1 if the last set_view rebuilt the order */
+    double load_ms;             /* create: decode, geometry, upload */
+    double order_ms;            /* last set_view: order + index writing */
+    double upload_ms;           /* last set_view: index buffer upload */
+    double draw_ms;             /* last draw: CPU time to submit (no glFinish) */
+} vdi_gles2_stats;
+
+vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st);
+
+/* Forgets or deletes every GL object. context_lost = 1: the context is
+ * gone, make no GL call; 0: delete them on the current context. Afterwards
+ * draw returns VDI_GLES2_ERR_RELEASED until restore. */
+void vdi_gles2_release(vdi_gles2 *r, int context_lost);
+
+/* Rebuilds every GL object on the current context from CPU-side data and
+ * re-applies the last view. */
+vdi_gles2_result vdi_gles2_restore(vdi_gles2 *r);
+
+/* Deletes the GL objects (unless released) and frees the renderer. */
+void vdi_gles2_destroy(vdi_gles2 *r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* VDI_GLES2_H */
