@@ -1,0 +1,6 @@
+# tests/cpu — the exactness properties of the CPU reference renderer.
+$(TBIN)/test_cpu: $(OBJ)/tests/cpu/test_cpu.o $(CPU_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_cpu
