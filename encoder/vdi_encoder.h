@@ -66,7 +66,8 @@
  *
  * Budget mode (budget > 0: about `budget` supersegments per non-empty list)
  *   VDI_BUDGET_GLOBAL (default): one gamma for the whole image, found by
- *     bisection on a 1/16 subset of the rays, then refined on all rays.
+ *     bisection on a 1/16 subset of the rays (every 4th pixel of every
+ *     4th row), then used for all rays.
  *   VDI_BUDGET_PER_RAY: every ray bisects its own gamma so that its list has
  *     at most round(budget) supersegments (the scenery approach).
  *
@@ -95,6 +96,7 @@ typedef enum vdi_enc_result {
     VDI_ENC_ERR_HEADER,      /* a volume header field is missing or bad */
     VDI_ENC_ERR_UNSUPPORTED, /* a valid header this reader does not read */
     VDI_ENC_ERR_TRUNCATED,   /* the voxel data ended early */
+    VDI_ENC_ERR_DATA,        /* the voxel data is corrupt (bad gzip stream) */
     VDI_ENC_ERR_LIMIT,       /* the volume exceeds a reader limit */
     VDI_ENC_ERR_TF,          /* a transfer-function file is bad */
     VDI_ENC_ERR_THREAD,      /* a thread could not be started */
@@ -217,15 +219,17 @@ typedef struct vdi_segmenter vdi_segmenter;
 vdi_enc_result vdi_segmenter_create(const vdi_segmenter_options *opt,
                                     vdi_segmenter **out);
 void vdi_segmenter_destroy(vdi_segmenter *s);
-/* Starts a ray. cos_theta: cosine between the ray and the view axis (it
- * turns a length along the ray into a planar depth difference). */
-void vdi_segmenter_begin(vdi_segmenter *s, double cos_theta);
-/* One sample, front to back: planar eye depth of its front, its length
- * along the ray (world units), non-premultiplied colour, opacity over the
- * length. Returns VDI_ENC_ERR_NOMEM if its buffer cannot grow (the sample
- * is dropped and end() reports the error again). */
-vdi_enc_result vdi_segmenter_push(vdi_segmenter *s, double depth, double length,
-                                  float r, float g, float b, float alpha);
+/* Starts a ray. */
+void vdi_segmenter_begin(vdi_segmenter *s);
+/* One sample, front to back: the planar eye depths of its front and back
+ * (pass the back of one sample bit-identical to the front of the next when
+ * they touch: that is how the segmenter tells touching from a gap), its
+ * length along the ray (world units), its non-premultiplied colour and its
+ * opacity over that length. Returns VDI_ENC_ERR_NOMEM if the list cannot
+ * grow (end() then reports it again). */
+vdi_enc_result vdi_segmenter_push(vdi_segmenter *s, double front, double back,
+                                  double length, float r, float g, float b,
+                                  float alpha);
 /* Ends the ray: applies the cap or the per-ray budget and returns the list
  * (valid until the next begin) in *segs and its length in *count. */
 vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,

@@ -1,0 +1,47 @@
+/* internal.h — private helpers of the encoder library (vdi__ prefix). */
+#ifndef VDI_ENCODER_INTERNAL_H
+#define VDI_ENCODER_INTERNAL_H
+
+#include "vdi_encoder.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+/* Fills err (if any) with code and a printf-style message; returns code. */
+vdi_enc_result vdi__enc_fail(vdi_enc_error *err, vdi_enc_result code,
+                             const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Checked 64-bit multiply: 1 on success, 0 on overflow. */
+static inline int vdi__enc_mul(uint64_t a, uint64_t b, uint64_t *out)
+{
+    if (a != 0 && b > UINT64_MAX / a)
+        return 0;
+    *out = a * b;
+    return 1;
+}
+
+/* Resolves zero limit fields to their defaults. */
+void vdi__limits_resolve(vdi_volume_limits *out, const vdi_volume_limits *in);
+
+/* Checks dim against the limits before anything is allocated; the message
+ * names `file` and `field`. */
+vdi_enc_result vdi__check_dims(const uint32_t dim[3], const vdi_volume_limits *lim,
+                               const char *file, const char *field,
+                               vdi_enc_error *err);
+
+/* Converts n little-endian (or big-endian when swap) elements of a voxel type
+ * to floats. type: 0 u8, 1 i16, 2 u16, 3 f32. */
+void vdi__convert_voxels(const unsigned char *src, uint64_t n, int type,
+                         int big_endian, float *dst);
+/* Reads all voxels of vol (dim set) as `type` from f, in slabs so that no
+ * second full-size buffer is needed; TRUNCATED names `file`. */
+vdi_enc_result vdi__read_voxels(FILE *f, vdi_volume *vol, int type, int big_endian,
+                                const char *file, vdi_enc_error *err);
+/* Bytes per element of a voxel type code. */
+unsigned vdi__voxel_size(int type);
+
+#endif

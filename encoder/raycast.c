@@ -1,0 +1,739 @@
+/* raycast.c — the CPU raycaster: pixel-centre rays of the generating
+ * camera, trilinear sampling, a 1D RGBA transfer function with opacity
+ * correction (Eq. 2), front-to-back compositing with early ray termination,
+ * empty-space skipping over min/max blocks, and the segmenter fed in the
+ * same pass. Multi-threaded over bands of rows; every pixel is computed by
+ * the same code whatever the thread, so the result does not depend on the
+ * threads. */
+#include "internal.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define LUT_N 4096     /* transfer-function table entries over vmin..vmax */
+#define BAND 4         /* image rows per work unit of the threads */
+#define MAX_THREADS 256
+
+/* A band's lists are in pixel order in its thread's arena: bands are whole
+ * rows, so the image's lists are the bands' lists one after the other. */
+typedef struct band_out {
+    uint32_t arena;
+    uint64_t first, nseg;   /* where in the arena */
+    uint64_t samples, nonempty;
+} band_out;
+
+/* Grows by doubling; large reallocations are remapped, not copied. */
+typedef struct arena {
+    vdi_segment *segs;
+    uint64_t n, cap;
+} arena;
+
+typedef struct rc {
+    const vdi_volume *vol;
+    const vdi_header *cam;
+    double inv[16];         /* inverse(proj view) */
+    uint32_t W, H;
+    double bmin[3];
+    /* transfer function: r, g, b, alpha of one step (Eq. 2) */
+    float (*lut)[4];
+    float lut_lo, lut_scale;
+    /* empty-space skipping */
+    unsigned char *empty;
+    uint32_t nb[3];
+    int bshift;
+    int skip;
+    /* sampling */
+    double step;            /* world units */
+    float ert;
+    int want_vdi, want_image;
+    vdi_segmenter_options seg;
+    uint32_t stride;        /* 1: every pixel; 4: the budget-search subset */
+    float *rgba;
+    uint32_t *counts;       /* W*H list lengths */
+    band_out *bands;
+    arena arenas[MAX_THREADS];
+    /* work queue */
+    pthread_mutex_t lock;
+    uint32_t next_band, done_bands, nbands, next_id;
+    vdi_enc_result status;
+    vdi_progress_fn progress;
+    void *progress_user;
+} rc;
+
+/* The pixel-centre ray through inv = inverse(proj view). */
+static int pixel_ray(const vdi_header *cam, const double inv[16], uint32_t x,
+                     uint32_t y, double origin[3], double dir[3], double *cos_theta)
+{
+    double a[4], b[4], pa[4], pb[4], len, fwd[3];
+    int i;
+    a[0] = b[0] = -1.0 + (2.0 * x + 1.0) / (double)cam->width;
+    a[1] = b[1] = 1.0 - (2.0 * y + 1.0) / (double)cam->height;
+    a[2] = -1.0;
+    b[2] = 1.0;
+    a[3] = b[3] = 1.0;
+    vdi_mat4_transform(inv, a, pa);
+    vdi_mat4_transform(inv, b, pb);
+    if (pa[3] == 0.0 || pb[3] == 0.0)
+        return 0;
+    for (i = 0; i < 3; i++) {
+        origin[i] = pa[i] / pa[3];
+        dir[i] = pb[i] / pb[3] - origin[i];
+    }
+    len = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    if (!(len > 0.0) || !isfinite(len))
+        return 0;
+    for (i = 0; i < 3; i++)
+        dir[i] /= len;
+    /* The view axis in world space is minus the third row of the view. */
+    fwd[0] = -cam->view[2];
+    fwd[1] = -cam->view[6];
+    fwd[2] = -cam->view[10];
+    *cos_theta = cam->projection == VDI_ORTHOGRAPHIC
+                     ? 1.0
+                     : dir[0] * fwd[0] + dir[1] * fwd[1] + dir[2] * fwd[2];
+    return 1;
+}
+
+int vdi_enc_pixel_ray(const vdi_header *cam, uint32_t x, uint32_t y,
+                      double origin[3], double dir[3], double *cos_theta)
+{
+    double pv[16], inv[16];
+    if (!cam || !origin || !dir || !cos_theta || !cam->width || !cam->height)
+        return 0;
+    vdi_mat4_mul(cam->proj, cam->view, pv);
+    if (!vdi_mat4_invert(pv, inv))
+        return 0;
+    return pixel_ray(cam, inv, x, y, origin, dir, cos_theta);
+}
+
+/* Table of the transfer function over the volume's range, with each
+ * entry's opacity turned into the opacity of one step (Eq. 2):
+ * alpha = 1 - (1 - a)^(step / voxel) = -expm1(step/voxel * log1p(-a)). */
+static void build_lut(rc *c, const vdi_tf *tf, double step_vox)
+{
+    const vdi_volume *v = c->vol;
+    double lo = v->vmin, hi = v->vmax;
+    int i;
+    c->lut_lo = (float)lo;
+    c->lut_scale = hi > lo ? (float)((LUT_N - 1) / (hi - lo)) : 0.0f;
+    for (i = 0; i < LUT_N; i++) {
+        double val = hi > lo ? lo + (hi - lo) * i / (LUT_N - 1) : lo;
+        float e[4];
+        vdi_tf_eval(tf, val, v->vmin, v->vmax, e);
+        c->lut[i][0] = e[0];
+        c->lut[i][1] = e[1];
+        c->lut[i][2] = e[2];
+        if (e[3] >= 1.0f)
+            c->lut[i][3] = 1.0f;
+        else
+            c->lut[i][3] = e[3] > 0.0f ? (float)-expm1(step_vox * log1p(-(double)e[3])) : 0.0f;
+    }
+}
+
+static int lut_index(const rc *c, float val)
+{
+    float f = (val - c->lut_lo) * c->lut_scale + 0.5f;
+    int i = (int)f;
+    return i < 0 ? 0 : i >= LUT_N ? LUT_N - 1 : i;
+}
+
+/* Min/max blocks: a block of 2^bshift cells is empty when every table entry
+ * that the values of its voxels, with a one-voxel apron (so that rounding
+ * of a sample position never leaves the block's data), can reach, plus one
+ * entry each side (rounding of the interpolation), has zero opacity. */
+static vdi_enc_result build_blocks(rc *c, uint32_t block)
+{
+    const vdi_volume *v = c->vol;
+    uint32_t B, bx, by, bz, cells[3];
+    int *prefix;
+    int i;
+    size_t nblocks;
+    c->bshift = 0;
+    while ((1u << c->bshift) < block && c->bshift < 10)
+        c->bshift++;
+    B = 1u << c->bshift;
+    for (i = 0; i < 3; i++) {
+        cells[i] = v->dim[i] - 1;
+        c->nb[i] = (cells[i] + B - 1) / B;
+    }
+    nblocks = (size_t)c->nb[0] * c->nb[1] * c->nb[2];
+    c->empty = (unsigned char *)malloc(nblocks);
+    prefix = (int *)malloc((LUT_N + 1) * sizeof *prefix);
+    if (!c->empty || !prefix) {
+        free(prefix);
+        return VDI_ENC_ERR_NOMEM;
+    }
+    prefix[0] = 0;
+    for (i = 0; i < LUT_N; i++)
+        prefix[i + 1] = prefix[i] + (c->lut[i][3] > 0.0f);
+    for (bz = 0; bz < c->nb[2]; bz++)
+        for (by = 0; by < c->nb[1]; by++)
+            for (bx = 0; bx < c->nb[0]; bx++) {
+                uint32_t lo[3], hi[3], b3[3] = { bx, by, bz }, x, y, z;
+                float mn = INFINITY, mx = -INFINITY;
+                int i0, i1;
+                for (i = 0; i < 3; i++) {
+                    lo[i] = b3[i] * B > 0 ? b3[i] * B - 1 : 0;
+                    hi[i] = b3[i] * B + B + 1;
+                    if (hi[i] > v->dim[i] - 1)
+                        hi[i] = v->dim[i] - 1;
+                }
+                for (z = lo[2]; z <= hi[2]; z++)
+                    for (y = lo[1]; y <= hi[1]; y++) {
+                        const float *row = v->data + ((size_t)z * v->dim[1] + y) * v->dim[0];
+                        for (x = lo[0]; x <= hi[0]; x++) {
+                            if (row[x] < mn) mn = row[x];
+                            if (row[x] > mx) mx = row[x];
+                        }
+                    }
+                i0 = lut_index(c, mn) - 1;
+                i1 = lut_index(c, mx) + 1;
+                if (i0 < 0) i0 = 0;
+                if (i1 > LUT_N - 1) i1 = LUT_N - 1;
+                c->empty[((size_t)bz * c->nb[1] + by) * c->nb[0] + bx] =
+                    prefix[i1 + 1] - prefix[i0] == 0;
+            }
+    free(prefix);
+    return VDI_ENC_OK;
+}
+
+/* Ray parameter interval inside the box [lo, hi] (voxel coordinates). */
+static int slab(const double o[3], const double d[3], const double lo[3],
+                const double hi[3], double *t0, double *t1)
+{
+    double a = -INFINITY, b = INFINITY;
+    int i;
+    for (i = 0; i < 3; i++) {
+        if (d[i] == 0.0) {
+            if (o[i] < lo[i] || o[i] > hi[i])
+                return 0;
+            continue;
+        }
+        {
+            double u = (lo[i] - o[i]) / d[i], w = (hi[i] - o[i]) / d[i];
+            if (u > w) { double t = u; u = w; w = t; }
+            if (u > a) a = u;
+            if (w < b) b = w;
+        }
+    }
+    *t0 = a;
+    *t1 = b;
+    return a <= b;
+}
+
+/* One pixel: composites the image and feeds the segmenter. Returns the
+ * number of samples taken. */
+static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
+                      float out[4])
+{
+    const vdi_volume *v = c->vol;
+    const uint32_t nx = v->dim[0], ny = v->dim[1], nz = v->dim[2];
+    const size_t sy = nx, sz = (size_t)nx * ny;
+    double o[3], d[3], cth, ov[3], dv[3], lo[3] = { 0, 0, 0 }, hi[3], t0, t1;
+    double dnear, sc;
+    float C0 = 0.0f, C1 = 0.0f, C2 = 0.0f, A = 0.0f;
+    int64_t k, kend;
+    uint64_t samples = 0;
+    int i, last_nonempty = 0;
+
+    out[0] = out[1] = out[2] = out[3] = 0.0f;
+    if (sg)
+        vdi_segmenter_begin(sg);
+    if (!pixel_ray(c->cam, c->inv, x, y, o, d, &cth))
+        return 0;
+    /* Planar depth along the ray: d(t) = dnear + t cos(theta). */
+    dnear = -(c->cam->view[2] * o[0] + c->cam->view[6] * o[1] +
+              c->cam->view[10] * o[2] + c->cam->view[14]);
+    for (i = 0; i < 3; i++) {
+        ov[i] = (o[i] - c->bmin[i]) / v->spacing[i];
+        dv[i] = d[i] / v->spacing[i];
+        hi[i] = (double)(v->dim[i] - 1);
+    }
+    if (!slab(ov, dv, lo, hi, &t0, &t1) || t1 < 0.0)
+        return 0;
+    k = t0 > 0.0 ? (int64_t)ceil(t0 / c->step) : 0;
+    kend = (int64_t)floor(t1 / c->step);
+    sc = c->step * cth;
+    for (; k <= kend; k++) {
+        double t = (double)k * c->step;
+        double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
+        int ix = (int)px, iy = (int)py, iz = (int)pz;
+        float fx, fy, fz, val, a;
+        const float *p, *e;
+        if (ix > (int)nx - 2) ix = (int)nx - 2;
+        if (iy > (int)ny - 2) iy = (int)ny - 2;
+        if (iz > (int)nz - 2) iz = (int)nz - 2;
+        if (ix < 0) ix = 0;
+        if (iy < 0) iy = 0;
+        if (iz < 0) iz = 0;
+        if (c->skip &&
+            c->empty[(((size_t)(iz >> c->bshift) * c->nb[1]) + (size_t)(iy >> c->bshift)) *
+                         c->nb[0] + (size_t)(ix >> c->bshift)]) {
+            /* Jump to the first sample past the block; every sample skipped
+             * has zero opacity, exactly as if it had been taken. */
+            double blo[3], bhi[3], u0, u1;
+            int64_t kn;
+            int b3[3] = { ix >> c->bshift, iy >> c->bshift, iz >> c->bshift };
+            for (i = 0; i < 3; i++) {
+                blo[i] = (double)((uint32_t)b3[i] << c->bshift);
+                bhi[i] = blo[i] + (double)(1u << c->bshift);
+                if (bhi[i] > hi[i])
+                    bhi[i] = hi[i];
+            }
+            if (sg && last_nonempty)
+                vdi_segmenter_push(sg, 0.0, 0.0, 0.0, 0.0f, 0.0f, 0.0f, 0.0f);
+            last_nonempty = 0;
+            if (slab(ov, dv, blo, bhi, &u0, &u1)) {
+                kn = (int64_t)ceil(u1 / c->step) - 1;  /* the loop adds 1 */
+                if (kn > k)
+                    k = kn;
+            }
+            continue;
+        }
+        samples++;
+        fx = (float)(px - ix);
+        fy = (float)(py - iy);
+        fz = (float)(pz - iz);
+        fx = fx < 0.0f ? 0.0f : fx > 1.0f ? 1.0f : fx;
+        fy = fy < 0.0f ? 0.0f : fy > 1.0f ? 1.0f : fy;
+        fz = fz < 0.0f ? 0.0f : fz > 1.0f ? 1.0f : fz;
+        p = v->data + (size_t)iz * sz + (size_t)iy * sy + (size_t)ix;
+        {
+            float c00 = p[0] + fx * (p[1] - p[0]);
+            float c10 = p[sy] + fx * (p[sy + 1] - p[sy]);
+            float c01 = p[sz] + fx * (p[sz + 1] - p[sz]);
+            float c11 = p[sz + sy] + fx * (p[sz + sy + 1] - p[sz + sy]);
+            float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+            val = c0 + fz * (c1 - c0);
+        }
+        e = c->lut[lut_index(c, val)];
+        a = e[3];
+        if (a == 0.0f) {
+            if (sg && last_nonempty)
+                vdi_segmenter_push(sg, 0.0, 0.0, 0.0, 0.0f, 0.0f, 0.0f, 0.0f);
+            last_nonempty = 0;
+            continue;
+        }
+        last_nonempty = 1;
+        {
+            float w = (1.0f - A) * a;   /* front to back, premultiplied */
+            C0 += w * e[0];
+            C1 += w * e[1];
+            C2 += w * e[2];
+            A += w;
+        }
+        if (sg)
+            vdi_segmenter_push(sg, dnear + (double)k * sc, dnear + (double)(k + 1) * sc,
+                               c->step, e[0], e[1], e[2], a);
+        if (A >= c->ert)
+            break;   /* early ray termination, for the image and the VDI */
+    }
+    out[0] = C0;
+    out[1] = C1;
+    out[2] = C2;
+    out[3] = A;
+    return samples;
+}
+
+static int arena_push(arena *a, const vdi_segment *s, uint32_t n)
+{
+    if (a->n + n > a->cap) {
+        uint64_t ncap = a->cap ? a->cap : 4096;
+        vdi_segment *ns;
+        while (ncap < a->n + n)
+            ncap *= 2;
+        if (ncap > SIZE_MAX / sizeof *ns)
+            return 0;
+        ns = (vdi_segment *)realloc(a->segs, (size_t)ncap * sizeof *ns);
+        if (!ns)
+            return 0;
+        a->segs = ns;
+        a->cap = ncap;
+    }
+    memcpy(a->segs + a->n, s, (size_t)n * sizeof *s);
+    a->n += n;
+    return 1;
+}
+
+static void *worker(void *arg)
+{
+    rc *c = (rc *)arg;
+    vdi_segmenter *sg = NULL;
+    vdi_enc_result st = VDI_ENC_OK;
+    uint32_t id;
+    arena *ar;
+    pthread_mutex_lock(&c->lock);
+    id = c->next_id++;
+    pthread_mutex_unlock(&c->lock);
+    ar = &c->arenas[id];
+    if (c->want_vdi && vdi_segmenter_create(&c->seg, &sg) != VDI_ENC_OK)
+        st = VDI_ENC_ERR_NOMEM;
+    for (;;) {
+        uint32_t bi, x, y, y1;
+        band_out *b;
+        pthread_mutex_lock(&c->lock);
+        if (st != VDI_ENC_OK && c->status == VDI_ENC_OK)
+            c->status = st;
+        bi = c->status == VDI_ENC_OK ? c->next_band++ : c->nbands;
+        pthread_mutex_unlock(&c->lock);
+        if (bi >= c->nbands)
+            break;
+        b = &c->bands[bi];
+        b->arena = id;
+        b->first = ar->n;
+        y1 = (bi + 1) * BAND < c->H ? (bi + 1) * BAND : c->H;
+        for (y = bi * BAND; y < y1 && st == VDI_ENC_OK; y++)
+            for (x = 0; x < c->W; x++) {
+                float px[4];
+                if (c->stride > 1 && (x % c->stride != c->stride / 2 ||
+                                      y % c->stride != c->stride / 2))
+                    continue;
+                b->samples += trace(c, x, y, sg, px);
+                if (c->rgba)
+                    memcpy(c->rgba + ((size_t)y * c->W + x) * 4, px, sizeof px);
+                if (sg) {
+                    const vdi_segment *segs;
+                    uint32_t n;
+                    st = vdi_segmenter_end(sg, &segs, &n);
+                    if (st != VDI_ENC_OK)
+                        break;
+                    if (n && !arena_push(ar, segs, n)) {
+                        st = VDI_ENC_ERR_NOMEM;
+                        break;
+                    }
+                    c->counts[(size_t)y * c->W + x] = n;
+                    b->nonempty += n > 0;
+                }
+            }
+        b->nseg = ar->n - b->first;
+        pthread_mutex_lock(&c->lock);
+        c->done_bands++;
+        if (c->progress && st == VDI_ENC_OK)
+            c->progress(c->progress_user, (double)c->done_bands / c->nbands);
+        pthread_mutex_unlock(&c->lock);
+    }
+    pthread_mutex_lock(&c->lock);
+    if (st != VDI_ENC_OK && c->status == VDI_ENC_OK)
+        c->status = st;
+    pthread_mutex_unlock(&c->lock);
+    vdi_segmenter_destroy(sg);
+    return NULL;
+}
+
+static void free_pass(rc *c)
+{
+    int i;
+    for (i = 0; i < MAX_THREADS; i++) {
+        free(c->arenas[i].segs);
+        c->arenas[i].segs = NULL;
+        c->arenas[i].n = c->arenas[i].cap = 0;
+    }
+    free(c->bands);
+    c->bands = NULL;
+}
+
+/* Runs one pass over all bands with `threads` threads (the caller's thread
+ * is one of them; if no other can start, it does all the work). */
+static vdi_enc_result run_pass(rc *c, int threads)
+{
+    pthread_t *th = NULL;
+    int i, started = 0;
+    c->nbands = (c->H + BAND - 1) / BAND;
+    c->next_band = c->done_bands = c->next_id = 0;
+    c->status = VDI_ENC_OK;
+    c->bands = (band_out *)calloc(c->nbands, sizeof *c->bands);
+    if (!c->bands)
+        return VDI_ENC_ERR_NOMEM;
+    if (threads > 1) {
+        th = (pthread_t *)malloc((size_t)(threads - 1) * sizeof *th);
+        if (!th)
+            return VDI_ENC_ERR_NOMEM;
+        for (i = 0; i < threads - 1; i++) {
+            if (pthread_create(&th[i], NULL, worker, c) != 0)
+                break;
+            started++;
+        }
+    }
+    worker(c);
+    for (i = 0; i < started; i++)
+        pthread_join(th[i], NULL);
+    free(th);
+    return c->status;
+}
+
+/* Mean list length over non-empty lists of the last pass. */
+static double pass_mean(const rc *c)
+{
+    uint64_t n = 0, ne = 0;
+    uint32_t i;
+    for (i = 0; i < c->nbands; i++) {
+        n += c->bands[i].nseg;
+        ne += c->bands[i].nonempty;
+    }
+    return ne ? (double)n / (double)ne : 0.0;
+}
+
+/* Budget, global: the smallest gamma (to 2^-12) whose mean list length on
+ * the 1/16 subset of rays is at most the budget. */
+static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *gamma)
+{
+    double lo = 0.0, hi = 1.0 + 1e-6, m;
+    vdi_enc_result r;
+    int it;
+    float *rgba = c->rgba;
+    vdi_progress_fn pf = c->progress;
+    c->rgba = NULL;
+    c->progress = NULL;
+    c->stride = 4;
+    c->seg.gamma = 0.0;
+    r = run_pass(c, threads);
+    m = pass_mean(c);
+    free_pass(c);
+    if (r == VDI_ENC_OK && m > budget) {
+        for (it = 0; it < 12 && r == VDI_ENC_OK; it++) {
+            double mid = 0.5 * (lo + hi);
+            c->seg.gamma = mid;
+            r = run_pass(c, threads);
+            m = pass_mean(c);
+            free_pass(c);
+            if (m <= budget)
+                hi = mid;
+            else
+                lo = mid;
+        }
+        *gamma = hi;
+    } else {
+        *gamma = 0.0;
+    }
+    c->stride = 1;
+    c->rgba = rgba;
+    c->progress = pf;
+    return r;
+}
+
+static int online_cores(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)(n < 256 ? n : 256) : 1;
+}
+
+/* Moves the band lists into one vdi_image, lists in pixel order. */
+static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
+                               vdi_image **out, uint64_t *nonempty)
+{
+    vdi_header h = *c->cam;
+    vdi_image *img;
+    uint64_t total = 0, ne = 0, p, np = (uint64_t)c->W * c->H;
+    uint32_t i;
+    char buf[64];
+    vdi_result fr;
+
+    h.layout = 0;
+    if (vdi_image_create(&h, NULL, &img) != VDI_OK)
+        return VDI_ENC_ERR_FORMAT;
+    for (i = 0; i < c->nbands; i++) {
+        total += c->bands[i].nseg;
+        ne += c->bands[i].nonempty;
+    }
+    /* Every element is written below, so the array is not zeroed as
+     * vdi_image_alloc() would: the image was made with the default
+     * allocator (malloc), which vdi_image_destroy() frees it with. */
+    if (total > SIZE_MAX / sizeof *img->seg ||
+        !(img->seg = (vdi_segment *)malloc(total ? (size_t)total * sizeof *img->seg : 1))) {
+        vdi_image_destroy(img);
+        return VDI_ENC_ERR_NOMEM;
+    }
+    img->count = total;
+    img->offsets[0] = 0;
+    for (p = 0; p < np; p++)
+        img->offsets[p + 1] = img->offsets[p] + c->counts[p];
+    for (i = 0; i < c->nbands; i++) {
+        const band_out *b = &c->bands[i];
+        if (b->nseg)
+            memcpy(img->seg + img->offsets[(uint64_t)i * BAND * c->W],
+                   c->arenas[b->arena].segs + b->first, (size_t)b->nseg * sizeof *img->seg);
+    }
+    fr = vdi_image_set_meta(img, "generator", "vdi-encoder " VDI_VERSION_STRING);
+    if (fr == VDI_OK)
+        fr = vdi_image_set_meta(img, "tf", tf->name);
+    snprintf(buf, sizeof buf, "%.9g", c->seg.gamma);
+    if (fr == VDI_OK)
+        fr = vdi_image_set_meta(img, "gamma", buf);
+    snprintf(buf, sizeof buf, "%.9g", step_vox);
+    if (fr == VDI_OK)
+        fr = vdi_image_set_meta(img, "step", buf);
+    if (fr != VDI_OK) {
+        vdi_image_destroy(img);
+        return VDI_ENC_ERR_NOMEM;
+    }
+    *out = img;
+    *nonempty = ne;
+    return VDI_ENC_OK;
+}
+
+vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
+                           const vdi_header *cam, const vdi_raycast_options *opt,
+                           vdi_raycast_output *out, vdi_enc_error *err)
+{
+    vdi_raycast_options o;
+    rc c;
+    double step_vox, voxel, pv[16], inv[16];
+    int threads, i;
+    uint32_t x;
+    vdi_enc_result r;
+    vdi_segmenter *probe;
+    uint64_t ns = 0;
+
+    if (!vol || !tf || !cam || !out)
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: missing argument");
+    memset(out, 0, sizeof *out);
+    memset(&o, 0, sizeof o);
+    if (opt)
+        o = *opt;
+    if (o.step == 0.0)
+        o.step = 0.5;
+    if (o.ert == 0.0)
+        o.ert = 0.999;
+    if (o.block == 0)
+        o.block = 8;
+    if (!(o.step > 0.0) || !isfinite(o.step) || !(o.ert > 0.0 && o.ert <= 1.0) ||
+        !(o.budget >= 0.0) || !isfinite(o.budget) ||
+        (o.budget_mode != VDI_BUDGET_GLOBAL && o.budget_mode != VDI_BUDGET_PER_RAY))
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: bad option (step, ert or budget)");
+    if (cam->width == 0 || cam->height == 0)
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: image size is 0");
+    for (i = 0; i < 3; i++)
+        if (vol->dim[i] < 2)
+            return vdi__enc_fail(err, VDI_ENC_ERR_ARG,
+                                 "raycast: the volume needs at least 2 voxels per axis");
+    vdi_mat4_mul(cam->proj, cam->view, pv);
+    if (!vdi_mat4_invert(pv, inv))
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: singular camera matrices");
+    if (!isfinite(cam->view[14]) || !isfinite(inv[15]))
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: camera matrices not finite");
+    /* The segmenter checks its own options; fail early, not per thread. */
+    if (o.want_vdi) {
+        if (vdi_segmenter_create(&o.seg, &probe) != VDI_ENC_OK)
+            return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: bad segmenter options");
+        vdi_segmenter_destroy(probe);
+    }
+
+    memset(&c, 0, sizeof c);
+    c.vol = vol;
+    c.cam = cam;
+    memcpy(c.inv, inv, sizeof inv);
+    c.W = cam->width;
+    c.H = cam->height;
+    vdi_volume_bounds(vol, c.bmin, pv);
+    voxel = vol->spacing[0];
+    for (i = 1; i < 3; i++)
+        if (vol->spacing[i] < voxel)
+            voxel = vol->spacing[i];
+    step_vox = o.step;
+    c.step = o.step * voxel;
+    c.ert = (float)o.ert;
+    c.want_vdi = o.want_vdi;
+    c.skip = !o.no_skip;
+    c.seg = o.seg;
+    c.stride = 1;
+    c.progress = o.progress;
+    c.progress_user = o.progress_user;
+    if (o.budget > 0.0 && o.budget_mode == VDI_BUDGET_PER_RAY) {
+        double b = floor(o.budget + 0.5);
+        c.seg.per_ray_budget = b < 1.0 ? 1u : b > 65535.0 ? 65535u : (uint32_t)b;
+    }
+    c.lut = (float (*)[4])malloc(LUT_N * sizeof *c.lut);
+    if (!c.lut)
+        return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "raycast: out of memory");
+    build_lut(&c, tf, step_vox);
+    r = build_blocks(&c, o.block);
+    if (r != VDI_ENC_OK)
+        goto done;
+    if (pthread_mutex_init(&c.lock, NULL) != 0) {
+        r = VDI_ENC_ERR_THREAD;
+        goto done;
+    }
+    threads = o.threads > 0 ? o.threads : online_cores();
+    if (threads > MAX_THREADS)
+        threads = MAX_THREADS;
+    if ((uint32_t)threads > (c.H + BAND - 1) / BAND)
+        threads = (int)((c.H + BAND - 1) / BAND);
+    if (o.want_vdi) {
+        c.counts = (uint32_t *)calloc((size_t)c.W * c.H, sizeof *c.counts);
+        if (!c.counts) {
+            r = VDI_ENC_ERR_NOMEM;
+            goto unlock;
+        }
+    }
+
+    if (o.want_vdi && o.budget > 0.0 && o.budget_mode == VDI_BUDGET_GLOBAL) {
+        r = choose_gamma(&c, threads, o.budget, &c.seg.gamma);
+        if (r != VDI_ENC_OK)
+            goto unlock;
+    }
+    if (!o.no_image) {
+        c.rgba = (float *)calloc((size_t)c.W * c.H * 4, sizeof(float));
+        if (!c.rgba) {
+            r = VDI_ENC_ERR_NOMEM;
+            goto unlock;
+        }
+    }
+    r = run_pass(&c, threads);
+    if (r == VDI_ENC_OK) {
+        for (x = 0; x < c.nbands; x++)
+            ns += c.bands[x].samples;
+        out->samples = ns;
+        out->gamma = c.seg.gamma;
+        if (o.want_vdi)
+            r = assemble(&c, tf, step_vox, &out->vdi, &out->nonempty_lists);
+    }
+    if (r == VDI_ENC_OK) {
+        out->rgba = c.rgba;
+        c.rgba = NULL;
+    }
+unlock:
+    pthread_mutex_destroy(&c.lock);
+done:
+    free_pass(&c);
+    free(c.counts);
+    free(c.rgba);
+    free(c.lut);
+    free(c.empty);
+    if (r != VDI_ENC_OK)
+        return vdi__enc_fail(err, r, "raycast: %s", vdi_enc_result_string(r));
+    return VDI_ENC_OK;
+}
+
+void vdi_raycast_output_free(vdi_raycast_output *out)
+{
+    if (!out)
+        return;
+    free(out->rgba);
+    vdi_image_destroy(out->vdi);
+    memset(out, 0, sizeof *out);
+}
+
+/* Eq. 4: the lists composited front to back at the generating view. */
+void vdi_enc_composite(const vdi_image *img, float *rgba)
+{
+    uint64_t p, n = (uint64_t)img->h.width * img->h.height, i;
+    for (p = 0; p < n; p++) {
+        double C0 = 0.0, C1 = 0.0, C2 = 0.0, A = 0.0;
+        for (i = img->offsets[p]; i < img->offsets[p + 1]; i++) {
+            const vdi_segment *s = &img->seg[i];
+            double w = (1.0 - A) * s->a;
+            C0 += w * s->r;
+            C1 += w * s->g;
+            C2 += w * s->b;
+            A += w;
+        }
+        rgba[p * 4 + 0] = (float)C0;
+        rgba[p * 4 + 1] = (float)C1;
+        rgba[p * 4 + 2] = (float)C2;
+        rgba[p * 4 + 3] = (float)A;
+    }
+}
