@@ -82,3 +82,31 @@ ALL_TARGETS += $(BIN)/vdi-contact
 # script builds, not a prerequisite.
 demo:
 	MAKE="$(MAKE)" BUILD="$(BUILD)" sh samples/demo/demo.sh
+
+# vdi-headless: EGL surfaceless -> load -> draw -> PNG, libpng directly (it
+# is also built out of the tree, by tests/samples/test_install.sh, against
+# the installed libraries through pkg-config alone).
+SAMPLES_EGL_LDLIBS := $(shell pkg-config --libs egl 2>/dev/null || echo -lEGL)
+SAMPLES_GLFW_LDLIBS := $(shell pkg-config --libs glfw3 2>/dev/null || echo -lglfw)
+SAMPLES_PNG_LDLIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
+
+$(BIN)/vdi-headless: $(OBJ)/samples/headless/headless.o $(GLES2_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(SAMPLES_EGL_LDLIBS) $(SAMPLES_PNG_LDLIBS) \
+	    $(GLES2_LDLIBS) $(FORMAT_LDLIBS)
+
+# vdi-viewer and vdi-kiosk: GLFW (GLES2 API, EGL context creation); the
+# camera (orbit.c) and the file-in-runtime code (scene.c) are shared.
+SAMPLES_SCENE_OBJ := $(OBJ)/samples/viewer/scene.o $(OBJ)/samples/viewer/orbit.o
+SAMPLES_SCENE_LIBS := $(GLES2_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
+SAMPLES_SCENE_LDLIBS = $(SAMPLES_GLFW_LDLIBS) $(GLES2_LDLIBS) $(IMAGE_LDLIBS) $(FORMAT_LDLIBS)
+
+$(BIN)/vdi-viewer: $(OBJ)/samples/viewer/viewer.o $(SAMPLES_SCENE_OBJ) $(SAMPLES_SCENE_LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(SAMPLES_SCENE_LDLIBS)
+
+$(OBJ)/samples/kiosk/%.o: CPPFLAGS += -Isamples/viewer
+
+ifneq ($(GLES2_LIB),)
+ALL_TARGETS += $(BIN)/vdi-headless $(BIN)/vdi-viewer
+endif
