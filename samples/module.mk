@@ -105,8 +105,13 @@ $(BIN)/vdi-viewer: $(OBJ)/samples/viewer/viewer.o $(SAMPLES_SCENE_OBJ) $(SAMPLES
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ $(SAMPLES_SCENE_LDLIBS)
 
+$(BIN)/vdi-kiosk: $(OBJ)/samples/kiosk/kiosk.o $(OBJ)/samples/kiosk/kiosk_state.o \
+        $(SAMPLES_SCENE_OBJ) $(SAMPLES_SCENE_LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(SAMPLES_SCENE_LDLIBS)
+
 $(OBJ)/samples/kiosk/%.o: CPPFLAGS += -Isamples/viewer
 
 ifneq ($(GLES2_LIB),)
-ALL_TARGETS += $(BIN)/vdi-headless $(BIN)/vdi-viewer
+ALL_TARGETS += $(BIN)/vdi-headless $(BIN)/vdi-viewer $(BIN)/vdi-kiosk
 endif
