@@ -121,7 +121,9 @@ vdi_result vdi_image_create(const vdi_header *h, const vdi_allocator *alloc,
         vdi__free(&a, img);
         return r;
     }
-    if (!vdi__mul_u64(img->h.width, img->h.height, &pixels) || pixels == UINT64_MAX) {
+    /* (pixels + 1) offsets of 8 bytes must fit 64 bits and size_t. */
+    if (!vdi__mul_u64(img->h.width, img->h.height, &pixels) || pixels == UINT64_MAX ||
+        pixels + 1 > (uint64_t)SIZE_MAX / sizeof(uint64_t)) {
         vdi__free(&a, img);
         return VDI_ERR_OVERFLOW;
     }

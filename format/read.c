@@ -247,6 +247,16 @@ static vdi_result parse_tile(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
         return vdi__fail(c, VDI_ERR_SIZE, "R-0503", chunk, -1,
                          "TILE %u: stored, but unpacked %llu != packed %llu", t->index,
                          (unsigned long long)t->unpacked, (unsigned long long)t->packed);
+    /* The limit comes first: a declared length past it is never
+     * allocated or inflated (spec §12, compression bombs). */
+    if (!vdi__add_u64(*unpacked_sum, t->unpacked, unpacked_sum))
+        return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
+                         "TILE %u: unpacked lengths overflow 64 bits", t->index);
+    if (*unpacked_sum > rd->lim.max_unpacked_bytes)
+        return vdi__fail(c, VDI_ERR_LIMIT, "R-0703", chunk, -1,
+                         "TILE %u: %llu unpacked bytes in all exceed the reader "
+                         "limit %llu", t->index, (unsigned long long)*unpacked_sum,
+                         (unsigned long long)rd->lim.max_unpacked_bytes);
     /* spec §9.2: the unpacked length is exact once the counts are known;
      * here it must at least lie in the range the index's count allows
      * (one non-empty list ... as many as there are pixels). */
@@ -265,14 +275,6 @@ static vdi_result parse_tile(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
                          (unsigned long long)t->supersegments,
                          (unsigned long long)pixels, (unsigned long long)lo,
                          (unsigned long long)hi);
-    if (!vdi__add_u64(*unpacked_sum, t->unpacked, unpacked_sum))
-        return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
-                         "TILE %u: unpacked lengths overflow 64 bits", t->index);
-    if (*unpacked_sum > rd->lim.max_unpacked_bytes)
-        return vdi__fail(c, VDI_ERR_LIMIT, "R-0703", chunk, -1,
-                         "TILE %u: %llu unpacked bytes in all exceed the reader "
-                         "limit %llu", t->index, (unsigned long long)*unpacked_sum,
-                         (unsigned long long)rd->lim.max_unpacked_bytes);
     return VDI_OK;
 }
 
@@ -398,8 +400,9 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
         }
         /* An unknown ancillary chunk is skipped (spec §3.3). */
         r = add_chunk(rd, c, type, pos, len,
-                      vdi__type_is(type, "TILE") ? rd->tiles[tiles_seen - 1].unpacked
-                                                 : len);
+                      vdi__type_is(type, "TILE")
+                          ? rd->tiles[tiles_seen - 1].unpacked + VDI__TILE_HDR_LEN
+                          : len);
         if (r != VDI_OK)
             return r;
         pos += (size_t)len + VDI__CHUNK_OVERHEAD;

@@ -249,7 +249,8 @@ typedef struct vdi_chunk_info {
     char type[5];
     uint64_t offset;       /* of the chunk's length field in the file */
     uint64_t packed;       /* payload bytes on disk */
-    uint64_t unpacked;     /* payload bytes after decompression */
+    uint64_t unpacked;     /* payload bytes after decompression (for TILE:
+                              its 24-byte header + the unpacked tile data) */
 } vdi_chunk_info;
 size_t vdi_reader_chunk_count(const vdi_reader *rd);
 const vdi_chunk_info *vdi_reader_chunk(const vdi_reader *rd, size_t i);

@@ -6,3 +6,19 @@ $(TBIN)/test_roundtrip: $(OBJ)/tests/format/test_roundtrip.o $(FORMAT_LIB)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_roundtrip
+
+# The conformance generator (spec/conformance/gen.c) uses the library's
+# internal unchecked writer to make files that break semantic rules.
+$(TBIN)/conformance_gen: $(OBJ)/spec/conformance/gen.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+$(OBJ)/spec/conformance/gen.o: CPPFLAGS += -Itests/format
+
+$(TBIN)/test_conformance: $(OBJ)/tests/format/test_conformance.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_conformance
+
+test-unit: $(TBIN)/conformance_gen
+UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh

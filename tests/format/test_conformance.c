@@ -1,0 +1,124 @@
+/* test_conformance.c — every file of spec/conformance/files through the
+ * library: valid files must validate and decode to the digest of their
+ * canonical dump; invalid files must fail with exactly the rule in their
+ * MANIFEST line (and its second rule with every limit raised). Every file
+ * is also opened and all its tiles decoded with every limit raised, which
+ * must end in an error or success, never a crash.
+ *   test_conformance [DIR]     default spec/conformance/files */
+#include "testutil.h"
+#include "dump.h"
+
+static void max_limits(vdi_read_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->limits.max_width = UINT32_MAX;
+    o->limits.max_height = UINT32_MAX;
+    o->limits.max_per_list = UINT32_MAX;
+    o->limits.max_supersegments = UINT64_MAX;
+    o->limits.max_unpacked_bytes = UINT64_MAX;
+    o->limits.max_meta_bytes = UINT32_MAX;
+    o->limits.max_pixels = UINT64_MAX;
+}
+
+/* The result code that goes with each rule group (spec §13). */
+static int code_fits(const char *rule, vdi_result r)
+{
+    if (strcmp(rule, "R-0101") == 0) return r == VDI_ERR_SIGNATURE;
+    if (strcmp(rule, "R-0102") == 0) return r == VDI_ERR_TRUNCATED;
+    if (strcmp(rule, "R-0104") == 0) return r == VDI_ERR_CRC;
+    if (strcmp(rule, "R-0201") == 0) return r == VDI_ERR_VERSION;
+    if (strcmp(rule, "R-0702") == 0) return r == VDI_ERR_OVERFLOW;
+    if (strncmp(rule, "R-07", 4) == 0) return r == VDI_ERR_LIMIT;
+    if (strncmp(rule, "R-02", 4) == 0) return r == VDI_ERR_HEADER;
+    return r != VDI_OK && r != VDI_ERR_NOMEM && r != VDI_ERR_ARG;
+}
+
+int main(int argc, char **argv)
+{
+    const char *dir = argc > 1 ? argv[1] : "spec/conformance/files";
+    char path[1024], line[512];
+    FILE *m;
+    int n = 0, bad = 0, valid = 0;
+
+    snprintf(path, sizeof path, "%s/MANIFEST", dir);
+    m = fopen(path, "r");
+    if (!m) {
+        fprintf(stderr, "cannot open %s\n", path);
+        return 1;
+    }
+    while (fgets(line, sizeof line, m)) {
+        char name[256], expect[64], extra[64];
+        unsigned char *data;
+        size_t size;
+        vdi_error err;
+        vdi_result r;
+        vdi_read_options mo;
+        vdi_reader *rd;
+        int k = sscanf(line, "%255s %63s %63s", name, expect, extra);
+        if (k < 2)
+            continue;
+        n++;
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        if (tu_slurp(path, &data, &size) != 0) {
+            fprintf(stderr, "FAIL %s: cannot read\n", name);
+            bad++;
+            continue;
+        }
+        r = vdi_validate_memory(data, size, NULL, &err);
+        if (strcmp(expect, "valid") == 0) {
+            vdi_image *img;
+            char digest[32];
+            valid++;
+            if (r != VDI_OK) {
+                fprintf(stderr, "FAIL %s: expected valid, got %s %s\n", name, err.rule,
+                        err.message);
+                bad++;
+            } else if (vdi_read_memory(data, size, NULL, &img, &err) != VDI_OK) {
+                fprintf(stderr, "FAIL %s: read failed after validating\n", name);
+                bad++;
+            } else {
+                dump_digest(img, digest);
+                if (strcmp(digest, extra) != 0) {
+                    fprintf(stderr, "FAIL %s: dump %s, expected %s\n", name, digest, extra);
+                    bad++;
+                }
+                vdi_image_destroy(img);
+            }
+        } else {
+            if (r == VDI_OK || strcmp(err.rule, expect) != 0 || !code_fits(expect, r)) {
+                fprintf(stderr, "FAIL %s: expected %s, got %s (%s) %s\n", name, expect,
+                        r == VDI_OK ? "valid" : err.rule, vdi_result_string(r),
+                        err.message);
+                bad++;
+            }
+            if (k == 3) {
+                max_limits(&mo);
+                r = vdi_validate_memory(data, size, &mo, &err);
+                if (r == VDI_OK || strcmp(err.rule, extra) != 0) {
+                    fprintf(stderr, "FAIL %s: with raised limits expected %s, got %s %s\n",
+                            name, extra, r == VDI_OK ? "valid" : err.rule, err.message);
+                    bad++;
+                }
+            }
+        }
+        /* Raised limits, tile by tile: bounded by the file's own bytes. */
+        max_limits(&mo);
+        if (vdi_reader_open(data, size, &mo, &rd, &err) == VDI_OK) {
+            uint32_t t;
+            for (t = 0; t < vdi_reader_tile_count(rd); t++) {
+                vdi_tile tile;
+                if (vdi_reader_decode_tile(rd, t, &tile, &err) != VDI_OK)
+                    break;
+            }
+            vdi_reader_close(rd);
+        }
+        free(data);
+    }
+    fclose(m);
+    printf("conformance: %d files (%d valid), %d failed\n", n, valid, bad);
+    if (n < 100) {
+        fprintf(stderr, "only %d files in %s\n", n, dir);
+        return 1;
+    }
+    return bad ? 1 : 0;
+}
