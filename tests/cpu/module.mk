@@ -12,3 +12,6 @@ $(TBIN)/test_cpu_encoder: $(OBJ)/tests/cpu/test_cpu_encoder.o $(CPU_LIB) $(ENCOD
 	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_cpu_encoder
+
+# `vdi render --backend cpu` and `vdi diff` end to end.
+UNIT_TESTS += tests/cpu/test_render_cli.sh
