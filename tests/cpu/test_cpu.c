@@ -652,6 +652,40 @@ static void test_exact_planes(void)
     vdi_image_destroy(bk.img);
 }
 
+/* Random cameras anywhere (inside, far, tiny near planes, any up, both
+ * kinds): never NaN, never outside [0, 1]. */
+static void test_random_cameras(void)
+{
+    vdi_header cam;
+    vdi_image *img;
+    int k, bad = 0;
+    camera(30, 20, 2.5, 0, 24, 20, &cam);
+    img = random_vdi(&cam);
+    for (k = 0; k < 300; k++) {
+        double eye[3], ctr[3], up[3], view[16], proj[16];
+        float *out;
+        int i, ortho = k % 3 == 0;
+        double scale = k % 5 == 0 ? 0.3 : k % 5 == 1 ? 8.0 : 2.5;
+        for (i = 0; i < 3; i++) {
+            eye[i] = (rnd() * 2 - 1) * scale;
+            ctr[i] = (rnd() * 2 - 1) * 0.5;
+            up[i] = rnd() * 2 - 1;
+        }
+        vdi_mat4_lookat(eye, ctr, up, view);
+        if (ortho)
+            vdi_mat4_ortho(-2, 2, -1.5, 1.5, rnd() - 0.5, 4 + 10 * rnd(), proj);
+        else
+            vdi_mat4_perspective(1 + 170 * rnd(), 0.5 + rnd(), k % 7 == 0 ? 1e-6 : 0.05,
+                                 3 + 20 * rnd(), proj);
+        out = render(img, view, proj, 17, 13, 0, 0, NULL);
+        if (!all_finite(out, (size_t)17 * 13 * 4))
+            bad++;
+        free(out);
+    }
+    CHECK(bad == 0, "random cameras: %d of 300 images with NaN or out of range", bad);
+    vdi_image_destroy(img);
+}
+
 /* 4. Quantized rendering, stats, errors. */
 static void test_misc(void)
 {
@@ -711,6 +745,7 @@ int main(void)
     test_block(0);
     test_block(1);
     test_exact_planes();
+    test_random_cameras();
     test_misc();
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
