@@ -1,8 +1,336 @@
-/* cmd_encode.c — PLACEHOLDER until its owner lands it (must not ship). */
+/* cmd_encode.c — `vdi encode INPUT -o OUT.vdi [camera] [volume] [--gamma G]
+ * [--max-per-list K] [--budget B] [--image GT.png] [--json]` and, through
+ * encode_main(), `vdi raycast INPUT -o OUT.png` (../shared/CLI.md).
+ * One raycast of the encoder library makes the image and the VDI; `ms` is
+ * that call alone (no loading, no writing), the same call for both. */
 #include "cli.h"
+#include "encode_cli.h"
+#include "vdi_encoder.h"
+#include "vdi_image.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define DEFAULT_GAMMA 0.02
+
+static void usage(FILE *f, int want_vdi)
+{
+    if (want_vdi)
+        fprintf(f,
+                "usage: vdi encode INPUT -o OUT.vdi [camera] [--tf NAME|FILE] [--step S]\n"
+                "                  [--gamma G] [--max-per-list K] [--cap merge|resegment|smear]\n"
+                "                  [--budget B] [--budget-mode global|per-ray]\n"
+                "                  [--image GT.png] [--background R,G,B] [--threads N] [--json]\n\n"
+                "Raycasts INPUT once and writes the VDI of that view.\n");
+    else
+        fprintf(f,
+                "usage: vdi raycast INPUT -o OUT.png [camera] [--tf NAME|FILE] [--step S]\n"
+                "                   [--background R,G,B] [--threads N] [--json]\n\n"
+                "The encoder's raycaster with no VDI output: the ground truth of the view\n"
+                "that `vdi render` shows for an encode with the same flags (--orbit included).\n");
+    fprintf(f,
+            "\nINPUT: FILE.nrrd, FILE.nhdr, FILE.nii, FILE.nii.gz,\n"
+            "       raw:PATH:WxHxD:TYPE[:SX,SY,SZ] (TYPE u8, i16, u16, f32; little endian),\n"
+            "       phantom:shepp-logan[:N] (default 128), phantom:marschner-lobb[:N] (default 64)\n"
+            "camera: --size WxH (512x512) --azimuth DEG (30) --elevation DEG (20)\n"
+            "        --distance D (2.5, units of the bounding radius) --fov DEG (40) --ortho\n"
+            "        --up x|y|z|-x|-y|-z (z) --orbit DEG (0)\n"
+            "  --tf NAME|FILE   ct-bone, ct-soft, mri, phantom, ml, or a text file of lines\n"
+            "                   'VALUE R G B OPACITY' (optional first line 'units data' for\n"
+            "                   data values; default: values normalised to [0, 1] over the\n"
+            "                   volume's min..max). OPACITY is per voxel length (the smallest\n"
+            "                   spacing). Default: phantom for shepp-logan, ml for\n"
+            "                   marschner-lobb, ct-bone otherwise\n"
+            "  --step S         sample distance in voxels of the smallest spacing (default 0.5)\n"
+            "  --background C   R,G,B in 0..255 under PNG images (default 0,0,0)\n"
+            "  --threads N      worker threads (default: all online cores)\n");
+    if (want_vdi)
+        fprintf(f,
+                "  --gamma G        merge threshold of Eq. 5 on colour and length-corrected\n"
+                "                   opacity (default %g; 0 keeps every sample)\n"
+                "  --max-per-list K at most K supersegments per list (default 0: unlimited)\n"
+                "  --cap S          how lists over K shrink: merge (default: the most similar\n"
+                "                   neighbours), resegment (a larger gamma), smear (the paper's)\n"
+                "  --budget B       about B supersegments per non-empty list on average;\n"
+                "                   gamma is chosen (--gamma is ignored)\n"
+                "  --budget-mode M  global (default: one gamma for the image) or per-ray\n"
+                "  --image GT.png   also write the plain raycast image of the same pass\n"
+                "  --json           width, height, lists, nonempty_lists, supersegments,\n"
+                "                   bytes, ms (raycast and supersegments only), write_ms,\n"
+                "                   gamma, samples\n",
+                DEFAULT_GAMMA);
+    else
+        fprintf(f, "  --json           ms (the raycast alone, as encode's ms), width, height,\n"
+                   "                   samples\n");
+}
+
+typedef struct progress {
+    int last;
+    const char *cmd;
+} progress;
+
+/* Called serialised by the raycaster's workers. */
+static void show_progress(void *user, double fraction)
+{
+    progress *p = (progress *)user;
+    int pct = (int)(fraction * 100.0), bars = pct / 4, i;
+    char bar[26];
+    if (pct == p->last)
+        return;
+    p->last = pct;
+    for (i = 0; i < 25; i++)
+        bar[i] = i < bars ? '#' : ' ';
+    bar[25] = '\0';
+    fprintf(stderr, "\rvdi %s: [%s] %3d%%", p->cmd, bar, pct);
+    fflush(stderr);
+}
+
+static int usage_error(const char *cmd, int want_vdi, const char *fmt, const char *arg)
+{
+    cli_error(CLI_USAGE, cmd, fmt, arg);
+    usage(stderr, want_vdi);
+    return CLI_USAGE;
+}
+
+static const char *default_tf(const char *input)
+{
+    if (strncmp(input, "phantom:shepp-logan", 19) == 0)
+        return "phantom";
+    if (strncmp(input, "phantom:marschner-lobb", 22) == 0)
+        return "ml";
+    return "ct-bone";
+}
+
+static int write_png(const char *cmd, const char *path, const float *rgba, uint32_t w,
+                     uint32_t h, const uint8_t bg[3])
+{
+    vdi_rgb8 img = { 0, 0, NULL };
+    vdi_img_result ir = vdi_rgb8_alloc(&img, w, h);
+    if (ir == VDI_IMG_OK)
+        ir = vdi_rgba_to_rgb8(rgba, w, h, bg, &img);
+    if (ir == VDI_IMG_OK)
+        ir = vdi_png_write(path, &img);
+    vdi_rgb8_free(&img);
+    if (ir != VDI_IMG_OK)
+        return cli_error(CLI_FAIL, cmd, "%s: %s", path, vdi_img_result_string(ir));
+    return CLI_OK;
+}
+
+int encode_main(int argc, char **argv, int want_vdi)
+{
+    const char *cmd = want_vdi ? "encode" : "raycast";
+    const char *input = NULL, *out = NULL, *image = NULL, *tfname = NULL, *v;
+    cli_camera cam;
+    vdi_raycast_options ro;
+    vdi_raycast_output res;
+    vdi_volume *vol = NULL;
+    vdi_tf tf;
+    vdi_header hdr;
+    vdi_enc_error ee;
+    vdi_enc_result er;
+    uint8_t bg[3] = { 0, 0, 0 };
+    double bmin[3], bmax[3], t0, ms, write_ms = 0.0, d;
+    int json = 0, i, rc = CLI_FAIL, gamma_given = 0;
+    long n;
+    progress prog = { -1, NULL };
+    uint64_t bytes = 0;
+
+    cli_camera_defaults(&cam);
+    memset(&ro, 0, sizeof ro);
+    memset(&res, 0, sizeof res);
+    ro.seg.gamma = DEFAULT_GAMMA;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int c = cli_camera_flag(&cam, argc, argv, &i);
+        if (c < 0)
+            return CLI_USAGE;
+        if (c > 0)
+            continue;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout, want_vdi);
+            return CLI_OK;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "-o") == 0) {
+            if (!(out = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--tf") == 0) {
+            if (!(tfname = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+        } else if (strcmp(a, "--step") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_double(v, &ro.step) || !(ro.step >= 0.01 && ro.step <= 100.0))
+                return usage_error(cmd, want_vdi, "--step wants voxels in 0.01..100, got '%s'", v);
+        } else if (strcmp(a, "--background") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_rgb(v, bg))
+                return usage_error(cmd, want_vdi, "--background wants R,G,B in 0..255, got '%s'", v);
+        } else if (strcmp(a, "--threads") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_int(v, 1, 256, &n))
+                return usage_error(cmd, want_vdi, "--threads wants 1..256, got '%s'", v);
+            ro.threads = (int)n;
+        } else if (want_vdi && strcmp(a, "--gamma") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_double(v, &ro.seg.gamma) || ro.seg.gamma < 0.0)
+                return usage_error(cmd, want_vdi, "--gamma wants a number >= 0, got '%s'", v);
+            gamma_given = 1;
+        } else if (want_vdi && strcmp(a, "--max-per-list") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_int(v, 0, 65535, &n))
+                return usage_error(cmd, want_vdi, "--max-per-list wants 0..65535, got '%s'", v);
+            ro.seg.max_per_list = (uint32_t)n;
+        } else if (want_vdi && strcmp(a, "--cap") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (strcmp(v, "merge") == 0)
+                ro.seg.cap = VDI_CAP_MERGE;
+            else if (strcmp(v, "resegment") == 0)
+                ro.seg.cap = VDI_CAP_RESEGMENT;
+            else if (strcmp(v, "smear") == 0)
+                ro.seg.cap = VDI_CAP_SMEAR;
+            else
+                return usage_error(cmd, want_vdi, "--cap wants merge, resegment or smear, got '%s'", v);
+        } else if (want_vdi && strcmp(a, "--budget") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_double(v, &ro.budget) || !(ro.budget >= 1.0 && ro.budget <= 65535.0))
+                return usage_error(cmd, want_vdi, "--budget wants 1..65535, got '%s'", v);
+        } else if (want_vdi && strcmp(a, "--budget-mode") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (strcmp(v, "global") == 0)
+                ro.budget_mode = VDI_BUDGET_GLOBAL;
+            else if (strcmp(v, "per-ray") == 0)
+                ro.budget_mode = VDI_BUDGET_PER_RAY;
+            else
+                return usage_error(cmd, want_vdi, "--budget-mode wants global or per-ray, got '%s'", v);
+        } else if (want_vdi && strcmp(a, "--image") == 0) {
+            if (!(image = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            return usage_error(cmd, want_vdi, "unknown flag '%s'", a);
+        } else if (!input) {
+            input = a;
+        } else {
+            return usage_error(cmd, want_vdi, "too many arguments ('%s')", a);
+        }
+    }
+    if (!input)
+        return usage_error(cmd, want_vdi, "needs an INPUT volume%s", "");
+    if (!out)
+        return usage_error(cmd, want_vdi, want_vdi ? "needs -o OUT.vdi%s" : "needs -o OUT.png%s", "");
+    if (gamma_given && ro.budget > 0.0 && !json)
+        fprintf(stderr, "vdi %s: --budget chooses gamma; --gamma is ignored\n", cmd);
+
+    er = vdi_volume_load(input, NULL, &vol, &ee);
+    if (er != VDI_ENC_OK)
+        return cli_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, "%s", ee.message);
+    if (!tfname)
+        tfname = default_tf(input);
+    if (vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
+        cli_error(CLI_FAIL, cmd, "%s", ee.message);
+        goto done;
+    }
+    vdi_volume_bounds(vol, bmin, bmax);
+    memset(&hdr, 0, sizeof hdr);
+    if (vdi_camera_orbit(&cam.orbit, bmin, bmax, cam.width, cam.height, &hdr) != VDI_OK) {
+        cli_error(CLI_FAIL, cmd, "%s: no camera for this volume (is it flat?)", input);
+        goto done;
+    }
+    hdr.width = cam.width;
+    hdr.height = cam.height;
+    ro.want_vdi = want_vdi;
+    ro.no_image = want_vdi && !image;
+    if (cli_stderr_is_tty() && !json) {
+        prog.cmd = cmd;
+        ro.progress = show_progress;
+        ro.progress_user = &prog;
+    }
+
+    t0 = cli_now_ms();
+    er = vdi_raycast(vol, &tf, &hdr, &ro, &res, &ee);
+    ms = cli_now_ms() - t0;
+    if (ro.progress)
+        fputc('\n', stderr);
+    if (er != VDI_ENC_OK) {
+        cli_error(CLI_FAIL, cmd, "%s: %s", input, ee.message);
+        goto done;
+    }
+
+    if (want_vdi) {
+        vdi_error fe;
+        vdi_result fr;
+        struct stat st;
+        fr = vdi_image_set_meta(res.vdi, "source", input);
+        if (fr != VDI_OK) {
+            cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
+            goto done;
+        }
+        t0 = cli_now_ms();
+        fr = vdi_write_path(res.vdi, NULL, out, &fe);
+        write_ms = cli_now_ms() - t0;
+        if (fr != VDI_OK) {
+            cli_error(CLI_FAIL, cmd, "%s: %s%s%s", out, fe.rule[0] ? fe.rule : "",
+                      fe.rule[0] ? " " : "", fe.message[0] ? fe.message : vdi_result_string(fr));
+            goto done;
+        }
+        if (stat(out, &st) == 0)
+            bytes = (uint64_t)st.st_size;
+        if (image && write_png(cmd, image, res.rgba, hdr.width, hdr.height, bg) != CLI_OK)
+            goto done;
+    } else if (write_png(cmd, out, res.rgba, hdr.width, hdr.height, bg) != CLI_OK) {
+        goto done;
+    }
+
+    {
+        /* The one-line summary: stdout, or stderr when stdout is JSON. */
+        FILE *f = json ? stderr : stdout;
+        d = want_vdi && res.nonempty_lists ? (double)res.vdi->count / res.nonempty_lists : 0.0;
+        if (want_vdi)
+            fprintf(f, "%s: %ux%u, %llu supersegments in %llu of %llu lists (%.2f each), "
+                       "%llu bytes, gamma %.4g; %.1f ms (+%.1f ms write)\n",
+                    out, hdr.width, hdr.height, (unsigned long long)res.vdi->count,
+                    (unsigned long long)res.nonempty_lists,
+                    (unsigned long long)hdr.width * hdr.height, d, (unsigned long long)bytes,
+                    res.gamma, ms, write_ms);
+        else
+            fprintf(f, "%s: %ux%u, %llu samples; %.1f ms\n", out, hdr.width, hdr.height,
+                    (unsigned long long)res.samples, ms);
+    }
+    if (json) {
+        cli_json j;
+        cli_json_begin(&j, stdout);
+        cli_json_int(&j, "width", (long long)hdr.width);
+        cli_json_int(&j, "height", (long long)hdr.height);
+        if (want_vdi) {
+            cli_json_int(&j, "lists", (long long)hdr.width * hdr.height);
+            cli_json_int(&j, "nonempty_lists", (long long)res.nonempty_lists);
+            cli_json_int(&j, "supersegments", (long long)res.vdi->count);
+            cli_json_int(&j, "bytes", (long long)bytes);
+        }
+        cli_json_num(&j, "ms", ms);
+        if (want_vdi) {
+            cli_json_num(&j, "write_ms", write_ms);
+            cli_json_num(&j, "gamma", res.gamma);
+        }
+        cli_json_int(&j, "samples", (long long)res.samples);
+        cli_json_end(&j);
+    }
+    rc = CLI_OK;
+done:
+    vdi_raycast_output_free(&res);
+    vdi_volume_destroy(vol);
+    return rc;
+}
+
 int cmd_encode(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error(CLI_FAIL, "encode", "not built yet");
+    return encode_main(argc, argv, 1);
 }

@@ -1,8 +1,11 @@
-/* cmd_raycast.c — PLACEHOLDER until its owner lands it (must not ship). */
+/* cmd_raycast.c — `vdi raycast INPUT -o OUT.png [camera] [volume] [--json]`:
+ * the encoder's raycaster with no VDI output, the ground truth and the
+ * baseline of the generation overhead (../shared/CLI.md). The front end is
+ * encode's (cmd_encode.c), so `ms` is measured the same way. */
 #include "cli.h"
+#include "encode_cli.h"
+
 int cmd_raycast(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error(CLI_FAIL, "raycast", "not built yet");
+    return encode_main(argc, argv, 0);
 }
