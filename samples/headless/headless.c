@@ -32,7 +32,8 @@ static int fail(const char *what, const char *why)
 
 int main(int argc, char **argv)
 {
-    static const EGLint cfg_attr[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_ES2_BIT, EGL_NONE};
+    static const EGLint cfg_attr[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE,
+                                      EGL_OPENGL_ES2_BIT, EGL_NONE};
     static const EGLint ctx_attr[] = {EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE};
     PFNEGLGETPLATFORMDISPLAYEXTPROC get_display;
     EGLDisplay dpy;
@@ -77,17 +78,7 @@ int main(int argc, char **argv)
         !eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
         return fail("EGL", "no surfaceless GLES2 context");
 
-    /* 3. an RGBA8 framebuffer of the file's size */
-    glGenFramebuffers(1, &fbo);
-    glGenRenderbuffers(1, &rb);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8_OES, (GLsizei)h.width, (GLsizei)h.height);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-        return fail("GL", "incomplete framebuffer");
-
-    /* 4. the runtime: load, set the view, draw over a transparent black */
+    /* 3. the runtime: load, then the view (the generating one, turned) */
     opt.get_proc_address = get_proc;
     gr = vdi_gles2_create_from_memory(data, (size_t)size, NULL, &opt, &r, &err);
     free(data);
@@ -96,6 +87,15 @@ int main(int argc, char **argv)
                                                         : vdi_gles2_result_string(gr));
     vdi_camera_rotate(h.view, h.up, h.bounds_min, h.bounds_max,
                       argc > 3 ? atof(argv[3]) : 0.0, view);
+    /* 4. an RGBA8 framebuffer of the file's size; draw over transparent black */
+    glGenFramebuffers(1, &fbo);
+    glGenRenderbuffers(1, &rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8_OES, (GLsizei)h.width, (GLsizei)h.height);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        return fail("GL", "incomplete framebuffer");
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT);
     if ((gr = vdi_gles2_set_view(r, view, h.proj, 0, 0, h.width, h.height)) != VDI_GLES2_OK ||
