@@ -1,0 +1,100 @@
+#!/bin/sh
+# test_install.sh — the staged `make install` (tests/samples/module.mk puts
+# it in $BUILD/stage before this runs) is complete and usable through
+# pkg-config alone:
+#   - every library as .a, .so.VERSION, .so.MAJOR and .so, its header, its
+#     .pc; bin/vdi runs;
+#   - a C++ program that includes every public header and calls into every
+#     library links (a header without extern "C" would leave C++-mangled
+#     names unresolved) and runs;
+#   - samples/headless builds with `pkg-config --cflags --libs vdi-gles2 egl
+#     libpng`, once against the shared libraries and once, from a copy of
+#     the prefix without them, with `pkg-config --static`, and both images
+#     equal `vdi render --backend gles2` of the same view (PSNR >= 45 dB,
+#     the runtime tests' tolerance; the same code on the same context
+#     should give 100).
+set -eu
+BUILD=${BUILD:-build}
+. "$BUILD/tests/install.env"
+LIBS="format encoder cpu gles2"
+CC=${CC:-cc}
+CXX=${CXX:-c++}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export PKG_CONFIG_PATH="$STAGE/lib/pkgconfig"
+fail() { echo "FAIL: $*"; exit 1; }
+
+# ---- the files ----------------------------------------------------------
+for n in $LIBS; do
+    for f in lib/libvdi_$n.a lib/libvdi_$n.so lib/libvdi_$n.so.1 lib/pkgconfig/vdi-$n.pc; do
+        [ -e "$STAGE/$f" ] || fail "missing $f"
+    done
+    ls "$STAGE"/lib/libvdi_$n.so.1.*.* >/dev/null 2>&1 || fail "missing libvdi_$n.so.VERSION"
+    pkg-config --exists --print-errors "vdi-$n" || fail "pkg-config vdi-$n"
+done
+for h in vdi.h vdi_encoder.h vdi_cpu.h vdi_gles2.h; do
+    [ -f "$STAGE/include/vdi/$h" ] || fail "missing include/vdi/$h"
+done
+"$STAGE/bin/vdi" --version >/dev/null || fail "bin/vdi --version"
+# the private vdi__ names stay private
+if nm -D --defined-only "$STAGE"/lib/libvdi_*.so.1 | grep -q ' vdi__'; then
+    fail "a shared library exports vdi__ names"
+fi
+
+# ---- C++: every header, every library ---------------------------------------
+cat > "$tmp/cxx.cpp" <<'EOF'
+#include "vdi.h"
+#include "vdi_encoder.h"
+#include "vdi_cpu.h"
+#include "vdi_gles2.h"
+#include <cstdio>
+int main()
+{
+    std::printf("%s|%s|%s|%s\n", vdi_result_string(VDI_OK),
+                vdi_enc_result_string(VDI_ENC_OK), vdi_cpu_result_string(VDI_CPU_OK),
+                vdi_gles2_result_string(VDI_GLES2_OK));
+    return 0;
+}
+EOF
+# shellcheck disable=SC2046,SC2086 # pkg-config output is a list of flags
+$CXX -Wall -Wextra -Werror $(pkg-config --cflags vdi-format vdi-encoder vdi-cpu vdi-gles2) \
+    "$tmp/cxx.cpp" -o "$tmp/cxx" \
+    $(pkg-config --libs vdi-format vdi-encoder vdi-cpu vdi-gles2) $STAGE_LDFLAGS ||
+    fail "C++ program against the installed headers and libraries"
+LD_LIBRARY_PATH="$STAGE/lib" "$tmp/cxx" > "$tmp/cxx.out" || fail "C++ program did not run"
+
+# ---- headless, shared and static ---------------------------------------------
+PKGS="vdi-gles2 egl libpng"
+# shellcheck disable=SC2046,SC2086
+$CC -std=c99 -Wall -Wextra -pedantic -Werror $(pkg-config --cflags $PKGS) \
+    samples/headless/headless.c -o "$tmp/headless_shared" $(pkg-config --libs $PKGS) \
+    $STAGE_LDFLAGS || fail "headless against the shared libraries"
+readelf -d "$tmp/headless_shared" | grep -q 'NEEDED.*libvdi_gles2\.so\.1' ||
+    fail "headless_shared does not use libvdi_gles2.so.1"
+
+mkdir -p "$tmp/static/lib"
+cp -R "$STAGE/include" "$tmp/static/"
+cp -R "$STAGE/lib/pkgconfig" "$STAGE"/lib/*.a "$tmp/static/lib/"
+# shellcheck disable=SC2046,SC2086
+$CC -std=c99 -Wall -Wextra -pedantic -Werror \
+    $(pkg-config --define-variable=prefix="$tmp/static" --cflags $PKGS) \
+    samples/headless/headless.c -o "$tmp/headless_static" \
+    $(pkg-config --define-variable=prefix="$tmp/static" --static --libs $PKGS) \
+    $STAGE_LDFLAGS || fail "headless against the static libraries (pkg-config --static)"
+if readelf -d "$tmp/headless_static" | grep -q 'NEEDED.*libvdi_'; then
+    fail "headless_static needs a shared libvdi"
+fi
+
+"$STAGE/bin/vdi" encode phantom:shepp-logan:48 -o "$tmp/p.vdi" --size 96x80 >/dev/null
+"$STAGE/bin/vdi" render "$tmp/p.vdi" -o "$tmp/ref.png" --backend gles2 --orbit 30 >/dev/null
+LD_LIBRARY_PATH="$STAGE/lib" "$tmp/headless_shared" "$tmp/p.vdi" "$tmp/shared.png" 30 ||
+    fail "headless_shared did not run"
+"$tmp/headless_static" "$tmp/p.vdi" "$tmp/static.png" 30 || fail "headless_static did not run"
+for v in shared static; do
+    psnr=$("$STAGE/bin/vdi" diff "$tmp/$v.png" "$tmp/ref.png" --json |
+           sed -n 's/.*"psnr":\([-0-9.eE+]*\).*/\1/p')
+    echo "headless ($v) vs vdi render --orbit 30: PSNR $psnr dB"
+    awk -v p="$psnr" 'BEGIN { exit !(p != "" && p >= 45) }' ||
+        fail "headless ($v) differs from vdi render: PSNR $psnr dB"
+done
+echo "install: $(ls "$STAGE/lib" | wc -l) files in lib/, C++ link, headless shared and static"
