@@ -4,7 +4,7 @@
 VDI_TOOL_SRC := $(wildcard samples/vdi/*.c)
 VDI_TOOL_OBJ := $(VDI_TOOL_SRC:%.c=$(OBJ)/%.o)
 VDI_TOOL_LIBS := $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
-VDI_TOOL_LDLIBS := $(GLES2_LDLIBS) $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) \
+VDI_TOOL_LDLIBS := $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) \
                    $(FORMAT_LDLIBS) -lpthread -lm
 
 $(BIN)/vdi: $(VDI_TOOL_OBJ) $(VDI_TOOL_LIBS)
@@ -48,27 +48,32 @@ endef
 $(foreach n,$(INSTALL_LIBS),$(eval $(call vdi_shared_rule,$(n))))
 VDI_SHARED_LIBS := $(foreach n,$(INSTALL_LIBS),$(call VDI_SO,$(n)))
 
-# One library's files under the prefix $(2).
+# One library's files under the directory $(2), for the prefix $(3) that
+# its .pc file names ($(2) is $(3) unless DESTDIR stages it elsewhere).
 define vdi_install_lib
 	install -m 644 $(LIB)/libvdi_$(1).a $(2)/lib/
 	install -m 755 $(call VDI_SO,$(1)) $(2)/lib/
 	ln -sf libvdi_$(1).so.$(VDI_VERSION) $(2)/lib/libvdi_$(1).so.$(VDI_SOMAJOR)
 	ln -sf libvdi_$(1).so.$(VDI_SOMAJOR) $(2)/lib/libvdi_$(1).so
 	install -m 644 $(VDI_HEADER_$(1)) $(2)/include/vdi/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VDI_VERSION)|' \
+	sed -e 's|@PREFIX@|$(3)|' -e 's|@VERSION@|$(VDI_VERSION)|' \
 	    -e 's|@LIBS_PRIVATE@|$(strip $(VDI_LDLIBS_$(1)))|' \
 	    samples/install/vdi-$(1).pc.in > $(2)/lib/pkgconfig/vdi-$(1).pc
 
+endef
+
+# Everything under the directory $(1) for the prefix $(2).
+define vdi_install_all
+	install -d $(1)/lib/pkgconfig $(1)/include/vdi $(1)/bin
+	$(foreach n,$(INSTALL_LIBS),$(call vdi_install_lib,$(n),$(1),$(2)))
+	install -m 755 $(BIN)/vdi $(1)/bin/
 endef
 
 VDI_INSTALL_INPUTS = $(foreach n,$(INSTALL_LIBS),$(LIB)/libvdi_$(n).a \
     $(VDI_HEADER_$(n)) samples/install/vdi-$(n).pc.in) $(VDI_SHARED_LIBS) $(BIN)/vdi
 
 install: $(VDI_INSTALL_INPUTS)
-	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/vdi \
-	    $(DESTDIR)$(PREFIX)/bin
-	$(foreach n,$(INSTALL_LIBS),$(call vdi_install_lib,$(n),$(DESTDIR)$(PREFIX)))
-	install -m 755 $(BIN)/vdi $(DESTDIR)$(PREFIX)/bin/
+	$(call vdi_install_all,$(DESTDIR)$(PREFIX),$(PREFIX))
 
 # ---- the samples ------------------------------------------------------------
 # vdi-contact: the contact sheet of `make demo` (image/ only).

@@ -1,0 +1,181 @@
+/* order.c — the O(L) back-to-front order of a VDI's boxes for a new view,
+ * with no comparison sort.
+ *
+ * Why it is valid. In the generating camera's box-column space every list
+ * is a column of boxes over one pixel cell. Take the new eye as the
+ * homogeneous point K = (X, Y, D, h) of that space (h = 0: orthographic new
+ * camera, K is the direction towards the viewer) and w its projective
+ * weight (D for a perspective generating camera, h for an orthographic
+ * one). A view ray is the segment from K to a box point B (w_B > 0); its
+ * image in the generating pixel plane is a straight line through the
+ * eye's projection (X/w, Y/w). Writing x(t) for the NDC x of K + t(B - K):
+ *   x(t) - X/w = t (dX w - X dw) / (w(t) w),   x'(t) = (dX w - X dw) / w(t)^2,
+ * so for w > 0 the ray moves monotonically away from the eye's column in x
+ * (and likewise in y); for w < 0 it moves monotonically towards it; for
+ * w = 0 it moves in the fixed direction -sign(X) (the limit of w -> 0+,
+ * an eye cell at infinity). Hence along any ray |col - c0| and |row - r0|
+ * never decrease (w > 0): drawing rows from the farthest to the nearest on
+ * each side of r0 (the two sides never share a ray), then r0, and likewise
+ * the columns within each row, draws every box a ray meets later before
+ * every box it meets earlier. For w < 0 the same sequence reversed.
+ * Within a column the depth d along a ray is monotone too: boxes entirely
+ * before the eye's depth are met from the far end (draw them near to
+ * far), boxes beyond it from the near end (draw far to near), and a box
+ * containing the eye's depth is met first by both kinds of ray (draw it
+ * last). Columns are convex, so a ray meets each column in one interval and
+ * the two levels of the order compose. */
+#include "order.h"
+
+#include <math.h>
+
+const uint8_t vdi__box_strip[14] = { 0, 1, 4, 5, 7, 1, 3, 0, 2, 4, 6, 7, 2, 3 };
+
+/* floor(v) as a cell index clamped to [-1, n]: beyond the grid on either
+ * side every cell is on one side of the eye. */
+static int32_t cell_of(double v, uint32_t n)
+{
+    if (!(v >= 0.0))          /* also NaN: any side is valid for it */
+        return -1;
+    if (v >= (double)n)
+        return (int32_t)n;
+    return (int32_t)floor(v);
+}
+
+void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
+                     uint32_t height, double depth_near, double depth_step,
+                     vdi__order_key *key)
+{
+    double w = gen_ortho ? k[3] : k[2];
+    double ex, ey;
+    if (w == 0.0) {
+        /* Direction in the pixel plane: the eye's cell is at infinity in
+         * the direction of (X, Y) (pixel rows grow downwards). */
+        key->reverse = 0;
+        key->c0 = k[0] > 0.0 ? (int32_t)width : -1;
+        key->r0 = k[1] > 0.0 ? -1 : (int32_t)height;
+    } else {
+        ex = (k[0] / w + 1.0) * 0.5 * (double)width;
+        ey = (1.0 - k[1] / w) * 0.5 * (double)height;
+        key->reverse = w < 0.0;
+        key->c0 = cell_of(ex, width);
+        key->r0 = cell_of(ey, height);
+    }
+    /* Depth: a box is before the eye when back < d_E (the eye's planar
+     * depth, code units); for a direction eye all boxes are on one side. */
+    if (k[3] > 0.0) {
+        double c = (k[2] / k[3] - depth_near) / depth_step;
+        if (!(c >= 0.0))
+            key->t = -1;
+        else if (c >= 65535.0)
+            key->t = 65535;
+        else
+            key->t = (int32_t)floor(c);
+    } else {
+        key->t = k[2] > 0.0 ? 65535 : -1;
+    }
+}
+
+void vdi__order_axis(int32_t n, int32_t c0, int reverse, uint32_t *seq)
+{
+    int32_t i, m = 0;
+    int32_t lo = c0 < 0 ? 0 : (c0 > n ? n : c0);   /* cells [0, lo) before c0 */
+    for (i = 0; i < lo; i++)
+        seq[m++] = (uint32_t)i;
+    for (i = n - 1; i > c0 && i >= 0; i--)
+        seq[m++] = (uint32_t)i;
+    if (c0 >= 0 && c0 < n)
+        seq[m++] = (uint32_t)c0;
+    if (reverse) {
+        for (i = 0; i < m / 2; i++) {
+            uint32_t t = seq[i];
+            seq[i] = seq[m - 1 - i];
+            seq[m - 1 - i] = t;
+        }
+    }
+}
+
+uint64_t vdi__order_max_runs(uint64_t boxes, uint64_t lists, uint32_t block_boxes)
+{
+    /* Runs break only where the next box lies in another block: inside a
+     * list the near-to-far part, the far-to-near part and the straddling
+     * box each cross a block boundary at most boxes/block_boxes + 1 times;
+     * and once between lists. */
+    return 2u * (boxes / block_boxes) + 4u * lists + 4u;
+}
+
+typedef struct writer {
+    uint16_t *idx16;
+    uint32_t *idx32;
+    uint64_t n;                /* indices written */
+    uint32_t block_boxes;
+    vdi__run *runs;
+    uint64_t nruns;
+} writer;
+
+static void emit(writer *w, uint64_t box)
+{
+    unsigned j;
+    if (w->idx32) {
+        uint32_t base = (uint32_t)(box * VDI__VERTICES_PER_BOX);
+        uint32_t *o = w->idx32 + w->n;
+        o[0] = base + vdi__box_strip[0];
+        for (j = 0; j < 14; j++)
+            o[1 + j] = base + vdi__box_strip[j];
+        o[15] = base + vdi__box_strip[13];
+    } else {
+        uint32_t block = (uint32_t)(box / w->block_boxes);
+        uint16_t base = (uint16_t)((box - (uint64_t)block * w->block_boxes) * VDI__VERTICES_PER_BOX);
+        uint16_t *o = w->idx16 + w->n;
+        if (w->nruns == 0 || w->runs[w->nruns - 1].block != block) {
+            vdi__run *r = &w->runs[w->nruns++];
+            r->block = block;
+            r->first = w->n;
+            r->count = 0;
+        }
+        o[0] = (uint16_t)(base + vdi__box_strip[0]);
+        for (j = 0; j < 14; j++)
+            o[1 + j] = (uint16_t)(base + vdi__box_strip[j]);
+        o[15] = (uint16_t)(base + vdi__box_strip[13]);
+        w->runs[w->nruns - 1].count += VDI__INDICES_PER_BOX;
+    }
+    w->n += VDI__INDICES_PER_BOX;
+}
+
+uint64_t vdi__order_write(uint32_t width, uint32_t height,
+                          const uint64_t *offsets, const vdi_qsegment *qs,
+                          const uint32_t *rows, const uint32_t *cols,
+                          const vdi__order_key *key, uint16_t *idx16,
+                          uint32_t *idx32, uint32_t block_boxes,
+                          vdi__run *runs, uint64_t *nruns)
+{
+    writer w;
+    uint32_t ri, ci;
+    int32_t t = key->t;
+    w.idx16 = idx16;
+    w.idx32 = idx32;
+    w.n = 0;
+    w.block_boxes = block_boxes ? block_boxes : 1;
+    w.runs = runs;
+    w.nruns = 0;
+    for (ri = 0; ri < height; ri++) {
+        uint64_t rowbase = (uint64_t)rows[ri] * width;
+        for (ci = 0; ci < width; ci++) {
+            uint64_t p = rowbase + cols[ci];
+            uint64_t b = offsets[p], e = offsets[p + 1];
+            uint64_t i, j;
+            if (b == e)
+                continue;
+            /* The depth order within a column does not depend on the
+             * side of the generating eye plane the eye is on. */
+            for (i = b; i < e && (int32_t)qs[i].back <= t; i++)
+                emit(&w, i);
+            for (j = e; j > i && (int32_t)qs[j - 1].front > t; j--)
+                emit(&w, j - 1);
+            for (; i < j; i++)
+                emit(&w, i);
+        }
+    }
+    if (nruns)
+        *nruns = w.nruns;
+    return w.n;
+}

@@ -1,0 +1,60 @@
+/* order.h — per-view back-to-front order of the boxes (private; pure CPU,
+ * unit-tested without GL). */
+#ifndef VDI_GLES2_ORDER_H
+#define VDI_GLES2_ORDER_H
+
+#include <stdint.h>
+#include "vdi.h"
+
+/* Corners of a box: i = cx + 2 cy + 4 cz (cx: right pixel edge, cy: lower
+ * pixel edge, cz: back face). One triangle strip of 14 corners covers the
+ * 6 faces with 12 triangles (strip parity as GL applies it). */
+extern const uint8_t vdi__box_strip[14];
+/* Indices per box in the index stream: the strip with its first and last
+ * corner repeated, so consecutive boxes join by degenerate triangles. */
+#define VDI__INDICES_PER_BOX 16u
+#define VDI__VERTICES_PER_BOX 8u
+
+/* What the order of one view depends on. */
+typedef struct vdi__order_key {
+    int32_t r0, c0;   /* the eye's cell; rows/columns beyond the grid allowed */
+    int reverse;      /* 1: the eye is behind the generating eye plane */
+    int32_t t;        /* depth threshold code: boxes with back <= t are before the eye */
+} vdi__order_key;
+
+/* The eye as a homogeneous point of the generating camera's box-column
+ * space Q = (x_c, y_c, d, h) (see shaders/box.vert): h = 1 for a
+ * perspective new camera (its eye point), h = 0 for an orthographic one
+ * (the direction towards the viewer). */
+void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
+                     uint32_t height, double depth_near, double depth_step,
+                     vdi__order_key *key);
+
+/* Visit order of one axis of n cells for the eye's cell c0: cells on each
+ * side of c0 from the farthest to the nearest, then c0 (reverse: the exact
+ * opposite sequence). seq has n entries. */
+void vdi__order_axis(int32_t n, int32_t c0, int reverse, uint32_t *seq);
+
+/* One draw of the 16-bit path: indices [first, first + count) of the
+ * stream address the vertices of block `block` (block_boxes boxes each). */
+typedef struct vdi__run {
+    uint32_t block;
+    uint64_t first, count;
+} vdi__run;
+
+/* Upper bound of runs the 16-bit path may need. */
+uint64_t vdi__order_max_runs(uint64_t boxes, uint64_t lists, uint32_t block_boxes);
+
+/* Writes the index stream of every box in back-to-front order: lists by
+ * rows[] then cols[], within a list by the depth threshold of key. idx16 or
+ * idx32 (exactly one non-NULL) receives VDI__INDICES_PER_BOX per box. For
+ * idx16, runs[] (vdi__order_max_runs entries) receives the draws and
+ * *nruns their count. Returns the number of indices written. */
+uint64_t vdi__order_write(uint32_t width, uint32_t height,
+                          const uint64_t *offsets, const vdi_qsegment *qs,
+                          const uint32_t *rows, const uint32_t *cols,
+                          const vdi__order_key *key, uint16_t *idx16,
+                          uint32_t *idx32, uint32_t block_boxes,
+                          vdi__run *runs, uint64_t *nruns);
+
+#endif

@@ -1,0 +1,1112 @@
+/* runtime.c — the GLES2 runtime: load (codes -> device geometry), per-view
+ * uniforms and order, draw, statistics, release/restore.
+ *
+ * GPU data per supersegment: 8 vertices (its box corners) of 12 bytes
+ * (RGBA layout) or 10 bytes (grey): the cell and corner bits (2 x u16), the
+ * corner's depth code and the other face's code (2 x u16; front and back
+ * are their min and max), the colour bytes (4 or 2 x u8). Without vertex
+ * texture fetch (optional in ES 2.0) every corner must carry its box's
+ * data. The index stream (16 indices per box, rewritten per view in
+ * back-to-front order) is 64 B (32-bit) or 32 B (16-bit) per box. */
+#include "vdi_gles2.h"
+#include "gl.h"
+#include "order.h"
+#include "shaders.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static const char *const result_strings[] = {
+    "ok",
+    "invalid argument",
+    "out of memory",
+    "GL out of memory",
+    "GL error",
+    "the context lacks a required feature",
+    "shader compile or link failed",
+    "the VDI exceeds a device or API limit",
+    "the .vdi data was rejected",
+    "GPU objects released: restore first",
+};
+typedef char vdi__gles2_result_strings_match
+    [(sizeof result_strings / sizeof result_strings[0]) == VDI_GLES2_RESULT_COUNT ? 1 : -1];
+
+const char *vdi_gles2_result_string(vdi_gles2_result r)
+{
+    if ((int)r < 0 || (int)r >= VDI_GLES2_RESULT_COUNT)
+        return "unknown result code";
+    return result_strings[r];
+}
+
+/* GL tokens of desktop GL used on a desktop context (OSMesa) only. */
+#define VDI__GL_RGBA16F 0x881A
+#define VDI__GL_HALF_FLOAT 0x140B
+
+#define VDI__MAX_BLOCK_BOXES 8192u   /* 8192 boxes x 8 corners = 65536 */
+#define VDI__STAGING_BOXES 16384u
+
+enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
+
+typedef struct box_program {
+    GLuint prog;
+    GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near;
+} box_program;
+
+struct vdi_gles2 {
+    vdi__gl gl;
+    char *ignore;                 /* copy of options.ignore_extensions */
+    int direct_opt;
+    uint32_t block_opt;
+
+    /* CPU side: the codes in row-major list order (vdi_image layout). */
+    vdi_header h;
+    uint32_t width, height;
+    uint64_t lists;
+    uint64_t *offsets;
+    vdi_qsegment *qs;
+    uint64_t total;
+    int grey, gen_ortho;
+    int sigma_gen;                /* orientation of corner space -> world */
+
+    /* Capabilities of the context. */
+    int desktop, idx32, half, highp;
+    GLint max_tex, max_viewport[2];
+    uint32_t stride, block_boxes;
+
+    /* GL objects. */
+    int released;
+    GLuint vbo, ibo, quad;
+    box_program box[2], count[2];  /* [new camera orthographic] */
+    GLuint resolve, countres;
+    GLint resolve_tex, countres_tex;
+    GLuint acc_tex, acc_fbo;       /* RGBA16F accumulation target */
+    uint32_t acc_w, acc_h;
+
+    /* Per view. */
+    void *indices;
+    uint64_t nindices;
+    vdi__run *runs;
+    uint64_t nruns, max_runs;
+    uint32_t *rows, *cols;
+    vdi__order_key key;
+    int have_key, have_view, new_ortho;
+    double view[16], proj[16];
+    int32_t vx, vy;
+    uint32_t vw, vh;
+    GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near;
+    GLenum front_face;
+
+    vdi_gles2_stats st;
+};
+
+/* ---- small helpers ------------------------------------------------------ */
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static vdi_gles2_result gl_result(vdi_gles2 *r)
+{
+    GLenum e, first = GL_NO_ERROR;
+    int guard = 0;
+    /* Drain every flag (a context may hold several), keep the worst. */
+    while ((e = r->gl.GetError()) != GL_NO_ERROR && guard++ < 16) {
+        if (first == GL_NO_ERROR || e == GL_OUT_OF_MEMORY)
+            first = e;
+    }
+    if (first == GL_NO_ERROR)
+        return VDI_GLES2_OK;
+    return first == GL_OUT_OF_MEMORY ? VDI_GLES2_ERR_GL_OUT_OF_MEMORY : VDI_GLES2_ERR_GL;
+}
+
+/* Debug builds check GL errors after every phase; release builds only
+ * where GL_OUT_OF_MEMORY can come (buffer and texture allocation). */
+#ifdef NDEBUG
+#define DEBUG_CHECK(r) VDI_GLES2_OK
+#else
+#define DEBUG_CHECK(r) gl_result(r)
+#endif
+
+static void to_float16(const double *m, GLfloat *out)
+{
+    int i;
+    for (i = 0; i < 16; i++)
+        out[i] = (GLfloat)m[i];
+}
+
+static int ignored(const vdi_gles2 *r, const char *name)
+{
+    return vdi__has_token(r->ignore, name);
+}
+
+static int has_ext(const vdi_gles2 *r, const char *exts, const char *name)
+{
+    return vdi__has_token(exts, name) && !ignored(r, name);
+}
+
+/* ---- shaders ------------------------------------------------------------ */
+
+static GLuint compile(vdi_gles2 *r, vdi__shader_id id, unsigned variant)
+{
+    const char *strs[VDI__SH_MAX_STRINGS];
+    GLsizei n = (GLsizei)vdi__shader_strings(id, variant, strs);
+    GLuint s = r->gl.CreateShader(vdi__shader_is_vertex(id) ? GL_VERTEX_SHADER
+                                                             : GL_FRAGMENT_SHADER);
+    GLint ok = 0;
+    if (!s)
+        return 0;
+    r->gl.ShaderSource(s, n, strs, NULL);
+    r->gl.CompileShader(s);
+    r->gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        r->gl.DeleteShader(s);
+        return 0;
+    }
+    return s;
+}
+
+static GLuint link(vdi_gles2 *r, vdi__shader_id vs_id, vdi__shader_id fs_id,
+                   unsigned variant, int resolve)
+{
+    GLuint vs = compile(r, vs_id, variant), fs = compile(r, fs_id, variant), p = 0;
+    GLint ok = 0;
+    if (vs && fs && (p = r->gl.CreateProgram()) != 0) {
+        r->gl.AttachShader(p, vs);
+        r->gl.AttachShader(p, fs);
+        if (resolve) {
+            r->gl.BindAttribLocation(p, 0, "a_pos");
+        } else {
+            r->gl.BindAttribLocation(p, ATTR_PIX, "a_pix");
+            r->gl.BindAttribLocation(p, ATTR_DEPTH, "a_depth");
+            r->gl.BindAttribLocation(p, ATTR_COL, "a_col");
+        }
+        r->gl.LinkProgram(p);
+        r->gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+        if (!ok) {
+            r->gl.DeleteProgram(p);
+            p = 0;
+        }
+    }
+    if (vs)
+        r->gl.DeleteShader(vs);
+    if (fs)
+        r->gl.DeleteShader(fs);
+    return p;
+}
+
+static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
+                            unsigned variant)
+{
+    bp->prog = link(r, VDI__SH_BOX_VERT, fs, variant, 0);
+    if (!bp->prog)
+        return 0;
+    bp->u_clip = r->gl.GetUniformLocation(bp->prog, "u_clip");
+    bp->u_eye = r->gl.GetUniformLocation(bp->prog, "u_eye");
+    bp->u_geye = r->gl.GetUniformLocation(bp->prog, "u_geye");
+    bp->u_k = r->gl.GetUniformLocation(bp->prog, "u_k");
+    bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
+    bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
+    return 1;
+}
+
+/* ---- capabilities --------------------------------------------------------- */
+
+static vdi_gles2_result probe(vdi_gles2 *r)
+{
+    const char *ver = (const char *)r->gl.GetString(GL_VERSION);
+    const char *exts = (const char *)r->gl.GetString(GL_EXTENSIONS);
+    GLint range[2] = { 0, 0 }, prec = 0;
+    if (!ver)
+        return VDI_GLES2_ERR_UNSUPPORTED;
+    r->desktop = strncmp(ver, "OpenGL ES", 9) != 0;
+    if (r->desktop) {
+        /* GLSL ES 1.00 shaders on desktop GL need ES2 compatibility. */
+        if (!vdi__has_token(exts, "GL_ARB_ES2_compatibility"))
+            return VDI_GLES2_ERR_UNSUPPORTED;
+        /* 32-bit indices are core desktop GL; the ES names still switch
+         * the paths off so the fallbacks are testable there too. */
+        r->idx32 = !ignored(r, "GL_OES_element_index_uint");
+        r->half = atoi(ver) >= 3 && !ignored(r, "GL_OES_texture_half_float") &&
+                  !ignored(r, "GL_EXT_color_buffer_half_float");
+    } else {
+        r->idx32 = has_ext(r, exts, "GL_OES_element_index_uint");
+        r->half = has_ext(r, exts, "GL_OES_texture_half_float") &&
+                  has_ext(r, exts, "GL_EXT_color_buffer_half_float");
+    }
+    if (r->direct_opt)
+        r->half = 0;
+    r->gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &r->max_tex);
+    r->gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, r->max_viewport);
+    r->gl.GetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &prec);
+    r->highp = prec > 0;
+    r->block_boxes = r->block_opt && r->block_opt < VDI__MAX_BLOCK_BOXES
+                         ? r->block_opt : VDI__MAX_BLOCK_BOXES;
+    (void)gl_result(r);   /* a desktop context may flag the ES-only query */
+    return VDI_GLES2_OK;
+}
+
+/* ---- geometry -------------------------------------------------------------- */
+
+/* Writes the 8 corners of every box of lists [p0, p1) (spec §5: list p is
+ * pixel (p mod W, p div W)). */
+static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
+                           uint8_t *out)
+{
+    uint64_t p, i;
+    unsigned c;
+    for (p = p0; p < p1; p++) {
+        uint16_t px = (uint16_t)(p % r->width), py = (uint16_t)(p / r->width);
+        for (i = r->offsets[p]; i < r->offsets[p + 1]; i++) {
+            const vdi_qsegment *q = &r->qs[i];
+            for (c = 0; c < VDI__VERTICES_PER_BOX; c++) {
+                uint16_t v[4];
+                v[0] = (uint16_t)(px | ((c & 1u) << 15));
+                v[1] = (uint16_t)(py | (((c >> 1) & 1u) << 15));
+                v[2] = (c & 4u) ? q->back : q->front;
+                v[3] = (c & 4u) ? q->front : q->back;
+                memcpy(out, v, sizeof v);
+                out[8] = q->r;   /* grey: L == r == g == b */
+                out[9] = r->grey ? q->a : q->g;
+                if (!r->grey) {
+                    out[10] = q->b;
+                    out[11] = q->a;
+                }
+                out += r->stride;
+            }
+        }
+    }
+}
+
+static vdi_gles2_result upload_geometry(vdi_gles2 *r)
+{
+    uint64_t vbytes = r->total * VDI__VERTICES_PER_BOX * r->stride;
+    uint64_t ibytes = r->total * VDI__INDICES_PER_BOX * (r->idx32 ? 4u : 2u);
+    uint64_t cap = VDI__STAGING_BOXES, p = 0, done = 0;
+    uint8_t *staging;
+    vdi_gles2_result res;
+    uint64_t m = 0, q;
+    /* The staging buffer must hold the longest list. */
+    for (q = 0; q < r->lists; q++)
+        if (r->offsets[q + 1] - r->offsets[q] > m)
+            m = r->offsets[q + 1] - r->offsets[q];
+    if (m > cap)
+        cap = m;
+    if (vbytes > 0x7fffffffu || ibytes > 0x7fffffffu)
+        return VDI_GLES2_ERR_LIMIT;   /* GLsizeiptr of a 32-bit device */
+    staging = (uint8_t *)malloc((size_t)(cap * VDI__VERTICES_PER_BOX * r->stride) + 1);
+    if (!staging)
+        return VDI_GLES2_ERR_NOMEM;
+    r->gl.GenBuffers(1, &r->vbo);
+    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->vbo);
+    r->gl.BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(vbytes ? vbytes : 1), NULL, GL_STATIC_DRAW);
+    if ((res = gl_result(r)) != VDI_GLES2_OK) {
+        free(staging);
+        return res;
+    }
+    while (p < r->lists) {
+        uint64_t p1 = p, n = 0;
+        while (p1 < r->lists && n + (r->offsets[p1 + 1] - r->offsets[p1]) <= cap) {
+            n += r->offsets[p1 + 1] - r->offsets[p1];
+            p1++;
+        }
+        write_vertices(r, p, p1, staging);
+        if (n)
+            r->gl.BufferSubData(GL_ARRAY_BUFFER,
+                                (GLintptr)(done * VDI__VERTICES_PER_BOX * r->stride),
+                                (GLsizeiptr)(n * VDI__VERTICES_PER_BOX * r->stride), staging);
+        done += n;
+        p = p1;
+    }
+    free(staging);
+    /* The index buffer is allocated once; each view rewrites it in place
+     * (a fresh glBufferData per frame is what is slow). */
+    r->gl.GenBuffers(1, &r->ibo);
+    r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
+    r->gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(ibytes ? ibytes : 1), NULL,
+                     GL_DYNAMIC_DRAW);
+    if ((res = gl_result(r)) != VDI_GLES2_OK)
+        return res;
+    {
+        static const GLfloat tri[6] = { -1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f };
+        r->gl.GenBuffers(1, &r->quad);
+        r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
+        r->gl.BufferData(GL_ARRAY_BUFFER, sizeof tri, tri, GL_STATIC_DRAW);
+    }
+    return gl_result(r);
+}
+
+/* ---- the accumulation target ----------------------------------------------- */
+
+static void delete_target(vdi_gles2 *r)
+{
+    if (r->acc_fbo)
+        r->gl.DeleteFramebuffers(1, &r->acc_fbo);
+    if (r->acc_tex)
+        r->gl.DeleteTextures(1, &r->acc_tex);
+    r->acc_fbo = r->acc_tex = 0;
+    r->acc_w = r->acc_h = 0;
+}
+
+/* (Re)allocates the RGBA16F target when the viewport size changes (never
+ * per frame). Falls back to direct drawing when it is not renderable. */
+static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t w, uint32_t h)
+{
+    GLint prev = 0;
+    GLenum status;
+    vdi_gles2_result res;
+    if (!r->half || (r->acc_tex && r->acc_w == w && r->acc_h == h))
+        return VDI_GLES2_OK;
+    delete_target(r);
+    if (w > (uint32_t)r->max_tex || h > (uint32_t)r->max_tex) {
+        r->half = 0;
+        return VDI_GLES2_OK;
+    }
+    r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
+    r->gl.GenTextures(1, &r->acc_tex);
+    r->gl.ActiveTexture(GL_TEXTURE0);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->acc_tex);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    if (r->desktop)
+        r->gl.TexImage2D(GL_TEXTURE_2D, 0, VDI__GL_RGBA16F, (GLsizei)w, (GLsizei)h, 0,
+                         GL_RGBA, VDI__GL_HALF_FLOAT, NULL);
+    else
+        r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)w, (GLsizei)h, 0, GL_RGBA,
+                         GL_HALF_FLOAT_OES, NULL);
+    if ((res = gl_result(r)) != VDI_GLES2_OK) {
+        delete_target(r);
+        r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
+        if (res == VDI_GLES2_ERR_GL_OUT_OF_MEMORY)
+            return res;
+        r->half = 0;
+        return VDI_GLES2_OK;
+    }
+    r->gl.GenFramebuffers(1, &r->acc_fbo);
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
+    r->gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
+                               r->acc_tex, 0);
+    status = r->gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+        delete_target(r);
+        r->half = 0;   /* the tested RGBA8 fallback: draw directly */
+    } else {
+        r->acc_w = w;
+        r->acc_h = h;
+    }
+    return gl_result(r);
+}
+
+/* ---- creation ---------------------------------------------------------------- */
+
+static vdi_gles2_result build_gl(vdi_gles2 *r)
+{
+    unsigned variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) | (r->grey ? VDI__SH_GREY : 0u);
+    vdi_gles2_result res;
+    int i;
+    if ((res = probe(r)) != VDI_GLES2_OK)
+        return res;
+    r->stride = r->grey ? 10u : 12u;
+    for (i = 0; i < 2; i++) {
+        unsigned v = variant | (i ? VDI__SH_NEW_ORTHO : 0u);
+        if (!make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
+            !make_box_program(r, &r->count[i], VDI__SH_COUNT_FRAG, v))
+            return VDI_GLES2_ERR_SHADER;
+    }
+    r->resolve = link(r, VDI__SH_RESOLVE_VERT, VDI__SH_RESOLVE_FRAG, 0, 1);
+    r->countres = link(r, VDI__SH_RESOLVE_VERT, VDI__SH_COUNTRES_FRAG, 0, 1);
+    if (!r->resolve || !r->countres)
+        return VDI_GLES2_ERR_SHADER;
+    r->resolve_tex = r->gl.GetUniformLocation(r->resolve, "u_tex");
+    r->countres_tex = r->gl.GetUniformLocation(r->countres, "u_tex");
+    if ((res = upload_geometry(r)) != VDI_GLES2_OK)
+        return res;
+    return DEBUG_CHECK(r);
+}
+
+static void delete_gl(vdi_gles2 *r)
+{
+    int i;
+    if (r->vbo)
+        r->gl.DeleteBuffers(1, &r->vbo);
+    if (r->ibo)
+        r->gl.DeleteBuffers(1, &r->ibo);
+    if (r->quad)
+        r->gl.DeleteBuffers(1, &r->quad);
+    for (i = 0; i < 2; i++) {
+        if (r->box[i].prog)
+            r->gl.DeleteProgram(r->box[i].prog);
+        if (r->count[i].prog)
+            r->gl.DeleteProgram(r->count[i].prog);
+    }
+    if (r->resolve)
+        r->gl.DeleteProgram(r->resolve);
+    if (r->countres)
+        r->gl.DeleteProgram(r->countres);
+    delete_target(r);
+}
+
+static void forget_gl(vdi_gles2 *r)
+{
+    r->vbo = r->ibo = r->quad = 0;
+    memset(r->box, 0, sizeof r->box);
+    memset(r->count, 0, sizeof r->count);
+    r->resolve = r->countres = 0;
+    r->acc_tex = r->acc_fbo = 0;
+    r->acc_w = r->acc_h = 0;
+}
+
+/* Orientation of the map from corner space (cx, cy, cz) to world space,
+ * from the actual corners of the middle cell (robust to any matrices). */
+static int corner_orientation(const vdi_gles2 *r, const double qworld[16])
+{
+    double c[4][3], d = r->h.depth_near + 0.25 * (r->h.depth_far - r->h.depth_near);
+    double dd = 0.5 * (r->h.depth_far - r->h.depth_near);
+    double x0 = 0.0, y1 = 0.0, dx = 2.0 / r->width, dy = 2.0 / r->height;
+    double e1[3], e2[3], e3[3], det;
+    int k, j;
+    for (k = 0; k < 4; k++) {
+        double xc = x0 + ((k == 1) ? dx : 0.0), yc = y1 - ((k == 2) ? dy : 0.0);
+        double dz = d + ((k == 3) ? dd : 0.0);
+        double w = r->gen_ortho ? 1.0 : dz;
+        double q[4], o[4];
+        q[0] = xc * w; q[1] = yc * w; q[2] = dz; q[3] = 1.0;
+        vdi_mat4_transform(qworld, q, o);
+        for (j = 0; j < 3; j++)
+            c[k][j] = o[j] / o[3];
+    }
+    for (j = 0; j < 3; j++) {
+        e1[j] = c[1][j] - c[0][j];
+        e2[j] = c[2][j] - c[0][j];
+        e3[j] = c[3][j] - c[0][j];
+    }
+    det = e1[0] * (e2[1] * e3[2] - e2[2] * e3[1]) - e1[1] * (e2[0] * e3[2] - e2[2] * e3[0]) +
+          e1[2] * (e2[0] * e3[1] - e2[1] * e3[0]);
+    return det < 0.0 ? -1 : 1;
+}
+
+/* A (Q -> generating clip): x_c, y_c pass through; z_c = -P22 d + P23 h;
+ * w_c = d (perspective) or h (orthographic). */
+static void q_to_clip(const vdi_header *h, int ortho, double a[16])
+{
+    memset(a, 0, 16 * sizeof *a);
+    a[0] = 1.0;
+    a[5] = 1.0;
+    a[10] = -h->proj[10];
+    a[14] = h->proj[14];
+    if (ortho)
+        a[15] = 1.0;
+    else
+        a[11] = 1.0;
+}
+
+/* Q -> generating eye space and Q -> world. */
+static int q_maps(const vdi_header *h, int ortho, double qeye[16], double qworld[16])
+{
+    double a[16], pinv[16], vinv[16];
+    if (!vdi_mat4_invert(h->proj, pinv) || !vdi_mat4_invert(h->view, vinv))
+        return 0;
+    q_to_clip(h, ortho, a);
+    vdi_mat4_mul(pinv, a, qeye);
+    vdi_mat4_mul(vinv, qeye, qworld);
+    return 1;
+}
+
+static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt)
+{
+    double qeye[16], qworld[16];
+    vdi_gles2_result res;
+    uint64_t nidx;
+    size_t isz;
+    if (opt && opt->ignore_extensions) {
+        size_t n = strlen(opt->ignore_extensions);
+        r->ignore = (char *)malloc(n + 1);
+        if (!r->ignore)
+            return VDI_GLES2_ERR_NOMEM;
+        memcpy(r->ignore, opt->ignore_extensions, n + 1);
+    }
+    r->direct_opt = opt ? opt->direct : 0;
+    r->block_opt = opt ? opt->batch_boxes : 0;
+    if (!vdi__gl_load(&r->gl, opt ? opt->get_proc_address : NULL,
+                      opt ? opt->get_proc_user : NULL))
+        return VDI_GLES2_ERR_UNSUPPORTED;
+    r->gen_ortho = r->h.projection == VDI_ORTHOGRAPHIC;
+    r->grey = (r->h.layout & VDI_LAYOUT_GREY) != 0;
+    if (!q_maps(&r->h, r->gen_ortho, qeye, qworld) ||
+        !(r->h.depth_far > r->h.depth_near))
+        return VDI_GLES2_ERR_ARG;
+    r->sigma_gen = corner_orientation(r, qworld);
+    /* The corner bit is bit 15 of the cell coordinate; 8 corners per box
+     * must be addressable by 32-bit indices. */
+    if (r->width > 32768u || r->height > 32768u ||
+        r->total > (UINT64_C(1) << 29))
+        return VDI_GLES2_ERR_LIMIT;
+    nidx = r->total * VDI__INDICES_PER_BOX;
+    r->rows = (uint32_t *)malloc(sizeof(uint32_t) * r->height);
+    r->cols = (uint32_t *)malloc(sizeof(uint32_t) * r->width);
+    if (!r->rows || !r->cols)
+        return VDI_GLES2_ERR_NOMEM;
+    if ((res = build_gl(r)) != VDI_GLES2_OK)
+        return res;
+    isz = (size_t)(nidx * (r->idx32 ? 4u : 2u));
+    if ((uint64_t)isz != nidx * (r->idx32 ? 4u : 2u))
+        return VDI_GLES2_ERR_LIMIT;
+    r->indices = malloc(isz ? isz : 1);
+    r->max_runs = vdi__order_max_runs(r->total, r->lists, r->block_boxes);
+    r->runs = (vdi__run *)malloc(sizeof(vdi__run) * (size_t)r->max_runs);
+    if (!r->indices || !r->runs)
+        return VDI_GLES2_ERR_NOMEM;
+    return VDI_GLES2_OK;
+}
+
+static vdi_gles2 *alloc_renderer(const vdi_header *h, uint64_t total)
+{
+    vdi_gles2 *r = (vdi_gles2 *)calloc(1, sizeof *r);
+    uint64_t lists;
+    if (!r)
+        return NULL;
+    r->h = *h;
+    r->width = h->width;
+    r->height = h->height;
+    lists = (uint64_t)h->width * h->height;
+    r->lists = lists;
+    r->total = total;
+    r->offsets = (uint64_t *)malloc(sizeof(uint64_t) * (size_t)(lists + 1));
+    r->qs = (vdi_qsegment *)malloc(sizeof(vdi_qsegment) * (size_t)(total ? total : 1));
+    if (!r->offsets || !r->qs) {
+        free(r->offsets);
+        free(r->qs);
+        free(r);
+        return NULL;
+    }
+    return r;
+}
+
+static void free_cpu(vdi_gles2 *r)
+{
+    free(r->ignore);
+    free(r->offsets);
+    free(r->qs);
+    free(r->rows);
+    free(r->cols);
+    free(r->indices);
+    free(r->runs);
+    free(r);
+}
+
+vdi_gles2_result vdi_gles2_create(const vdi_image *img, const vdi_gles2_options *opt,
+                                  vdi_gles2 **out)
+{
+    vdi_gles2 *r;
+    vdi_gles2_result res;
+    uint64_t i, lists;
+    double t0 = now_ms();
+    if (!img || !out || !img->offsets || (!img->qseg && !img->seg && img->count))
+        return VDI_GLES2_ERR_ARG;
+    *out = NULL;
+    lists = (uint64_t)img->h.width * img->h.height;
+    if (img->h.width == 0 || img->h.height == 0 || img->offsets[lists] != img->count)
+        return VDI_GLES2_ERR_ARG;
+    if (lists > (uint64_t)32768 * 32768 || img->count > (UINT64_C(1) << 29))
+        return VDI_GLES2_ERR_LIMIT;
+    r = alloc_renderer(&img->h, img->count);
+    if (!r)
+        return VDI_GLES2_ERR_NOMEM;
+    memcpy(r->offsets, img->offsets, sizeof(uint64_t) * (size_t)(lists + 1));
+    for (i = 0; i < lists; i++) {
+        if (img->offsets[i] > img->offsets[i + 1]) {
+            free_cpu(r);
+            return VDI_GLES2_ERR_ARG;
+        }
+    }
+    if (img->qseg) {
+        memcpy(r->qs, img->qseg, sizeof(vdi_qsegment) * (size_t)img->count);
+    } else {
+        for (i = 0; i < img->count; i++) {   /* spec §6, §7 */
+            const vdi_segment *s = &img->seg[i];
+            vdi_qsegment *q = &r->qs[i];
+            q->front = vdi_depth_encode(&img->h, s->front);
+            q->back = vdi_depth_encode(&img->h, s->back);
+            q->r = vdi_colour_encode(s->r);
+            q->g = vdi_colour_encode(s->g);
+            q->b = vdi_colour_encode(s->b);
+            q->a = vdi_alpha_encode(s->a);
+        }
+    }
+    if ((res = finish_create(r, opt)) != VDI_GLES2_OK) {
+        vdi_gles2_destroy(r);
+        return res;
+    }
+    r->st.load_ms = now_ms() - t0;
+    *out = r;
+    return VDI_GLES2_OK;
+}
+
+vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
+                                              const vdi_read_options *ropt,
+                                              const vdi_gles2_options *opt,
+                                              vdi_gles2 **out, vdi_error *err)
+{
+    vdi_reader *rd = NULL;
+    vdi_gles2 *r = NULL;
+    vdi_gles2_result res = VDI_GLES2_ERR_FORMAT;
+    const vdi_header *h;
+    uint32_t *counts = NULL;
+    vdi_qsegment *tmp = NULL;
+    uint64_t total, lists, cursor = 0, p;
+    uint32_t nt, i;
+    double t0 = now_ms();
+    if (!data || !out)
+        return VDI_GLES2_ERR_ARG;
+    *out = NULL;
+    if (vdi_reader_open(data, size, ropt, &rd, err) != VDI_OK)
+        return VDI_GLES2_ERR_FORMAT;
+    h = vdi_reader_header(rd);
+    total = vdi_reader_supersegments(rd);
+    lists = (uint64_t)h->width * h->height;
+    if (lists > (uint64_t)32768 * 32768 || total > (UINT64_C(1) << 29)) {
+        vdi_reader_close(rd);
+        return VDI_GLES2_ERR_LIMIT;
+    }
+    r = alloc_renderer(h, total);
+    counts = (uint32_t *)calloc((size_t)lists, sizeof *counts);
+    tmp = (vdi_qsegment *)malloc(sizeof *tmp * (size_t)(total ? total : 1));
+    if (!r || !counts || !tmp) {
+        res = VDI_GLES2_ERR_NOMEM;
+        goto fail;
+    }
+    /* Pass 1: decode each present tile once; its codes go, tile-major, to
+     * tmp and its list lengths to counts. Absent tiles are empty lists. */
+    nt = vdi_reader_tile_count(rd);
+    for (i = 0; i < nt; i++) {
+        vdi_tile t;
+        uint32_t x, y;
+        if (vdi_reader_decode_tile(rd, i, &t, err) != VDI_OK)
+            goto fail;
+        if (t.info.x0 + t.info.w > h->width || t.info.y0 + t.info.h > h->height ||
+            t.info.supersegments > total - cursor)
+            goto fail;
+        for (y = 0; y < t.info.h; y++)
+            for (x = 0; x < t.info.w; x++)
+                counts[(uint64_t)(t.info.y0 + y) * h->width + t.info.x0 + x] =
+                    t.counts[(uint64_t)y * t.info.w + x];
+        memcpy(tmp + cursor, t.qseg, sizeof *tmp * (size_t)t.info.supersegments);
+        cursor += t.info.supersegments;
+    }
+    if (cursor != total)
+        goto fail;
+    r->offsets[0] = 0;
+    for (p = 0; p < lists; p++) {
+        r->offsets[p + 1] = r->offsets[p] + counts[p];
+        if (r->offsets[p + 1] > total)
+            goto fail;
+    }
+    if (r->offsets[lists] != total)
+        goto fail;
+    /* Pass 2: the codes into row-major list order (no second decode). */
+    cursor = 0;
+    for (i = 0; i < nt; i++) {
+        vdi_tile_info ti;
+        uint32_t x, y;
+        if (vdi_reader_tile_info(rd, i, &ti) != VDI_OK)
+            goto fail;
+        for (y = 0; y < ti.h; y++)
+            for (x = 0; x < ti.w; x++) {
+                uint64_t q = (uint64_t)(ti.y0 + y) * h->width + ti.x0 + x;
+                memcpy(r->qs + r->offsets[q], tmp + cursor, sizeof *tmp * counts[q]);
+                cursor += counts[q];
+            }
+    }
+    free(tmp);
+    free(counts);
+    tmp = NULL;
+    counts = NULL;
+    vdi_reader_close(rd);
+    rd = NULL;
+    if ((res = finish_create(r, opt)) != VDI_GLES2_OK) {
+        vdi_gles2_destroy(r);
+        return res;
+    }
+    r->st.load_ms = now_ms() - t0;
+    *out = r;
+    return VDI_GLES2_OK;
+fail:
+    free(tmp);
+    free(counts);
+    if (r)
+        free_cpu(r);
+    if (rd)
+        vdi_reader_close(rd);
+    return res;
+}
+
+/* ---- per view ------------------------------------------------------------------- */
+
+static double det3(const double m[16])
+{
+    return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
+           m[8] * (m[1] * m[6] - m[5] * m[2]);
+}
+
+static vdi_gles2_result write_order(vdi_gles2 *r)
+{
+    double t0 = now_ms(), t1;
+    vdi__order_axis((int32_t)r->height, r->key.r0, r->key.reverse, r->rows);
+    vdi__order_axis((int32_t)r->width, r->key.c0, r->key.reverse, r->cols);
+    r->nindices = vdi__order_write(r->width, r->height, r->offsets, r->qs, r->rows, r->cols,
+                                   &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
+                                   r->idx32 ? (uint32_t *)r->indices : NULL,
+                                   r->block_boxes, r->runs, &r->nruns);
+    t1 = now_ms();
+    if (r->nindices) {
+        r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
+        r->gl.BufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0,
+                            (GLsizeiptr)(r->nindices * (r->idx32 ? 4u : 2u)), r->indices);
+    }
+    r->st.order_ms = t1 - t0;
+    r->st.upload_ms = now_ms() - t1;
+    return DEBUG_CHECK(r);
+}
+
+vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
+                                    const double proj[16], int32_t x, int32_t y,
+                                    uint32_t width, uint32_t height)
+{
+    double qeye[16], qworld[16], m[16], pv[16], k[4], e[4], c[4];
+    vdi__order_key key;
+    vdi_gles2_result res;
+    int i, ortho;
+    if (!r || !view || !proj || width == 0 || height == 0)
+        return VDI_GLES2_ERR_ARG;
+    if (r->released)
+        return VDI_GLES2_ERR_RELEASED;
+    for (i = 0; i < 16; i++)
+        if (!isfinite(view[i]) || !isfinite(proj[i]))
+            return VDI_GLES2_ERR_ARG;
+    if (width > (uint32_t)r->max_viewport[0] || height > (uint32_t)r->max_viewport[1])
+        return VDI_GLES2_ERR_LIMIT;
+    ortho = proj[3] == 0.0 && proj[7] == 0.0 && proj[11] == 0.0 && proj[15] == 1.0;
+    memcpy(r->view, view, sizeof r->view);
+    memcpy(r->proj, proj, sizeof r->proj);
+    r->vx = x;
+    r->vy = y;
+    r->vw = width;
+    r->vh = height;
+    r->new_ortho = ortho;
+    q_maps(&r->h, r->gen_ortho, qeye, qworld);
+    vdi_mat4_mul(view, qworld, m);
+    to_float16(m, r->u_eye);
+    vdi_mat4_mul(proj, m, pv);
+    to_float16(pv, r->u_clip);
+    to_float16(qeye, r->u_geye);
+    /* The new eye in Q: a point (perspective) or, for an orthographic
+     * camera, the direction towards the viewer (row 2 of the view). */
+    if (ortho) {
+        double d[4];
+        d[0] = view[2];
+        d[1] = view[6];
+        d[2] = view[10];
+        d[3] = 0.0;
+        vdi_mat4_transform(r->h.view, d, e);
+    } else {
+        double eye[3], p4[4];
+        vdi_view_eye(view, eye);
+        p4[0] = eye[0];
+        p4[1] = eye[1];
+        p4[2] = eye[2];
+        p4[3] = 1.0;
+        vdi_mat4_transform(r->h.view, p4, e);
+    }
+    vdi_mat4_transform(r->h.proj, e, c);
+    k[0] = c[0];
+    k[1] = c[1];
+    k[2] = -e[2];
+    k[3] = ortho ? 0.0 : 1.0;
+    for (i = 0; i < 4; i++)
+        r->u_k[i] = (GLfloat)k[i];
+    r->u_grid[0] = (GLfloat)(2.0 / r->width);
+    r->u_grid[1] = (GLfloat)(2.0 / r->height);
+    r->u_grid[2] = (GLfloat)r->h.depth_near;
+    r->u_grid[3] = (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0);
+    /* Near plane: NDC z = -1 (the CPU reference starts its rays there). */
+    r->u_near = (GLfloat)(ortho ? (proj[14] + 1.0) / proj[10] : proj[14] / (proj[10] - 1.0));
+    {
+        /* Strip parity makes the index-space-outward triangles clockwise
+         * (-1); times the corner-to-world and the world-to-window
+         * orientations. Culling GL_FRONT then keeps the back faces. */
+        double sn = det3(view) * proj[0] * proj[5];
+        int sigma = -1 * r->sigma_gen * (sn < 0.0 ? -1 : 1);
+        r->front_face = sigma > 0 ? GL_CCW : GL_CW;
+    }
+    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
+                    (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
+    r->have_view = 1;
+    if ((res = ensure_target(r, width, height)) != VDI_GLES2_OK)
+        return res;
+    /* Only the work the view change needs: the order depends on the eye's
+     * cell, its side of the generating eye plane and its depth code. */
+    if (r->have_key && key.r0 == r->key.r0 && key.c0 == r->key.c0 &&
+        key.reverse == r->key.reverse && key.t == r->key.t) {
+        r->st.reordered = 0;
+        r->st.order_ms = 0.0;
+        r->st.upload_ms = 0.0;
+        return VDI_GLES2_OK;
+    }
+    r->key = key;
+    r->have_key = 1;
+    r->st.reordered = 1;
+    return write_order(r);
+}
+
+static void bind_box_program(vdi_gles2 *r, const box_program *bp)
+{
+    r->gl.UseProgram(bp->prog);
+    r->gl.UniformMatrix4fv(bp->u_clip, 1, GL_FALSE, r->u_clip);
+    r->gl.UniformMatrix4fv(bp->u_eye, 1, GL_FALSE, r->u_eye);
+    r->gl.UniformMatrix4fv(bp->u_geye, 1, GL_FALSE, r->u_geye);
+    r->gl.Uniform4f(bp->u_k, r->u_k[0], r->u_k[1], r->u_k[2], r->u_k[3]);
+    r->gl.Uniform4f(bp->u_grid, r->u_grid[0], r->u_grid[1], r->u_grid[2], r->u_grid[3]);
+    if (bp->u_near >= 0)
+        r->gl.Uniform1f(bp->u_near, r->u_near);
+}
+
+static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
+{
+    uintptr_t base = (uintptr_t)(first_box * VDI__VERTICES_PER_BOX * r->stride);
+    GLsizei s = (GLsizei)r->stride;
+    r->gl.VertexAttribPointer(ATTR_PIX, 2, GL_UNSIGNED_SHORT, GL_FALSE, s, (const void *)base);
+    r->gl.VertexAttribPointer(ATTR_DEPTH, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
+                              (const void *)(base + 4));
+    r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
+                              (const void *)(base + 8));
+}
+
+/* The boxes with the bound program, in the current order. */
+static void draw_boxes(vdi_gles2 *r)
+{
+    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->vbo);
+    r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
+    r->gl.EnableVertexAttribArray(ATTR_PIX);
+    r->gl.EnableVertexAttribArray(ATTR_DEPTH);
+    r->gl.EnableVertexAttribArray(ATTR_COL);
+    r->st.draw_calls = 0;
+    if (r->nindices == 0) {
+        /* nothing */
+    } else if (r->idx32) {
+        attrib_pointers(r, 0);
+        r->gl.DrawElements(GL_TRIANGLE_STRIP, (GLsizei)r->nindices, GL_UNSIGNED_INT, 0);
+        r->st.draw_calls = 1;
+    } else {
+        uint64_t i;
+        for (i = 0; i < r->nruns; i++) {
+            const vdi__run *run = &r->runs[i];
+            attrib_pointers(r, (uint64_t)run->block * r->block_boxes);
+            r->gl.DrawElements(GL_TRIANGLE_STRIP, (GLsizei)run->count, GL_UNSIGNED_SHORT,
+                               (const void *)(uintptr_t)(run->first * 2u));
+        }
+        r->st.draw_calls = (uint32_t)r->nruns;
+    }
+    r->gl.DisableVertexAttribArray(ATTR_PIX);
+    r->gl.DisableVertexAttribArray(ATTR_DEPTH);
+    r->gl.DisableVertexAttribArray(ATTR_COL);
+}
+
+static void common_state(vdi_gles2 *r)
+{
+    r->gl.Disable(GL_DEPTH_TEST);
+    r->gl.Disable(GL_STENCIL_TEST);
+    r->gl.Disable(GL_DITHER);
+    r->gl.Enable(GL_BLEND);
+    r->gl.BlendEquation(GL_FUNC_ADD);
+    r->gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
+static void fullscreen(vdi_gles2 *r, GLuint prog, GLint tex_loc, GLuint tex)
+{
+    r->gl.Disable(GL_CULL_FACE);
+    r->gl.UseProgram(prog);
+    r->gl.ActiveTexture(GL_TEXTURE0);
+    r->gl.BindTexture(GL_TEXTURE_2D, tex);
+    r->gl.Uniform1i(tex_loc, 0);
+    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
+    r->gl.EnableVertexAttribArray(0);
+    r->gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, 0);
+    r->gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    r->gl.DisableVertexAttribArray(0);
+}
+
+vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
+{
+    GLint prev = 0;
+    double t0 = now_ms();
+    vdi_gles2_result res;
+    if (!r)
+        return VDI_GLES2_ERR_ARG;
+    if (r->released)
+        return VDI_GLES2_ERR_RELEASED;
+    if (!r->have_view)
+        return VDI_GLES2_ERR_ARG;
+    r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
+    common_state(r);
+    if (r->half && r->acc_fbo) {
+        r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
+        r->gl.Viewport(0, 0, (GLsizei)r->vw, (GLsizei)r->vh);
+        r->gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+        r->gl.Clear(GL_COLOR_BUFFER_BIT);
+    } else {
+        r->gl.Viewport(r->vx, r->vy, (GLsizei)r->vw, (GLsizei)r->vh);
+    }
+    /* Premultiplied "over", back to front. */
+    r->gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    r->gl.Enable(GL_CULL_FACE);
+    r->gl.CullFace(GL_FRONT);
+    r->gl.FrontFace(r->front_face);
+    bind_box_program(r, &r->box[r->new_ortho]);
+    draw_boxes(r);
+    if (r->half && r->acc_fbo) {
+        uint32_t calls = r->st.draw_calls;
+        r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
+        r->gl.Viewport(r->vx, r->vy, (GLsizei)r->vw, (GLsizei)r->vh);
+        fullscreen(r, r->resolve, r->resolve_tex, r->acc_tex);
+        r->st.draw_calls = calls + 1;
+    }
+    r->gl.Disable(GL_CULL_FACE);
+    r->st.draw_ms = now_ms() - t0;
+    res = DEBUG_CHECK(r);
+    return res;
+}
+
+vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
+                                           uint64_t *covered_pixels)
+{
+    GLint prev = 0;
+    GLuint tex8 = 0, fbo8 = 0;
+    uint8_t *px;
+    uint64_t f = 0, cov = 0, i, n;
+    vdi_gles2_result res;
+    if (!r || !fragments || !covered_pixels)
+        return VDI_GLES2_ERR_ARG;
+    if (r->released)
+        return VDI_GLES2_ERR_RELEASED;
+    if (!r->have_view)
+        return VDI_GLES2_ERR_ARG;
+    if (!r->half || !r->acc_fbo)
+        return VDI_GLES2_ERR_UNSUPPORTED;
+    n = (uint64_t)r->vw * r->vh;
+    px = (uint8_t *)malloc((size_t)(n * 4));
+    if (!px)
+        return VDI_GLES2_ERR_NOMEM;
+    r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
+    common_state(r);
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
+    r->gl.Viewport(0, 0, (GLsizei)r->vw, (GLsizei)r->vh);
+    r->gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    r->gl.Clear(GL_COLOR_BUFFER_BIT);
+    r->gl.BlendFunc(GL_ONE, GL_ONE);
+    r->gl.Enable(GL_CULL_FACE);
+    r->gl.CullFace(GL_FRONT);
+    r->gl.FrontFace(r->front_face);
+    bind_box_program(r, &r->count[r->new_ortho]);
+    draw_boxes(r);
+    /* Counts (exact up to 2048) into two bytes of an RGBA8 texture. */
+    r->gl.GenTextures(1, &tex8);
+    r->gl.BindTexture(GL_TEXTURE_2D, tex8);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)r->vw, (GLsizei)r->vh, 0, GL_RGBA,
+                     GL_UNSIGNED_BYTE, NULL);
+    r->gl.GenFramebuffers(1, &fbo8);
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, fbo8);
+    r->gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex8, 0);
+    r->gl.Disable(GL_BLEND);
+    fullscreen(r, r->countres, r->countres_tex, r->acc_tex);
+    r->gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    r->gl.ReadPixels(0, 0, (GLsizei)r->vw, (GLsizei)r->vh, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
+    r->gl.DeleteFramebuffers(1, &fbo8);
+    r->gl.DeleteTextures(1, &tex8);
+    r->gl.Enable(GL_BLEND);
+    for (i = 0; i < n; i++) {
+        uint64_t c = px[4 * i] + 256u * px[4 * i + 1];
+        f += c;
+        cov += c > 0;
+    }
+    free(px);
+    *fragments = f;
+    *covered_pixels = cov;
+    res = gl_result(r);
+    return res;
+}
+
+vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
+{
+    uint64_t vb, ib;
+    if (!r || !st)
+        return VDI_GLES2_ERR_ARG;
+    *st = r->st;
+    vb = r->total * VDI__VERTICES_PER_BOX * r->stride;
+    ib = r->total * VDI__INDICES_PER_BOX * (r->idx32 ? 4u : 2u);
+    st->supersegments = r->total;
+    st->gpu_bytes = vb + ib + (uint64_t)r->acc_w * r->acc_h * 8u;
+    st->gpu_bytes_per_supersegment = r->total ? (double)(vb + ib) / (double)r->total : 0.0;
+    st->vertex_bytes = r->stride;
+    st->index_bits = r->idx32 ? 32 : 16;
+    st->half_float_target = r->half && r->acc_fbo;
+    st->highp_fragment = r->highp;
+    st->desktop_gl = r->desktop;
+    return VDI_GLES2_OK;
+}
+
+void vdi_gles2_release(vdi_gles2 *r, int context_lost)
+{
+    if (!r || r->released)
+        return;
+    if (!context_lost)
+        delete_gl(r);
+    forget_gl(r);
+    r->released = 1;
+}
+
+vdi_gles2_result vdi_gles2_restore(vdi_gles2 *r)
+{
+    vdi_gles2_result res;
+    if (!r)
+        return VDI_GLES2_ERR_ARG;
+    if (!r->released)
+        return VDI_GLES2_OK;
+    r->released = 0;
+    /* The CPU-side index array was sized for the old context's index
+     * width: a new context that adds 32-bit indices keeps 16-bit ones
+     * (the ibo is then larger than needed, never smaller). */
+    {
+        int idx32 = r->idx32;
+        if ((res = build_gl(r)) != VDI_GLES2_OK) {
+            delete_gl(r);
+            forget_gl(r);
+            r->released = 1;
+            return res;
+        }
+        if (!idx32)
+            r->idx32 = 0;
+    }
+    r->have_key = 0;
+    if (r->have_view)
+        return vdi_gles2_set_view(r, r->view, r->proj, r->vx, r->vy, r->vw, r->vh);
+    return VDI_GLES2_OK;
+}
+
+void vdi_gles2_destroy(vdi_gles2 *r)
+{
+    if (!r)
+        return;
+    if (!r->released)
+        delete_gl(r);
+    free_cpu(r);
+}

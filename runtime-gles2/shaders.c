@@ -1,0 +1,46 @@
+/* shaders.c — variants of the embedded shader texts. The same strings go
+ * to glShaderSource and, through tests/gles2/dump_shaders, to
+ * glslangValidator in make test. */
+#include "shaders.h"
+#include "shaders_gen.h"   /* generated from shaders/ by runtime-gles2/module.mk */
+
+static const char *const *const sources[VDI__SH_COUNT] = {
+    vdi__src_box_vert, vdi__src_box_frag, vdi__src_count_frag,
+    vdi__src_resolve_vert, vdi__src_resolve_frag, vdi__src_countres_frag
+};
+static const char *const names[VDI__SH_COUNT] = {
+    "box.vert", "box.frag", "count.frag", "resolve.vert", "resolve.frag",
+    "countres.frag"
+};
+
+size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
+                           const char **strs)
+{
+    size_t n = 0, i;
+    const char *const *src;
+    if ((int)id < 0 || id >= VDI__SH_COUNT)
+        return 0;
+    src = sources[id];
+    strs[n++] = "#version 100\n";
+    if (variant & VDI__SH_GEN_ORTHO)
+        strs[n++] = "#define GEN_ORTHO 1\n";
+    if (variant & VDI__SH_NEW_ORTHO)
+        strs[n++] = "#define NEW_ORTHO 1\n";
+    if (variant & VDI__SH_GREY)
+        strs[n++] = "#define GREY 1\n";
+    for (i = 0; src[i] && n < VDI__SH_MAX_STRINGS; i++)
+        strs[n++] = src[i];
+    return n;
+}
+
+int vdi__shader_is_vertex(vdi__shader_id id)
+{
+    return id == VDI__SH_BOX_VERT || id == VDI__SH_RESOLVE_VERT;
+}
+
+const char *vdi__shader_name(vdi__shader_id id)
+{
+    if ((int)id < 0 || id >= VDI__SH_COUNT)
+        return "?";
+    return names[id];
+}

@@ -1,0 +1,99 @@
+// box.vert -- one corner of a supersegment's frustum, GLSL ES 1.00.
+// The runtime prepends "#version 100" and the variant defines:
+//   GEN_ORTHO  the generating camera is orthographic (else perspective)
+//   NEW_ORTHO  the new camera is orthographic (else perspective)
+//   GREY       L+A layout: a_col is (L, A) and r = g = b = L
+// Q is the box-column space of the generating camera: Q = (x_c, y_c, d, h)
+// with x_c, y_c its clip coordinates, d the planar eye depth and h the
+// homogeneous coordinate of the world point (1 for points, 0 for
+// directions). Every box constraint (x0 w <= x_c <= x1 w, y0 w <= y_c <=
+// y1 w, front h <= d <= back h; w = d in perspective, h in ortho) is linear
+// in Q, hence in world space, so interpolated varyings stay exact.
+attribute vec2 a_pix;    // cell x + 32768 cx, cell y + 32768 cy
+attribute vec2 a_depth;  // depth code of this corner, code of the other face
+attribute vec4 a_col;    // r, g, b, a as normalized bytes (GREY: L, a)
+
+uniform mat4 u_clip;     // Q -> clip space of the new camera
+uniform mat4 u_eye;      // Q -> eye space of the new camera
+uniform mat4 u_geye;     // Q -> eye space of the generating camera
+uniform vec4 u_k;        // Q of the new eye (a point), or of the direction
+                         // towards the viewer (orthographic new camera)
+uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
+
+// Box-local constraint values, each divided by the box's own extent so
+// that they lie in [0, 1] at the fragment (P) and are O(distance in box
+// sizes) at the eye (K): bounded magnitudes for mediump.
+varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
+varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction
+varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0)
+varying vec3 v_aux;          // log2(1 - alpha) of a thin box (else 0),
+                             // |V| / mu, depth of the corner in the new eye space
+
+void main()
+{
+    vec2 hi = step(32768.0, a_pix);
+    vec2 cell = a_pix - 32768.0 * hi;
+    float cf = min(a_depth.x, a_depth.y);
+    float cb = max(a_depth.x, a_depth.y);
+    float df = u_grid.z + cf * u_grid.w;
+    float db = u_grid.z + cb * u_grid.w;
+    float dz = u_grid.z + a_depth.x * u_grid.w;
+    float x0 = -1.0 + cell.x * u_grid.x;
+    float x1 = x0 + u_grid.x;
+    float y1 = 1.0 - cell.y * u_grid.y;
+    float y0 = y1 - u_grid.y;
+    vec2 c = vec2(mix(x0, x1, hi.x), mix(y1, y0, hi.y));
+#ifdef GEN_ORTHO
+    vec4 q = vec4(c, dz, 1.0);
+    float wq = q.w;
+    float wk = u_k.w;
+    vec2 kxy = u_grid.xy;
+    vec4 dq = vec4(0.0, 0.0, 1.0, 0.0);
+#else
+    vec4 q = vec4(c * dz, dz, 1.0);
+    float wq = q.z;
+    float wk = u_k.z;
+    vec2 kxy = u_grid.xy * db;
+    vec4 dq = vec4(x0 + 0.5 * u_grid.x, y0 + 0.5 * u_grid.y, 1.0, 0.0);
+#endif
+    // A thin box (front == back codes) has both depth constraints 0 at its
+    // face; one code of extent keeps the division finite.
+    vec3 kinv = 1.0 / vec3(kxy, max(db - df, u_grid.w));
+    v_plo = vec3(q.x - x0 * wq, q.y - y0 * wq, q.z - df * q.w) * kinv;
+    v_phi = vec3(x1 * wq - q.x, y1 * wq - q.y, db * q.w - q.z) * kinv;
+    v_klo = vec3(u_k.x - x0 * wk, u_k.y - y0 * wk, u_k.z - df * u_k.w) * kinv;
+    v_khi = vec3(x1 * wk - u_k.x, y1 * wk - u_k.y, db * u_k.w - u_k.z) * kinv;
+#ifndef GL_FRAGMENT_PRECISION_HIGH
+    // mediump fragments: keep the eye's constraint values inside the fp16
+    // range (beyond 2^14 box sizes the slab bound they give is < 2^-14).
+    v_klo = clamp(v_klo, -16384.0, 16384.0);
+    v_khi = clamp(v_khi, -16384.0, 16384.0);
+#endif
+    gl_Position = u_clip * q;
+    vec3 pe = (u_eye * q).xyz;
+    // Eq. 6: mu = length of the generating pixel-centre ray between the
+    // front and back planes = (back - front) / cos(theta).
+    float mu = (cb - cf) * u_grid.w * length((u_geye * dq).xyz);
+#ifdef NEW_ORTHO
+    float lenv = 1.0;        // V is the unit direction towards the viewer
+#else
+    float lenv = length(pe); // V = E - P, |V| = distance to the eye
+#endif
+#ifdef GREY
+    vec3 rgb = vec3(a_col.x);
+    float alpha = a_col.y;
+#else
+    vec3 rgb = a_col.xyz;
+    float alpha = a_col.w;
+#endif
+    // log2(1 - alpha), clamped at -24 for alpha = 1 (exp2(-24) < 2^-9 of
+    // one 8-bit step: an opaque box stays opaque), never log2(0).
+    float l2 = max(log2(max(1.0 - alpha, 5.9604645e-8)), -24.0);
+    float thin = step(cb, cf);   // 1 when the codes are equal
+    float lv = (1.0 - thin) * lenv / max(mu, 1.0e-30);
+#ifndef GL_FRAGMENT_PRECISION_HIGH
+    lv = min(lv, 16384.0);
+#endif
+    v_col = vec4(rgb, (1.0 - thin) * l2);
+    v_aux = vec3(thin * l2, lv, -pe.z);
+}
