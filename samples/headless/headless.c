@@ -7,7 +7,7 @@
  * file's up axis, at the file's size, over black: the same image as
  * `vdi render IN.vdi -o OUT.png --orbit ORBIT_DEG`. Build it against an
  * installed vdi with
- *   cc headless.c $(pkg-config --cflags --libs vdi-gles2 egl libpng) */
+ *   cc headless.c $(pkg-config --cflags --libs vdi-gles2 egl glesv2 libpng) */
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GLES2/gl2.h>

@@ -8,11 +8,11 @@
 #     library links (a header without extern "C" would leave C++-mangled
 #     names unresolved) and runs;
 #   - samples/headless builds with `pkg-config --cflags --libs vdi-gles2 egl
-#     libpng`, once against the shared libraries and once, from a copy of
+#     glesv2 libpng`, once against the shared libraries and once, from a copy of
 #     the prefix without them, with `pkg-config --static`, and both images
 #     equal `vdi render --backend gles2` of the same view (PSNR >= 45 dB,
 #     the runtime tests' tolerance; the same code on the same context
-#     should give 100).
+#     should give 100), while another view differs (so blank images fail).
 set -eu
 BUILD=${BUILD:-build}
 . "$BUILD/tests/install.env"
@@ -64,7 +64,7 @@ $CXX -Wall -Wextra -Werror $(pkg-config --cflags vdi-format vdi-encoder vdi-cpu 
 LD_LIBRARY_PATH="$STAGE/lib" "$tmp/cxx" > "$tmp/cxx.out" || fail "C++ program did not run"
 
 # ---- headless, shared and static ---------------------------------------------
-PKGS="vdi-gles2 egl libpng"
+PKGS="vdi-gles2 egl glesv2 libpng"
 # shellcheck disable=SC2046,SC2086
 $CC -std=c99 -Wall -Wextra -pedantic -Werror $(pkg-config --cflags $PKGS) \
     samples/headless/headless.c -o "$tmp/headless_shared" $(pkg-config --libs $PKGS) \
@@ -90,6 +90,12 @@ fi
 LD_LIBRARY_PATH="$STAGE/lib" "$tmp/headless_shared" "$tmp/p.vdi" "$tmp/shared.png" 30 ||
     fail "headless_shared did not run"
 "$tmp/headless_static" "$tmp/p.vdi" "$tmp/static.png" 30 || fail "headless_static did not run"
+# the reference is not blank: another view differs from it
+"$STAGE/bin/vdi" render "$tmp/p.vdi" -o "$tmp/other.png" --backend gles2 --orbit 120 >/dev/null
+psnr=$("$STAGE/bin/vdi" diff "$tmp/other.png" "$tmp/ref.png" --json |
+       sed -n 's/.*"psnr":\([-0-9.eE+]*\).*/\1/p')
+awk -v p="$psnr" 'BEGIN { exit !(p != "" && p < 35) }' ||
+    fail "vdi render --orbit 30 and --orbit 120 look alike (PSNR $psnr dB): blank images?"
 for v in shared static; do
     psnr=$("$STAGE/bin/vdi" diff "$tmp/$v.png" "$tmp/ref.png" --json |
            sed -n 's/.*"psnr":\([-0-9.eE+]*\).*/\1/p')
