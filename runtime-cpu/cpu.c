@@ -72,6 +72,7 @@ const char *vdi_cpu_result_string(vdi_cpu_result r)
  * decoded depths (spec §6) are used exactly; colour clamped to [0, 1]. */
 typedef struct cpu_seg {
     double front, back;
+    double lg;        /* log1p(-a), once per supersegment (-inf for a = 1) */
     float c[3], a;
 } cpu_seg;
 
@@ -86,6 +87,8 @@ struct vdi_cpu_renderer {
     cpu_seg *seg;             /* all valid supersegments, list by list */
     uint64_t *first;          /* gw*gh + 1 offsets into seg */
     double *cell_lo, *cell_hi;/* per pixel: min front, max back (or +inf, -inf) */
+    double *cell_ic;          /* per non-empty pixel: 1 / cos theta (Eq. 6) */
+    unsigned char *cell_disjoint; /* per pixel: sorted list with back_i <= front_i+1 */
     uint32_t max_list;
     double dmin, dmax;        /* depth range of all supersegments */
     uint32_t bx0, bx1, by0, by1; /* inclusive rectangle of non-empty pixels */
@@ -169,8 +172,8 @@ static int pixel_ray(const double inv[16], uint32_t x, uint32_t y, uint32_t widt
     return 1;
 }
 
-/* Eq. 6 with its limits (see the top comment). */
-static double kappa(double alpha, double l, double mu)
+/* Eq. 6 with its limits (see the top comment); lg = log1p(-alpha). */
+static double kappa(double alpha, double lg, double l, double mu)
 {
     if (!(alpha > 0.0))
         return 0.0;
@@ -181,7 +184,63 @@ static double kappa(double alpha, double l, double mu)
     if (alpha >= 1.0)
         return 1.0;
     /* l / mu may overflow to +inf for a denormal mu: expm1(-inf) = -1. */
-    return -expm1((l / mu) * log1p(-alpha));
+    return -expm1((l / mu) * lg);
+}
+
+/* 1 / cos theta for pixel p of the generating camera, so that the length
+ * of its pixel-centre ray between depths front and back is
+ * mu = (back - front) / cos theta (Eq. 6). cos theta is |d depth / d s|
+ * along the unit world direction of that ray: the eye-space cosine for a
+ * rigid view matrix, and 1 for an orthographic camera. 0 if degenerate. */
+static double inv_cos(const vdi_cpu_renderer *r, uint64_t p)
+{
+    double A[3], u[3], len, e[4], c;
+    if (!pixel_ray(r->invM, (uint32_t)(p % r->gw), (uint32_t)(p / r->gw), r->gw, r->gh,
+                   A, u, &len))
+        return 0.0;
+    xform(r->view, u[0], u[1], u[2], 0.0, e);
+    c = fabs(e[2]);
+    return c > 0.0 ? 1.0 / c : 0.0;
+}
+
+/* Stable bottom-up merge sort of n elements of `size` bytes; tmp holds n.
+ * O(n log n) whatever the input, so that no list (or hostile file) makes a
+ * pixel quadratic. */
+static void merge_sort(void *base, size_t n, size_t size, void *tmp,
+                       int (*after)(const void *, const void *))
+{
+    unsigned char *src = base, *dst = tmp, *t;
+    size_t w, i;
+    for (w = 1; w < n; w *= 2) {
+        for (i = 0; i < n; i += 2 * w) {
+            size_t a = i, am = i + w < n ? i + w : n, b = am;
+            size_t bm = i + 2 * w < n ? i + 2 * w : n, o = i;
+            while (a < am && b < bm) {
+                /* Take from the right run only when strictly before: stable. */
+                if (after(src + a * size, src + b * size))
+                    memcpy(dst + (o++) * size, src + (b++) * size, size);
+                else
+                    memcpy(dst + (o++) * size, src + (a++) * size, size);
+            }
+            if (a < am)
+                memcpy(dst + o * size, src + a * size, (am - a) * size);
+            else if (b < bm)
+                memcpy(dst + o * size, src + b * size, (bm - b) * size);
+        }
+        t = src;
+        src = dst;
+        dst = t;
+    }
+    if (src != base)
+        memcpy(base, src, n * size);
+}
+
+/* Lists are kept sorted by (front, back), the renderer's own order: the
+ * file's list order is never trusted. */
+static int seg_after(const void *pa, const void *pb)
+{
+    const cpu_seg *a = pa, *b = pb;
+    return a->front > b->front || (a->front == b->front && a->back > b->back);
 }
 
 /* ---- creation ----------------------------------------------------------- */
@@ -201,6 +260,8 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
     uint64_t npix, p, i, k;
     int quant;
     double inv_view_proj[16];
+    cpu_seg *tmp = NULL;      /* sort buffer */
+    uint64_t tmp_cap = 0;
 
     if (!out)
         return VDI_CPU_ERR_ARG;
@@ -241,8 +302,11 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
     r->first = malloc((size_t)(npix + 1) * sizeof *r->first);
     r->cell_lo = malloc((size_t)npix * sizeof *r->cell_lo);
     r->cell_hi = malloc((size_t)npix * sizeof *r->cell_hi);
+    r->cell_ic = malloc((size_t)npix * sizeof *r->cell_ic);
+    r->cell_disjoint = malloc((size_t)npix);
     r->seg = malloc((size_t)(img->count ? img->count : 1) * sizeof *r->seg);
-    if (!r->first || !r->cell_lo || !r->cell_hi || !r->seg) {
+    if (!r->first || !r->cell_lo || !r->cell_hi || !r->cell_ic || !r->cell_disjoint ||
+        !r->seg) {
         vdi_cpu_destroy(r);
         return VDI_CPU_ERR_NOMEM;
     }
@@ -256,6 +320,7 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
         double lo = INFINITY, hi = -INFINITY;
         r->first[p] = k;
         if (e < b || e > img->count) {
+            free(tmp);
             vdi_cpu_destroy(r);
             return VDI_CPU_ERR_ARG;
         }
@@ -288,12 +353,40 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
             s.c[1] = clamp01f(s.c[1]);
             s.c[2] = clamp01f(s.c[2]);
             s.a = clamp01f(s.a);
+            s.lg = log1p(-(double)s.a);
             r->seg[k++] = s;
             if (s.front < lo) lo = s.front;
             if (s.back > hi) hi = s.back;
         }
+        {
+            /* Sort the list if it is not sorted already (valid files are). */
+            uint64_t m = k - r->first[p], j;
+            cpu_seg *L = r->seg + r->first[p];
+            int sorted = 1, disjoint = 1;
+            for (j = 1; j < m && sorted; j++)
+                if (seg_after(&L[j - 1], &L[j]))
+                    sorted = 0;
+            if (!sorted) {
+                if (m > tmp_cap) {
+                    cpu_seg *nt = realloc(tmp, (size_t)m * sizeof *tmp);
+                    if (!nt) {
+                        free(tmp);
+                        vdi_cpu_destroy(r);
+                        return VDI_CPU_ERR_NOMEM;
+                    }
+                    tmp = nt;
+                    tmp_cap = m;
+                }
+                merge_sort(L, (size_t)m, sizeof *L, tmp, seg_after);
+            }
+            for (j = 1; j < m; j++)
+                if (L[j - 1].back > L[j].front)
+                    disjoint = 0;
+            r->cell_disjoint[p] = (unsigned char)disjoint;
+        }
         r->cell_lo[p] = lo;
         r->cell_hi[p] = hi;
+        r->cell_ic[p] = k > r->first[p] ? inv_cos(r, p) : 0.0;
         if (k - r->first[p] > r->max_list)
             r->max_list = (uint32_t)(k - r->first[p] > UINT32_MAX ? UINT32_MAX
                                                                   : k - r->first[p]);
@@ -309,6 +402,7 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
         }
     }
     r->first[npix] = k;
+    free(tmp);
     *out = r;
     return VDI_CPU_OK;
 }
@@ -338,6 +432,8 @@ void vdi_cpu_destroy(vdi_cpu_renderer *r)
     free(r->first);
     free(r->cell_lo);
     free(r->cell_hi);
+    free(r->cell_ic);
+    free(r->cell_disjoint);
     free(r);
 }
 
@@ -355,25 +451,9 @@ typedef struct worker {
     float *rgba;
     int index, count;
     double *xs, *ys;       /* crossings of the pixel lines, ascending t */
-    piece *pc;             /* pieces of one pixel */
+    piece *pc, *pc_tmp;    /* pieces of one pixel; a sort buffer */
     uint64_t pieces, covered;
 } worker;
-
-/* 1 / cos theta for pixel p of the generating camera, so that the length
- * of its pixel-centre ray between depths front and back is
- * mu = (back - front) / cos theta (Eq. 6). cos theta is |d depth / d s|
- * along the unit world direction of that ray: the eye-space cosine for a
- * rigid view matrix, and 1 for an orthographic camera. 0 if degenerate. */
-static double inv_cos(const vdi_cpu_renderer *r, uint64_t p)
-{
-    double A[3], u[3], len, e[4], c;
-    if (!pixel_ray(r->invM, (uint32_t)(p % r->gw), (uint32_t)(p / r->gw), r->gw, r->gh,
-                   A, u, &len))
-        return 0.0;
-    xform(r->view, u[0], u[1], u[2], 0.0, e);
-    c = fabs(e[2]);
-    return c > 0.0 ? 1.0 / c : 0.0;
-}
 
 /* By entry t; at equal t a thin surface (l = 0) first: it lies on the
  * plane where the other piece begins. Insertion sort: lists are short and
@@ -383,9 +463,18 @@ static int piece_after(const piece *a, const piece *b)
     return a->t > b->t || (a->t == b->t && a->l > b->l);
 }
 
-static void sort_pieces(piece *pc, uint32_t n)
+static int piece_after_v(const void *a, const void *b)
+{
+    return piece_after(a, b);
+}
+
+static void sort_pieces(piece *pc, uint32_t n, piece *tmp)
 {
     uint32_t i, j;
+    if (n > 16) {
+        merge_sort(pc, n, sizeof *pc, tmp, piece_after_v);
+        return;
+    }
     for (i = 1; i < n; i++) {
         piece v = pc[i];
         for (j = i; j > 0 && piece_after(&pc[j - 1], &v); j--)
@@ -498,7 +587,7 @@ static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
     ix = iy = 0;
     while (T > 0.0) {
         double s1, mid, wm, da, db, dlo, dhi;
-        uint64_t p, i;
+        uint64_t p;
         uint32_t n = 0;
         long px, py;
         if (ix < nx && (iy >= ny || wk->xs[ix] <= wk->ys[iy]))
@@ -522,8 +611,34 @@ static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
         dhi = da < db ? db : da;
         if (r->first[p + 1] > r->first[p] && !(r->cell_hi[p] < dlo) &&
             !(r->cell_lo[p] > dhi)) {
-            for (i = r->first[p]; i < r->first[p + 1]; i++) {
-                const cpu_seg *s = &r->seg[i];
+            uint64_t b0 = r->first[p], e0 = r->first[p + 1], m, i;
+            int ordered = 0;
+            if (r->cell_disjoint[p]) {
+                /* Sorted, disjoint: fronts and backs both ascend. Only the
+                 * run [b0, e0) can meet [dlo, dhi]: the first with
+                 * back >= dlo, up to the last with front <= dhi. */
+                uint64_t lo_i = b0, hi_i = e0;
+                while (lo_i < hi_i) {
+                    uint64_t mid_i = lo_i + (hi_i - lo_i) / 2;
+                    if (r->seg[mid_i].back < dlo)
+                        lo_i = mid_i + 1;
+                    else
+                        hi_i = mid_i;
+                }
+                b0 = lo_i;
+                for (hi_i = b0; hi_i < e0 && !(r->seg[hi_i].front > dhi); hi_i++)
+                    ;
+                e0 = hi_i;
+                /* In depth order along the ray: ascending depth when depth
+                 * grows with t, else descending; pieces then come in t
+                 * order (a thin surface before the piece that starts on
+                 * it), and need no sort. */
+                ordered = 1;
+            }
+            for (m = 0; m < e0 - b0; m++) {
+                const cpu_seg *s;
+                i = (ordered && dd < 0.0) ? e0 - 1 - m : b0 + m;
+                s = &r->seg[i];
                 if (s->back < dlo || s->front > dhi)
                     continue;
                 if (s->front < s->back) {
@@ -551,17 +666,14 @@ static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
             }
             if (n) {
                 uint32_t j;
-                double mu_unit = -1.0;  /* 1 / cos theta of pixel p, lazily */
-                sort_pieces(wk->pc, n);
+                if (!ordered)
+                    sort_pieces(wk->pc, n, wk->pc_tmp);
                 for (j = 0; j < n; j++) {
                     const cpu_seg *s = wk->pc[j].s;
                     double kp, mu = wk->pc[j].mu;
-                    if (mu < 0.0) {
-                        if (mu_unit < 0.0)
-                            mu_unit = inv_cos(r, p);
-                        mu = (s->back - s->front) * mu_unit;
-                    }
-                    kp = kappa(s->a, wk->pc[j].l, mu);
+                    if (mu < 0.0)
+                        mu = (s->back - s->front) * r->cell_ic[p];
+                    kp = kappa(s->a, s->lg, wk->pc[j].l, mu);
                     C[0] += T * kp * s->c[0];
                     C[1] += T * kp * s->c[1];
                     C[2] += T * kp * s->c[2];
@@ -617,7 +729,8 @@ vdi_cpu_result vdi_cpu_render(vdi_cpu_renderer *r, float *rgba, vdi_cpu_stats *s
         wk[i].xs = malloc(((size_t)r->gw + 2) * sizeof *wk[i].xs);
         wk[i].ys = malloc(((size_t)r->gh + 2) * sizeof *wk[i].ys);
         wk[i].pc = malloc(((size_t)r->max_list + 1) * sizeof *wk[i].pc);
-        if (!wk[i].xs || !wk[i].ys || !wk[i].pc)
+        wk[i].pc_tmp = malloc(((size_t)r->max_list + 1) * sizeof *wk[i].pc_tmp);
+        if (!wk[i].xs || !wk[i].ys || !wk[i].pc || !wk[i].pc_tmp)
             res = VDI_CPU_ERR_NOMEM;
     }
     if (res == VDI_CPU_OK) {
@@ -641,6 +754,7 @@ vdi_cpu_result vdi_cpu_render(vdi_cpu_renderer *r, float *rgba, vdi_cpu_stats *s
         free(wk[i].xs);
         free(wk[i].ys);
         free(wk[i].pc);
+        free(wk[i].pc_tmp);
     }
     if (res != VDI_CPU_OK && stats)
         memset(stats, 0, sizeof *stats);

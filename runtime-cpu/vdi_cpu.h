@@ -42,7 +42,7 @@
  * (after clipping to the data's depth range and to the rectangle of
  * non-empty pixels); only visited lists are tested. Output pixels are
  * computed independently, so the image does not depend on the thread count.
- * Memory: 32 bytes per supersegment plus 24 per generating pixel. */
+ * Memory: 40 bytes per supersegment plus 32 per generating pixel. */
 #ifndef VDI_CPU_H
 #define VDI_CPU_H
 

@@ -686,6 +686,76 @@ static void test_random_cameras(void)
     vdi_image_destroy(img);
 }
 
+/* Long lists (40 per pixel): a reversed file renders bit for bit like the
+ * sorted one (the renderer sorts by itself, O(n log n)); overlapping lists,
+ * which valid files never have, still render finite images and, at the
+ * generating view, composite in entry order. */
+static void test_long_lists(void)
+{
+    vdi_header cam;
+    vdi_image *a, *b, *c;
+    uint32_t p, n, j;
+    const uint32_t m = 40;
+    double span;
+    float *ia, *ib;
+    camera(30, 20, 2.5, 0, 6, 5, &cam);
+    n = cam.width * cam.height;
+    span = cam.depth_far - cam.depth_near;
+    if (vdi_image_create(&cam, NULL, &a) != VDI_OK || vdi_image_alloc(a, (uint64_t)n * m, 1, 0))
+        exit(1);
+    for (p = 0; p < n; p++) {
+        a->offsets[p] = (uint64_t)p * m;
+        for (j = 0; j < m; j++) {
+            vdi_segment *s = &a->seg[p * m + j];
+            s->front = (float)(cam.depth_near + span * j / m);
+            s->back = (float)(cam.depth_near + span * (j + 1) / m);
+            s->r = (float)rnd(); s->g = (float)rnd(); s->b = (float)rnd();
+            s->a = (float)(0.05 * rnd());
+        }
+    }
+    a->offsets[n] = (uint64_t)n * m;
+    if (vdi_image_clone(a, &b) != VDI_OK || vdi_image_clone(a, &c) != VDI_OK)
+        exit(1);
+    for (p = 0; p < n; p++)
+        for (j = 0; j < m; j++) {
+            b->seg[p * m + j] = a->seg[p * m + (m - 1 - j)];
+            /* c: every supersegment reaches into the next one. */
+            c->seg[p * m + j].back = a->seg[p * m + (j + 1 < m ? j + 1 : j)].back;
+        }
+    {
+        static const double az[3] = { 30, 100, 210 };
+        int k;
+        for (k = 0; k < 3; k++) {
+            vdi_header v;
+            float *ic;
+            camera(az[k], 20, 2.5, 0, 13, 11, &v);
+            ia = render(a, v.view, v.proj, 13, 11, 0, 0, NULL);
+            ib = render(b, v.view, v.proj, 13, 11, 0, 0, NULL);
+            ic = render(c, v.view, v.proj, 13, 11, 0, 0, NULL);
+            CHECK(memcmp(ia, ib, (size_t)13 * 11 * 4 * sizeof *ia) == 0,
+                  "long lists: reversed differs at azimuth %g", az[k]);
+            CHECK(all_finite(ic, (size_t)13 * 11 * 4), "overlapping lists: NaN");
+            free(ia);
+            free(ib);
+            free(ic);
+        }
+    }
+    /* Generating view of the overlapping lists: > 16 pieces in one pixel,
+     * sorted by the general path (merge sort). */
+    ia = render(c, cam.view, cam.proj, cam.width, cam.height, 0, 0, NULL);
+    ib = render(a, cam.view, cam.proj, cam.width, cam.height, 0, 0, NULL);
+    CHECK(all_finite(ia, (size_t)n * 4), "overlapping lists at the generating view: NaN");
+    /* Every piece there spans its whole supersegment (l = mu, kappa =
+     * alpha) and entries keep the list order: the same image as a. */
+    CHECK(max_diff(ia, ib, (size_t)n * 4) < 1e-6, "overlapping lists at the generating "
+          "view: %g from the depth-ordered composite", max_diff(ia, ib, (size_t)n * 4));
+    free(ia);
+    free(ib);
+    vdi_image_destroy(a);
+    vdi_image_destroy(b);
+    vdi_image_destroy(c);
+}
+
 /* 4. Quantized rendering, stats, errors. */
 static void test_misc(void)
 {
@@ -746,6 +816,7 @@ int main(void)
     test_block(1);
     test_exact_planes();
     test_random_cameras();
+    test_long_lists();
     test_misc();
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
