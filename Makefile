@@ -45,6 +45,7 @@ include runtime-gles2/module.mk
 include samples/module.mk
 include tests/module.mk
 include bench/module.mk
+include fuzz/module.mk
 
 all: $(ALL_TARGETS)
 

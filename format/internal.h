@@ -143,15 +143,32 @@ uint32_t vdi__tiles_y(const vdi_header *h);
 int vdi__tile_unpacked_len(uint32_t layout, uint64_t pixels, uint64_t n,
                            uint64_t nonempty, uint64_t *len);
 
-/* Encodes one tile's payload (24-byte header + packed bytes) into *out. */
+/* One zlib deflate state shared by the tiles of a file. z is created on
+ * first use. */
+typedef struct vdi__deflater {
+    void *z;
+    int level;
+    vdi_allocator a;
+} vdi__deflater;
+void vdi__deflater_end(vdi__deflater *d);
+
+/* Encodes one tile's payload (24-byte header + packed bytes) into *out;
+ * zd NULL means stored. */
 vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
-                            uint32_t layout, uint32_t tile, int level,
+                            uint32_t layout, uint32_t tile, vdi__deflater *zd,
                             const uint64_t *offsets, const vdi_qsegment *q,
                             vdi__buf *out);
 
-/* Inflates (or copies) packed bytes into exactly `unpacked` bytes at dst
- * (spec §10): R-0504, R-0505, R-0506. */
-vdi_result vdi__inflate_exact(const vdi__ctx *c, int64_t chunk,
+/* One zlib inflate state shared by the tiles a reader decodes. */
+typedef struct vdi__inflater {
+    void *z;
+    vdi_allocator a;
+} vdi__inflater;
+void vdi__inflater_end(vdi__inflater *d);
+
+/* Inflates packed bytes into exactly `unpacked` bytes at dst (spec §10):
+ * R-0504, R-0505, R-0506. */
+vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chunk,
                               const unsigned char *src, uint64_t packed,
                               unsigned char *dst, uint64_t unpacked);
 

@@ -36,6 +36,7 @@ struct vdi_reader {
     size_t counts_cap;
     vdi_qsegment *q;
     size_t q_cap;
+    vdi__inflater inf;
 };
 
 void vdi_limits_defaults(vdi_limits *lim)
@@ -432,6 +433,7 @@ vdi_result vdi_reader_open(const void *data, size_t size,
         return vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
     rd->ctx = c;
     rd->ctx.err = NULL;
+    rd->inf.a = c.a;
     rd->fn = c.fn;
     rd->user = c.user;
     limits_resolve(&rd->lim, opt ? &opt->limits : NULL);
@@ -463,6 +465,7 @@ void vdi_reader_close(vdi_reader *rd)
     vdi__free(a, rd->raw);
     vdi__free(a, rd->counts);
     vdi__free(a, rd->q);
+    vdi__inflater_end(&rd->inf);
     {
         vdi_allocator keep = *a;
         vdi__free(&keep, rd);
@@ -534,7 +537,7 @@ vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
         if (!grow(&c.a, (void **)&rd->raw, &rd->raw_cap, t->unpacked, 1))
             return vdi__fail(&c, VDI_ERR_NOMEM, "", t->chunk, -1,
                              "TILE %u: out of memory", t->index);
-        r = vdi__inflate_exact(&c, t->chunk, packed, t->packed, rd->raw, t->unpacked);
+        r = vdi__inflate_exact(&c, &rd->inf, t->chunk, packed, t->packed, rd->raw, t->unpacked);
         if (r != VDI_OK)
             return r;
         src = rd->raw;

@@ -69,136 +69,162 @@ static void z_free(voidpf opaque, voidpf p)
 /* zlib counts in uInt; feed and drain in pieces no larger than this. */
 #define Z_PIECE ((uint64_t)1 << 30)
 
-/* Deflates src into *out (appended). 0 ok, 1 out of memory, 2 zlib error. */
-static int deflate_all(const vdi_allocator *a, int level, const unsigned char *src,
-                       size_t len, vdi__buf *out)
+void vdi__deflater_end(vdi__deflater *d)
 {
-    z_stream z;
+    if (d->z) {
+        deflateEnd((z_stream *)d->z);
+        vdi__free(&d->a, d->z);
+        d->z = NULL;
+    }
+}
+
+/* Deflates src into *out (appended), reusing one zlib state for every tile
+ * of a file (deflateReset) because its setup costs more than a small tile.
+ * 0 ok, 1 out of memory, 2 zlib error. */
+static int deflate_all(vdi__deflater *d, const unsigned char *src, size_t len,
+                       vdi__buf *out)
+{
+    z_stream *z;
     int zr;
     size_t left = len;
-    memset(&z, 0, sizeof z);
-    z.zalloc = z_alloc;
-    z.zfree = z_free;
-    z.opaque = (voidpf)a;
-    if (deflateInit(&z, level) != Z_OK)
-        return 1;
-    z.next_in = (Bytef *)src;
-    do {
-        uint64_t piece;
-        if (z.avail_in == 0 && left) {
-            piece = left < Z_PIECE ? left : Z_PIECE;
-            z.avail_in = (uInt)piece;
-            left -= (size_t)piece;
-        }
-        if (!vdi__buf_reserve(out, 65536)) {
-            deflateEnd(&z);
+    if (!d->z) {
+        z = (z_stream *)vdi__calloc(&d->a, 1, sizeof *z);
+        if (!z)
+            return 1;
+        z->zalloc = z_alloc;
+        z->zfree = z_free;
+        z->opaque = (voidpf)&d->a;
+        if (deflateInit(z, d->level) != Z_OK) {
+            vdi__free(&d->a, z);
             return 1;
         }
-        z.next_out = out->p + out->len;
-        z.avail_out = (uInt)(out->cap - out->len > Z_PIECE ? Z_PIECE : out->cap - out->len);
-        {
-            uInt before = z.avail_out;
-            zr = deflate(&z, left || z.avail_in > 0 ? Z_NO_FLUSH : Z_FINISH);
-            out->len += before - z.avail_out;
-        }
-        if (zr == Z_STREAM_ERROR) {
-            deflateEnd(&z);
+        d->z = z;
+    } else {
+        z = (z_stream *)d->z;
+        if (deflateReset(z) != Z_OK)
             return 2;
+    }
+    z->next_in = (Bytef *)src;
+    z->avail_in = 0;
+    do {
+        uInt before;
+        if (z->avail_in == 0 && left) {
+            uint64_t piece = left < Z_PIECE ? left : Z_PIECE;
+            z->avail_in = (uInt)piece;
+            left -= (size_t)piece;
         }
+        /* deflateBound: one call usually finishes the stream. */
+        if (!vdi__buf_reserve(out, (size_t)deflateBound(z, z->avail_in) + 64))
+            return 1;
+        z->next_out = out->p + out->len;
+        z->avail_out = (uInt)(out->cap - out->len > Z_PIECE ? Z_PIECE : out->cap - out->len);
+        before = z->avail_out;
+        zr = deflate(z, left || z->avail_in > 0 ? Z_NO_FLUSH : Z_FINISH);
+        out->len += before - z->avail_out;
+        if (zr == Z_STREAM_ERROR)
+            return 2;
     } while (zr != Z_STREAM_END);
-    deflateEnd(&z);
     return 0;
+}
+
+void vdi__inflater_end(vdi__inflater *d)
+{
+    if (d->z) {
+        inflateEnd((z_stream *)d->z);
+        vdi__free(&d->a, d->z);
+        d->z = NULL;
+    }
 }
 
 static vdi_result inflate_fail(const vdi__ctx *c, z_stream *z, int64_t chunk,
                                int zr)
 {
-    const char *msg = z->msg ? z->msg : "inflate error";
-    vdi_result r;
     if (zr == Z_MEM_ERROR)
-        r = vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "inflate: out of memory");
-    else if (zr == Z_BUF_ERROR)
-        r = vdi__fail(c, VDI_ERR_COMPRESSION, "R-0505", chunk, -1,
-                      "zlib stream ends before its end marker");
-    else
-        r = vdi__fail(c, VDI_ERR_COMPRESSION, "R-0504", chunk, -1,
-                      "corrupt zlib stream (%s)", msg);
-    inflateEnd(z);
-    return r;
+        return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "inflate: out of memory");
+    if (zr == Z_BUF_ERROR)
+        return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0505", chunk, -1,
+                         "zlib stream ends before its end marker");
+    return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0504", chunk, -1,
+                     "corrupt zlib stream (%s)", z->msg ? z->msg : "inflate error");
 }
 
-vdi_result vdi__inflate_exact(const vdi__ctx *c, int64_t chunk,
+/* spec §10.3. One zlib state serves every tile of a reader (inflateReset):
+ * its window costs more to set up than a small tile costs to inflate. */
+vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chunk,
                               const unsigned char *src, uint64_t packed,
                               unsigned char *dst, uint64_t unpacked)
 {
-    z_stream z;
+    z_stream *z;
     int zr = Z_OK, full = 0;
     uint64_t in_left = packed, out_left = unpacked;
     unsigned char probe;
 
-    memset(&z, 0, sizeof z);
-    z.zalloc = z_alloc;
-    z.zfree = z_free;
-    z.opaque = (voidpf)&c->a;
-    z.next_in = (Bytef *)src;
-    z.avail_in = (uInt)(in_left < Z_PIECE ? in_left : Z_PIECE);
-    in_left -= z.avail_in;
-    zr = inflateInit(&z);
-    if (zr != Z_OK)
-        return vdi__fail(c, zr == Z_MEM_ERROR ? VDI_ERR_NOMEM : VDI_ERR_COMPRESSION,
-                         "", chunk, -1, "inflateInit failed");
-    z.next_out = dst;
-    for (;;) {
-        if (z.avail_in == 0 && in_left) {
-            z.avail_in = (uInt)(in_left < Z_PIECE ? in_left : Z_PIECE);
-            in_left -= z.avail_in;
+    if (!inf->z) {
+        z = (z_stream *)vdi__calloc(&inf->a, 1, sizeof *z);
+        if (!z)
+            return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "inflate: out of memory");
+        z->zalloc = z_alloc;
+        z->zfree = z_free;
+        z->opaque = (voidpf)&inf->a;
+        zr = inflateInit(z);
+        if (zr != Z_OK) {
+            vdi__free(&inf->a, z);
+            return vdi__fail(c, zr == Z_MEM_ERROR ? VDI_ERR_NOMEM : VDI_ERR_COMPRESSION,
+                             "", chunk, -1, "inflateInit failed");
         }
-        if (!full && z.avail_out == 0) {
+        inf->z = z;
+    } else {
+        z = (z_stream *)inf->z;
+        if (inflateReset(z) != Z_OK)
+            return vdi__fail(c, VDI_ERR_COMPRESSION, "", chunk, -1, "inflateReset failed");
+    }
+    z->next_in = (Bytef *)src;
+    z->avail_in = 0;
+    z->next_out = dst;
+    z->avail_out = 0;
+    for (;;) {
+        if (z->avail_in == 0 && in_left) {
+            z->avail_in = (uInt)(in_left < Z_PIECE ? in_left : Z_PIECE);
+            in_left -= z->avail_in;
+        }
+        if (!full && z->avail_out == 0) {
             if (out_left) {
-                z.avail_out = (uInt)(out_left < Z_PIECE ? out_left : Z_PIECE);
-                out_left -= z.avail_out;
+                z->avail_out = (uInt)(out_left < Z_PIECE ? out_left : Z_PIECE);
+                out_left -= z->avail_out;
             } else {
                 full = 1;
             }
         }
         if (full) {
             /* The declared length is used up: the stream must end without
-             * producing another byte (spec §10.3: a stream that inflates
-             * past its declared length is a bomb and is never followed). */
-            z.next_out = &probe;
-            z.avail_out = 1;
+             * producing another byte (a stream that inflates past its
+             * declared length is a bomb and is never followed). */
+            z->next_out = &probe;
+            z->avail_out = 1;
         }
-        zr = inflate(&z, Z_NO_FLUSH);
-        if (full && z.avail_out == 0) {
-            inflateEnd(&z);
+        zr = inflate(z, Z_NO_FLUSH);
+        if (full && z->avail_out == 0)
             return vdi__fail(c, VDI_ERR_SIZE, "R-0506", chunk, -1,
                              "zlib stream inflates past its declared %llu bytes",
                              (unsigned long long)unpacked);
-        }
         if (zr == Z_STREAM_END)
             break;
-        if (zr == Z_OK && (z.avail_in || in_left || (!full && z.avail_out == 0)))
+        if (zr == Z_OK && (z->avail_in || in_left || (!full && z->avail_out == 0)))
             continue;
         if (zr == Z_OK)
             zr = Z_BUF_ERROR; /* input used up before the end marker */
-        return inflate_fail(c, &z, chunk, zr);
+        return inflate_fail(c, z, chunk, zr);
     }
     /* Z_STREAM_END: the input and the declared length must both be used up. */
-    if (z.avail_in != 0 || in_left != 0) {
-        uint64_t extra = z.avail_in + in_left;
-        inflateEnd(&z);
+    if (z->avail_in != 0 || in_left != 0)
         return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0505", chunk, -1,
                          "%llu bytes follow the end of the zlib stream",
-                         (unsigned long long)extra);
-    }
-    if (!full && (z.avail_out != 0 || out_left != 0)) {
-        uint64_t got = unpacked - out_left - z.avail_out;
-        inflateEnd(&z);
+                         (unsigned long long)(z->avail_in + in_left));
+    if (!full && (z->avail_out != 0 || out_left != 0))
         return vdi__fail(c, VDI_ERR_SIZE, "R-0506", chunk, -1,
                          "zlib stream inflates to %llu bytes, declared %llu",
-                         (unsigned long long)got, (unsigned long long)unpacked);
-    }
-    inflateEnd(&z);
+                         (unsigned long long)(unpacked - out_left - z->avail_out),
+                         (unsigned long long)unpacked);
     return VDI_OK;
 }
 
@@ -304,7 +330,7 @@ static void tile_fill(unsigned char *d, const tile_arrays *t, uint32_t layout,
 }
 
 vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
-                            uint32_t layout, uint32_t tile, int level,
+                            uint32_t layout, uint32_t tile, vdi__deflater *zd,
                             const uint64_t *offsets, const vdi_qsegment *q,
                             vdi__buf *out)
 {
@@ -335,7 +361,7 @@ vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
     arrays_of(layout, (uint64_t)tw * th, n, nonempty, &t);
     memset(z, 0, sizeof z);
     z[0].a = z[1].a = c->a;
-    nf = level == VDI_LEVEL_STORE ? 1 : 2;
+    nf = zd ? 2 : 1;
     for (f = 0; f < nf; f++) {
         raw[f] = (unsigned char *)vdi__malloc(&c->a, (size_t)len);
         if (!raw[f]) {
@@ -343,8 +369,8 @@ vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
             goto done;
         }
         tile_fill(raw[f], &t, layout, f, h, x0, y0, tw, th, offsets, q);
-        if (level != VDI_LEVEL_STORE) {
-            int zr = deflate_all(&c->a, level, raw[f], (size_t)len, &z[f]);
+        if (zd) {
+            int zr = deflate_all(zd, raw[f], (size_t)len, &z[f]);
             if (zr) {
                 r = vdi__fail(c, zr == 1 ? VDI_ERR_NOMEM : VDI_ERR_ARG, "", -1, -1,
                               "tile %u: deflate failed", tile);
@@ -355,7 +381,7 @@ vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
     /* spec §10.1: keep the smallest form; store when zlib does not shrink. */
     best = raw[0];
     best_len = len;
-    for (f = 0; f < nf && level != VDI_LEVEL_STORE; f++)
+    for (f = 0; f < nf && zd; f++)
         if (z[f].len < best_len) {
             best = z[f].p;
             best_len = z[f].len;

@@ -95,6 +95,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
     size_t tidx_at;
     int level;
     vdi__buf tb;
+    vdi__deflater zd;
     unsigned char head[VDI__HEAD_LEN];
     vdi_result r;
 
@@ -102,6 +103,8 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
                   opt && opt->alloc.alloc ? &opt->alloc : (img ? &img->alloc : NULL));
     memset(&tb, 0, sizeof tb);
     tb.a = c.a;
+    memset(&zd, 0, sizeof zd);
+    zd.a = c.a;
     out->a = c.a;
     if (!img || !img->offsets || (img->count && !img->qseg && !img->seg))
         return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no image or no segments");
@@ -110,6 +113,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         level = 6;
     if (level != VDI_LEVEL_STORE && (level < 1 || level > 9))
         return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "zlib level %d outside 1..9", level);
+    zd.level = level;
     memset(&hd, 0, sizeof hd);
     hd.h = img->h;
     if (vdi_header_resolve(&hd.h) != VDI_OK)
@@ -209,7 +213,8 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         if (!tile_n[t])
             continue;
         tb.len = 0;
-        r = vdi__tile_encode(&c, &hd.h, hd.h.layout, t, level, img->offsets, q, &tb);
+        r = vdi__tile_encode(&c, &hd.h, hd.h.layout, t,
+                              level == VDI_LEVEL_STORE ? NULL : &zd, img->offsets, q, &tb);
         if (r != VDI_OK)
             goto done;
         if (!vdi__buf_chunk(out, "TILE", tb.p, tb.len)) {
@@ -234,6 +239,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
     }
     r = VDI_OK;
 done:
+    vdi__deflater_end(&zd);
     vdi__free(&c.a, own);
     vdi__free(&c.a, tile_n);
     vdi__buf_free(&tb);

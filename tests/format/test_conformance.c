@@ -4,7 +4,8 @@
  * MANIFEST line (and its second rule with every limit raised). Every file
  * is also opened and all its tiles decoded with every limit raised, which
  * must end in an error or success, never a crash.
- *   test_conformance [DIR]     default spec/conformance/files */
+ *   test_conformance [DIR [MIN]]   default spec/conformance/files, at least
+ *                                  MIN (100) files */
 #include "testutil.h"
 #include "dump.h"
 
@@ -116,7 +117,7 @@ int main(int argc, char **argv)
     }
     fclose(m);
     printf("conformance: %d files (%d valid), %d failed\n", n, valid, bad);
-    if (n < 100) {
+    if (n < (argc > 2 ? atoi(argv[2]) : 100)) {
         fprintf(stderr, "only %d files in %s\n", n, dir);
         return 1;
     }

@@ -1,0 +1,26 @@
+# fuzz/ — libFuzzer targets. `make fuzz` builds each with clang
+# -fsanitize=fuzzer,address,undefined (the format library compiled in) and
+# runs it for FUZZ_SECONDS (default 60) over a corpus seeded with
+# spec/conformance/files. Findings land in $(FUZZ_OUT)/crash-*; each one
+# becomes a file in tests/crashers/ (see tests/crashers/README.md).
+# The plain-main replay builds of the same targets run in `make test`
+# (tests/reliability/module.mk).
+FUZZ_SECONDS ?= 60
+FUZZ_CC ?= clang
+FUZZ_OUT := $(BUILD)/fuzz
+FUZZ_FLAGS := -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined \
+              -fno-sanitize-recover=undefined -DVDI_LIBFUZZER $(CPPFLAGS) -Ifuzz
+FUZZ_TARGETS := fuzz_read fuzz_roundtrip
+
+$(FUZZ_OUT)/%: fuzz/%.c fuzz/replay.h $(FORMAT_SRC) format/vdi.h format/internal.h
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(FORMAT_SRC) -lz -lm
+
+fuzz: $(FUZZ_TARGETS:%=$(FUZZ_OUT)/%)
+	@for t in $(FUZZ_TARGETS); do \
+	    mkdir -p $(FUZZ_OUT)/corpus_$$t; \
+	    echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
+	    $(FUZZ_OUT)/$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 \
+	        -max_len=65536 -artifact_prefix=$(FUZZ_OUT)/$$t- -print_final_stats=1 \
+	        $(FUZZ_OUT)/corpus_$$t spec/conformance/files tests/crashers || exit 1; \
+	done
