@@ -117,6 +117,4 @@ $(BIN)/vdi-kiosk: $(OBJ)/samples/kiosk/kiosk.o $(OBJ)/samples/kiosk/kiosk_state.
 
 $(OBJ)/samples/kiosk/%.o: CPPFLAGS += -Isamples/viewer
 
-ifneq ($(GLES2_LIB),)
 ALL_TARGETS += $(BIN)/vdi-headless $(BIN)/vdi-viewer $(BIN)/vdi-kiosk
-endif

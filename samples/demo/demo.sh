@@ -11,14 +11,15 @@
 #      prints view, supersegments, file bytes, render ms, raycast ms, PSNR
 #      and SSIM (from `vdi diff --json`).
 # Environment: MAKE (default make), BUILD (default build), DEMO_N (phantom
-# voxels per side, default 128), DEMO_SIZE (default 512x512).
+# voxels per side, default 128), DEMO_SIZE (default 256x256: with the build
+# from a fresh clone the demo stays under a minute on 2 cores).
 set -eu
 cd "$(dirname "$0")/../.."
 
 MAKE=${MAKE:-make}
 BUILD=${BUILD:-build}
 N=${DEMO_N:-128}
-SIZE=${DEMO_SIZE:-512x512}
+SIZE=${DEMO_SIZE:-256x256}
 VIEWS="0 10 45 90"
 OUT=out
 
@@ -55,6 +56,16 @@ json() {
     sed -n "s/.*\"$1\": *\(-\{0,1\}[0-9][0-9.eE+-]*\).*/\1/p" "$2"
 }
 
+# Runs a command with its stderr in $OUT/demo.log; on failure shows the
+# log and stops.
+run() {
+    if ! "$@" 2>>"$OUT/demo.log"; then
+        echo "demo: failed: $*" >&2
+        cat "$OUT/demo.log" >&2
+        exit 2
+    fi
+}
+
 # A number printed with format $1, or "-" when the field was absent or null.
 num() {
     if [ -n "$2" ]; then printf "$1" "$2"; else printf '%s' -; fi
@@ -62,7 +73,8 @@ num() {
 
 # ---- 3. encode --------------------------------------------------------------
 IN="phantom:shepp-logan:$N"
-"$VDI" encode "$IN" -o "$OUT/phantom.vdi" --size "$SIZE" --json > "$OUT/encode.json"
+rm -f "$OUT/demo.log"
+run "$VDI" encode "$IN" -o "$OUT/phantom.vdi" --size "$SIZE" --json > "$OUT/encode.json"
 segs=$(json supersegments "$OUT/encode.json")
 bytes=$(json bytes "$OUT/encode.json")
 enc_ms=$(json ms "$OUT/encode.json")
@@ -71,18 +83,18 @@ enc_ms=$(json ms "$OUT/encode.json")
 row_vdi=""
 row_ray=""
 for d in $VIEWS; do
-    "$VDI" render "$OUT/phantom.vdi" -o "$OUT/vdi_$d.png" --backend gles2 \
+    run "$VDI" render "$OUT/phantom.vdi" -o "$OUT/vdi_$d.png" --backend gles2 \
         --orbit "$d" --json > "$OUT/render_$d.json"
-    "$VDI" raycast "$IN" -o "$OUT/raycast_$d.png" --size "$SIZE" --orbit "$d" \
+    run "$VDI" raycast "$IN" -o "$OUT/raycast_$d.png" --size "$SIZE" --orbit "$d" \
         --json > "$OUT/raycast_$d.json"
-    "$VDI" diff "$OUT/vdi_$d.png" "$OUT/raycast_$d.png" --json > "$OUT/diff_$d.json"
+    run "$VDI" diff "$OUT/vdi_$d.png" "$OUT/raycast_$d.png" --json > "$OUT/diff_$d.json"
     row_vdi="$row_vdi $OUT/vdi_$d.png"
     row_ray="$row_ray $OUT/raycast_$d.png"
 done
 
 # ---- 6. contact sheet and table ---------------------------------------------
 # shellcheck disable=SC2086 # the rows are lists of paths without spaces
-"$BUILD/bin/vdi-contact" -o "$OUT/contact.png" --cols 4 $row_vdi $row_ray
+run "$BUILD/bin/vdi-contact" -o "$OUT/contact.png" --cols 4 $row_vdi $row_ray
 
 echo "demo: $IN at $SIZE -> $OUT/phantom.vdi ($bytes bytes, $segs supersegments, encode $enc_ms ms)"
 printf '%-6s %14s %12s %10s %11s %9s %7s\n' view supersegments "file bytes" \
