@@ -26,10 +26,14 @@ typedef struct band_out {
     uint64_t samples, nonempty;
 } band_out;
 
-/* Grows by doubling; large reallocations are remapped, not copied. */
+/* A thread's supersegments in chunks that never move (growing one array
+ * would copy it again and again). Element i is in chunk i >> CHUNK_BITS. */
+#define CHUNK_BITS 16
+#define CHUNK ((uint64_t)1 << CHUNK_BITS)
 typedef struct arena {
-    vdi_segment *segs;
-    uint64_t n, cap;
+    vdi_segment **chunks;
+    uint64_t n;             /* elements */
+    size_t nchunks, cap;    /* chunks allocated / slots in chunks[] */
 } arena;
 
 typedef struct rc {
@@ -225,10 +229,23 @@ static int slab(const double o[3], const double d[3], const double lo[3],
     return a <= b;
 }
 
-/* One pixel: composites the image and feeds the segmenter. Returns the
- * number of samples taken. */
-static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
-                      float out[4])
+/* Non-empty samples of one ray (step index, table entry), kept while the
+ * ray is marched and fed to the segmenter afterwards: the marching loop
+ * then makes no calls, which keeps its state in registers. */
+typedef struct hit {
+    int64_t k;
+    int li;
+} hit;
+
+typedef struct hitbuf {
+    hit *h;
+    size_t cap;
+} hitbuf;
+
+/* One pixel: composites the image and, with sg, feeds the segmenter.
+ * Adds the samples taken to *samples; 0 if the hit buffer cannot grow. */
+static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf *hb,
+                 float out[4], uint64_t *samples_out)
 {
     const vdi_volume *v = c->vol;
     const uint32_t nx = v->dim[0], ny = v->dim[1], nz = v->dim[2];
@@ -238,13 +255,15 @@ static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
     float C0 = 0.0f, C1 = 0.0f, C2 = 0.0f, A = 0.0f;
     int64_t k, kend;
     uint64_t samples = 0;
-    int i, last_nonempty = 0;
+    size_t nh = 0, j;
+    hit *hits = NULL;
+    int i;
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
     if (sg)
         vdi_segmenter_begin(sg);
     if (!pixel_ray(c->cam, c->inv, x, y, o, d, &cth))
-        return 0;
+        return 1;
     /* Planar depth along the ray: d(t) = dnear + t cos(theta). */
     dnear = -(c->cam->view[2] * o[0] + c->cam->view[6] * o[1] +
               c->cam->view[10] * o[2] + c->cam->view[14]);
@@ -254,15 +273,27 @@ static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
         hi[i] = (double)(v->dim[i] - 1);
     }
     if (!slab(ov, dv, lo, hi, &t0, &t1) || t1 < 0.0)
-        return 0;
+        return 1;
     k = t0 > 0.0 ? (int64_t)ceil(t0 / c->step) : 0;
     kend = (int64_t)floor(t1 / c->step);
     sc = c->step * cth;
+    if (sg && kend >= k) {
+        size_t need = (size_t)(kend - k + 1);
+        if (need > hb->cap) {
+            hit *nb = (hit *)realloc(hb->h, need * sizeof *nb);
+            if (!nb)
+                return 0;
+            hb->h = nb;
+            hb->cap = need;
+        }
+        hits = hb->h;
+    }
     for (; k <= kend; k++) {
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
         int ix = (int)px, iy = (int)py, iz = (int)pz;
         float fx, fy, fz, val, a;
+        int li;
         const float *p, *e;
         if (ix > (int)nx - 2) ix = (int)nx - 2;
         if (iy > (int)ny - 2) iy = (int)ny - 2;
@@ -284,9 +315,6 @@ static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
                 if (bhi[i] > hi[i])
                     bhi[i] = hi[i];
             }
-            if (sg && last_nonempty)
-                vdi_segmenter_push(sg, 0.0, 0.0, 0.0, 0.0f, 0.0f, 0.0f, 0.0f);
-            last_nonempty = 0;
             if (slab(ov, dv, blo, bhi, &u0, &u1)) {
                 kn = (int64_t)ceil(u1 / c->step) - 1;  /* the loop adds 1 */
                 if (kn > k)
@@ -310,15 +338,11 @@ static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
             float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
             val = c0 + fz * (c1 - c0);
         }
-        e = c->lut[lut_index(c, val)];
+        li = lut_index(c, val);
+        e = c->lut[li];
         a = e[3];
-        if (a == 0.0f) {
-            if (sg && last_nonempty)
-                vdi_segmenter_push(sg, 0.0, 0.0, 0.0, 0.0f, 0.0f, 0.0f, 0.0f);
-            last_nonempty = 0;
+        if (a == 0.0f)
             continue;
-        }
-        last_nonempty = 1;
         {
             float w = (1.0f - A) * a;   /* front to back, premultiplied */
             C0 += w * e[0];
@@ -326,9 +350,11 @@ static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
             C2 += w * e[2];
             A += w;
         }
-        if (sg)
-            vdi_segmenter_push(sg, dnear + (double)k * sc, dnear + (double)(k + 1) * sc,
-                               c->step, e[0], e[1], e[2], a);
+        if (hits) {
+            hits[nh].k = k;
+            hits[nh].li = li;
+            nh++;
+        }
         if (A >= c->ert)
             break;   /* early ray termination, for the image and the VDI */
     }
@@ -336,27 +362,56 @@ static uint64_t trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg,
     out[1] = C1;
     out[2] = C2;
     out[3] = A;
-    return samples;
+    *samples_out += samples;
+    /* Samples that do not follow each other had empty space between them:
+     * an empty sample closes the open supersegment (Alg. 1). */
+    for (j = 0; j < nh; j++) {
+        const float *e = c->lut[hits[j].li];
+        if (j > 0 && hits[j].k != hits[j - 1].k + 1)
+            vdi_segmenter_push(sg, 0.0, 0.0, 0.0, 0.0f, 0.0f, 0.0f, 0.0f);
+        vdi_segmenter_push(sg, dnear + (double)hits[j].k * sc,
+                           dnear + (double)(hits[j].k + 1) * sc, c->step, e[0], e[1], e[2],
+                           e[3]);
+    }
+    return 1;
 }
 
 static int arena_push(arena *a, const vdi_segment *s, uint32_t n)
 {
-    if (a->n + n > a->cap) {
-        uint64_t ncap = a->cap ? a->cap : 4096;
-        vdi_segment *ns;
-        while (ncap < a->n + n)
-            ncap *= 2;
-        if (ncap > SIZE_MAX / sizeof *ns)
-            return 0;
-        ns = (vdi_segment *)realloc(a->segs, (size_t)ncap * sizeof *ns);
-        if (!ns)
-            return 0;
-        a->segs = ns;
-        a->cap = ncap;
+    while (n > 0) {
+        uint64_t off = a->n & (CHUNK - 1), room = CHUNK - off, m = n < room ? n : room;
+        if ((a->n >> CHUNK_BITS) == a->nchunks) {
+            if (a->nchunks == a->cap) {
+                size_t ncap = a->cap ? 2 * a->cap : 16;
+                vdi_segment **nc = (vdi_segment **)realloc(a->chunks, ncap * sizeof *nc);
+                if (!nc)
+                    return 0;
+                a->chunks = nc;
+                a->cap = ncap;
+            }
+            a->chunks[a->nchunks] = (vdi_segment *)malloc((size_t)CHUNK * sizeof **a->chunks);
+            if (!a->chunks[a->nchunks])
+                return 0;
+            a->nchunks++;
+        }
+        memcpy(a->chunks[a->n >> CHUNK_BITS] + off, s, (size_t)m * sizeof *s);
+        a->n += m;
+        s += m;
+        n -= (uint32_t)m;
     }
-    memcpy(a->segs + a->n, s, (size_t)n * sizeof *s);
-    a->n += n;
     return 1;
+}
+
+/* Copies elements [first, first + n) of an arena to dst. */
+static void arena_copy(const arena *a, uint64_t first, uint64_t n, vdi_segment *dst)
+{
+    while (n > 0) {
+        uint64_t off = first & (CHUNK - 1), room = CHUNK - off, m = n < room ? n : room;
+        memcpy(dst, a->chunks[first >> CHUNK_BITS] + off, (size_t)m * sizeof *dst);
+        dst += m;
+        first += m;
+        n -= m;
+    }
 }
 
 static void *worker(void *arg)
@@ -366,6 +421,7 @@ static void *worker(void *arg)
     vdi_enc_result st = VDI_ENC_OK;
     uint32_t id;
     arena *ar;
+    hitbuf hb = { NULL, 0 };
     pthread_mutex_lock(&c->lock);
     id = c->next_id++;
     pthread_mutex_unlock(&c->lock);
@@ -392,7 +448,10 @@ static void *worker(void *arg)
                 if (c->stride > 1 && (x % c->stride != c->stride / 2 ||
                                       y % c->stride != c->stride / 2))
                     continue;
-                b->samples += trace(c, x, y, sg, px);
+                if (!trace(c, x, y, sg, &hb, px, &b->samples)) {
+                    st = VDI_ENC_ERR_NOMEM;
+                    break;
+                }
                 if (c->rgba)
                     memcpy(c->rgba + ((size_t)y * c->W + x) * 4, px, sizeof px);
                 if (sg) {
@@ -421,6 +480,7 @@ static void *worker(void *arg)
         c->status = st;
     pthread_mutex_unlock(&c->lock);
     vdi_segmenter_destroy(sg);
+    free(hb.h);
     return NULL;
 }
 
@@ -428,9 +488,11 @@ static void free_pass(rc *c)
 {
     int i;
     for (i = 0; i < MAX_THREADS; i++) {
-        free(c->arenas[i].segs);
-        c->arenas[i].segs = NULL;
-        c->arenas[i].n = c->arenas[i].cap = 0;
+        size_t k;
+        for (k = 0; k < c->arenas[i].nchunks; k++)
+            free(c->arenas[i].chunks[k]);
+        free(c->arenas[i].chunks);
+        memset(&c->arenas[i], 0, sizeof c->arenas[i]);
     }
     free(c->bands);
     c->bands = NULL;
@@ -553,9 +615,8 @@ static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
         img->offsets[p + 1] = img->offsets[p] + c->counts[p];
     for (i = 0; i < c->nbands; i++) {
         const band_out *b = &c->bands[i];
-        if (b->nseg)
-            memcpy(img->seg + img->offsets[(uint64_t)i * BAND * c->W],
-                   c->arenas[b->arena].segs + b->first, (size_t)b->nseg * sizeof *img->seg);
+        arena_copy(&c->arenas[b->arena], b->first, b->nseg,
+                   img->seg + img->offsets[(uint64_t)i * BAND * c->W]);
     }
     fr = vdi_image_set_meta(img, "generator", "vdi-encoder " VDI_VERSION_STRING);
     if (fr == VDI_OK)

@@ -291,14 +291,14 @@ static const double shepp_logan[10][8] = {
     {  0.00,  0.100,  0.625, 0.056, 0.056, 0.100,   0.0,  0.1 },
 };
 
-static float shepp_logan_at(double x, double y, double z)
+/* cs: cos and sin of each ellipsoid's rotation, computed once. */
+static float shepp_logan_at(double cs[10][2], double x, double y, double z)
 {
-    const double deg = 3.14159265358979323846 / 180.0;
     double v = 0.0;
     int k;
     for (k = 0; k < 10; k++) {
         const double *e = shepp_logan[k];
-        double c = cos(e[6] * deg), s = sin(e[6] * deg);
+        double c = cs[k][0], s = cs[k][1];
         double dx = x - e[0], dy = y - e[1], dz = z - e[2];
         double u = (dx * c + dy * s) / e[3];
         double w = (-dx * s + dy * c) / e[4];
@@ -326,20 +326,24 @@ vdi_enc_result vdi_volume_phantom(vdi_phantom kind, uint32_t n,
     uint32_t dim[3], i, j, k;
     vdi_volume *vol;
     vdi_enc_result r;
-    double h;
+    double h, cs[10][2];
     if (!out || n < 2 || (kind != VDI_PHANTOM_SHEPP_LOGAN && kind != VDI_PHANTOM_MARSCHNER_LOBB))
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "phantom: size must be at least 2");
     dim[0] = dim[1] = dim[2] = n;
     r = vdi_volume_create(dim, NULL, NULL, &vol, err);
     if (r != VDI_ENC_OK)
         return r;
+    for (i = 0; i < 10; i++) {
+        cs[i][0] = cos(shepp_logan[i][6] * 3.14159265358979323846 / 180.0);
+        cs[i][1] = sin(shepp_logan[i][6] * 3.14159265358979323846 / 180.0);
+    }
     /* Voxel centres span [-1, 1] including both ends. */
     h = 2.0 / (double)(n - 1);
     for (k = 0; k < n; k++)
         for (j = 0; j < n; j++)
             for (i = 0; i < n; i++) {
                 double x = -1.0 + h * i, y = -1.0 + h * j, z = -1.0 + h * k;
-                float v = kind == VDI_PHANTOM_SHEPP_LOGAN ? shepp_logan_at(x, y, z)
+                float v = kind == VDI_PHANTOM_SHEPP_LOGAN ? shepp_logan_at(cs, x, y, z)
                                                           : marschner_lobb_at(x, y, z);
                 vol->data[((size_t)k * n + j) * n + i] = v;
             }
