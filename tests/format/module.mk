@@ -5,7 +5,11 @@ $(TBIN)/test_roundtrip: $(OBJ)/tests/format/test_roundtrip.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 
-UNIT_TESTS += $(TBIN)/test_roundtrip
+$(TBIN)/test_api: $(OBJ)/tests/format/test_api.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_roundtrip $(TBIN)/test_api
 
 # The conformance generator (spec/conformance/gen.c) uses the library's
 # internal unchecked writer to make files that break semantic rules.
