@@ -15,3 +15,4 @@ UNIT_TESTS += $(TBIN)/test_cpu_encoder
 
 # `vdi render --backend cpu` and `vdi diff` end to end.
 UNIT_TESTS += tests/cpu/test_render_cli.sh
+UNIT_TESTS += tests/cpu/test_render_conformance.sh
