@@ -621,7 +621,10 @@ static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
     fr = vdi_image_set_meta(img, "generator", "vdi-encoder " VDI_VERSION_STRING);
     if (fr == VDI_OK)
         fr = vdi_image_set_meta(img, "tf", tf->name);
-    snprintf(buf, sizeof buf, "%.9g", c->seg.gamma);
+    if (c->seg.per_ray_budget)
+        snprintf(buf, sizeof buf, "per ray, budget %u", (unsigned)c->seg.per_ray_budget);
+    else
+        snprintf(buf, sizeof buf, "%.9g", c->seg.gamma);
     if (fr == VDI_OK)
         fr = vdi_image_set_meta(img, "gamma", buf);
     snprintf(buf, sizeof buf, "%.9g", step_vox);
@@ -748,7 +751,7 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
         for (x = 0; x < c.nbands; x++)
             ns += c.bands[x].samples;
         out->samples = ns;
-        out->gamma = c.seg.gamma;
+        out->gamma = c.seg.per_ray_budget ? NAN : c.seg.gamma;
         if (o.want_vdi)
             r = assemble(&c, tf, step_vox, &out->vdi, &out->nonempty_lists);
     }

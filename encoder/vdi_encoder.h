@@ -54,23 +54,31 @@
  *   (divisibility, Eq. 4).
  *
  * The cap K (max_per_list) and its strategies
- *   VDI_CAP_MERGE (default): while a list has more than K supersegments,
- *     merge the neighbouring pair with the smallest Eq. 5 distance (pairs
- *     separated by empty space cost 1 extra, so gaps close last).
- *   VDI_CAP_RESEGMENT: re-segment the ray with the smallest larger gamma
- *     (bisection) that fits K; MERGE finishes when even gamma = 1 does not.
+ *   VDI_CAP_RESEGMENT (default): re-segment the ray with the smallest
+ *     larger gamma (bisection to 2^-12) that fits K; MERGE finishes when
+ *     even gamma just above 1 does not (more than K runs between gaps).
+ *   VDI_CAP_MERGE: while a list has more than K supersegments, merge the
+ *     neighbouring pair with the smallest Eq. 5 distance (pairs separated by
+ *     empty space cost 1 extra, so gaps close last).
  *   VDI_CAP_SMEAR: the paper's behaviour, the K-th supersegment swallows the
  *     rest of the ray. For comparison only.
  *   Merging composites, so all three are exact at the generating view; they
- *   differ at other views.
- *
+ *   differ at other views. Measured (tests/encoder/measure_encoder, 256^2,
+ *   PSNR at 10 and 45 degrees against the raycast): RESEGMENT and MERGE are
+ *   within 0.4 dB of each other at equal K, RESEGMENT using 2-20% fewer
+ *   supersegments, so it is the better at equal count; SMEAR is up to 7 dB
+ *   worse on CT (headsq K = 2: 25.4 / 21.4 dB against 32.3 / 27.2 dB).
+
  * Budget mode (budget > 0: about `budget` supersegments per non-empty list)
  *   VDI_BUDGET_GLOBAL (default): one gamma for the whole image, found by
  *     bisection on a 1/16 subset of the rays (every 4th pixel of every
- *     4th row), then used for all rays.
+ *     4th row), then used for all rays. The cap, if any, still applies.
  *   VDI_BUDGET_PER_RAY: every ray bisects its own gamma so that its list has
- *     at most round(budget) supersegments (the scenery approach).
- *
+ *     at most round(budget) supersegments (the scenery approach); the mean
+ *     comes out below the budget.
+ *   Measured as above: at about equal size GLOBAL is 0.5-2.3 dB better at
+ *   45 degrees on all three test volumes (and within 0.3 dB at 10).
+
  * What it does not do: shading, segmentation, GPU raycasting, printing. It
  * never prints, exits or asserts on input data; errors come back as a
  * vdi_enc_result with a message naming the file and the field.
@@ -201,15 +209,15 @@ void vdi_tf_eval(const vdi_tf *tf, double value, double vmin, double vmax,
 /* ---- the streaming segmenter ------------------------------------------- */
 
 typedef enum vdi_cap_strategy {
-    VDI_CAP_MERGE = 0,      /* default: merge the most similar neighbours */
-    VDI_CAP_RESEGMENT,      /* re-segment the ray with a larger gamma */
+    VDI_CAP_RESEGMENT = 0,  /* default: re-segment the ray with a larger gamma */
+    VDI_CAP_MERGE,          /* merge the most similar neighbours */
     VDI_CAP_SMEAR           /* the paper: the last one swallows the rest */
 } vdi_cap_strategy;
 
 typedef struct vdi_segmenter_options {
     double gamma;               /* Eq. 5 threshold; 0 never merges */
     uint32_t max_per_list;      /* K; default 0: unlimited (the format's 65535) */
-    vdi_cap_strategy cap;       /* default VDI_CAP_MERGE */
+    vdi_cap_strategy cap;       /* default VDI_CAP_RESEGMENT */
     uint32_t per_ray_budget;    /* > 0: per-ray bisection of gamma so that a
                                    list has at most this many (budget mode) */
 } vdi_segmenter_options;
@@ -266,7 +274,8 @@ typedef struct vdi_raycast_output {
     vdi_image *vdi;         /* float form, with metadata; NULL if !want_vdi */
     uint64_t samples;       /* samples taken (skipped ones not counted) */
     uint64_t nonempty_lists;
-    double gamma;           /* the gamma used (budget mode: the one chosen) */
+    double gamma;           /* the gamma used (global budget: the one chosen;
+                               per-ray budget: NaN, each ray chose its own) */
 } vdi_raycast_output;
 
 /* cam: a header from vdi_camera_orbit() with width/height set (the bounds

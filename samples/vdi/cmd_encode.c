@@ -12,7 +12,10 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define DEFAULT_GAMMA 0.02
+/* Within 0.2 dB of gamma 0 at 10 and 45 degrees on headsq, lidc2 and the
+ * Shepp-Logan phantom, with 25-35% fewer bytes than gamma 0.02
+ * (tests/encoder/measure_encoder). */
+#define DEFAULT_GAMMA 0.05
 
 static void usage(FILE *f, int want_vdi)
 {
@@ -50,15 +53,16 @@ static void usage(FILE *f, int want_vdi)
                 "  --gamma G        merge threshold of Eq. 5 on colour and length-corrected\n"
                 "                   opacity (default %g; 0 keeps every sample)\n"
                 "  --max-per-list K at most K supersegments per list (default 0: unlimited)\n"
-                "  --cap S          how lists over K shrink: merge (default: the most similar\n"
-                "                   neighbours), resegment (a larger gamma), smear (the paper's)\n"
+                "  --cap S          how lists over K shrink: resegment (default: a larger\n"
+                "                   gamma for that ray), merge (the most similar neighbours),\n"
+                "                   smear (the paper's: the K-th swallows the rest)\n"
                 "  --budget B       about B supersegments per non-empty list on average;\n"
                 "                   gamma is chosen (--gamma is ignored)\n"
                 "  --budget-mode M  global (default: one gamma for the image) or per-ray\n"
                 "  --image GT.png   also write the plain raycast image of the same pass\n"
                 "  --json           width, height, lists, nonempty_lists, supersegments,\n"
                 "                   bytes, ms (raycast and supersegments only), write_ms,\n"
-                "                   gamma, samples\n",
+                "                   gamma (null for a per-ray budget), samples\n",
                 DEFAULT_GAMMA);
     else
         fprintf(f, "  --json           ms (the raycast alone, as encode's ms), width, height,\n"
@@ -293,13 +297,18 @@ int encode_main(int argc, char **argv, int want_vdi)
         /* The one-line summary: stdout, or stderr when stdout is JSON. */
         FILE *f = json ? stderr : stdout;
         d = want_vdi && res.nonempty_lists ? (double)res.vdi->count / res.nonempty_lists : 0.0;
+        char gs[32];
+        if (res.gamma == res.gamma)
+            snprintf(gs, sizeof gs, "gamma %.4g", res.gamma);
+        else
+            snprintf(gs, sizeof gs, "gamma per ray");
         if (want_vdi)
             fprintf(f, "%s: %ux%u, %llu supersegments in %llu of %llu lists (%.2f each), "
-                       "%llu bytes, gamma %.4g; %.1f ms (+%.1f ms write)\n",
+                       "%llu bytes, %s; %.1f ms (+%.1f ms write)\n",
                     out, hdr.width, hdr.height, (unsigned long long)res.vdi->count,
                     (unsigned long long)res.nonempty_lists,
                     (unsigned long long)hdr.width * hdr.height, d, (unsigned long long)bytes,
-                    res.gamma, ms, write_ms);
+                    gs, ms, write_ms);
         else
             fprintf(f, "%s: %ux%u, %llu samples; %.1f ms\n", out, hdr.width, hdr.height,
                     (unsigned long long)res.samples, ms);

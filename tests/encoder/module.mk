@@ -9,3 +9,10 @@ $(addprefix $(TBIN)/,$(ENCODER_TESTS)):
 	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(FORMAT_LIB) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(addprefix $(TBIN)/,$(ENCODER_TESTS))
+
+# The benchmark numbers of the issue (not a test; nothing asserted):
+#   make build/tests/measure_encoder && build/tests/measure_encoder INPUT TF [WxH] [tgcb]
+$(TBIN)/measure_encoder: $(OBJ)/tests/encoder/measure_encoder.o $(CPU_LIB) $(ENCODER_LIB) \
+                         $(IMAGE_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) $(FORMAT_LDLIBS)
