@@ -1,5 +1,6 @@
 # tests/encoder/ — the encoder's tests: segmenter on synthetic rays, the
-# raycaster (divisibility, threads, skipping, caps, budgets), the readers.
+# raycaster (divisibility, threads, skipping, caps, budgets), the readers,
+# and `vdi encode` / `vdi raycast` end to end.
 ENCODER_TESTS := test_segmenter test_raycast test_readers
 
 $(foreach t,$(ENCODER_TESTS),$(eval $(TBIN)/$(t): $(OBJ)/tests/encoder/$(t).o \
@@ -8,7 +9,7 @@ $(addprefix $(TBIN)/,$(ENCODER_TESTS)):
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(FORMAT_LIB) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
 
-UNIT_TESTS += $(addprefix $(TBIN)/,$(ENCODER_TESTS))
+UNIT_TESTS += $(addprefix $(TBIN)/,$(ENCODER_TESTS)) tests/encoder/test_encode_cli.sh
 
 # The benchmark numbers of the issue (not a test; nothing asserted):
 #   make build/tests/measure_encoder && build/tests/measure_encoder INPUT TF [WxH] [tgcb]
