@@ -357,7 +357,9 @@ vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
             if (resegment(s, 0.0) > kb)
                 bisect_gamma(s, 0.0, kb);
         } else if (s->n > k) {
-            if (s->opt.cap == VDI_CAP_RESEGMENT)
+            /* Unbuffered (K = 65535, the list folded at the format's
+             * bound) there are no samples to re-segment: merge instead. */
+            if (s->opt.cap == VDI_CAP_RESEGMENT && s->buffered)
                 bisect_gamma(s, s->opt.gamma, k);
             else if (s->opt.cap == VDI_CAP_SMEAR)
                 cap_smear(s, k);
