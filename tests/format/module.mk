@@ -25,4 +25,17 @@ $(TBIN)/test_conformance: $(OBJ)/tests/format/test_conformance.o $(FORMAT_LIB)
 UNIT_TESTS += $(TBIN)/test_conformance
 
 test-unit: $(TBIN)/conformance_gen
-UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh
+UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh \
+              tests/format/conformance_py.sh
+
+# Not a test: the measurements quoted in spec/rationale.md.
+$(TBIN)/bench_format: $(OBJ)/tests/format/bench_format.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+$(TBIN)/spec_tables: $(OBJ)/tests/format/spec_tables.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+test-unit: $(TBIN)/spec_tables
+UNIT_TESTS += tests/format/spec_tables.sh
