@@ -77,6 +77,7 @@ typedef struct cpu_seg {
 } cpu_seg;
 
 #define MAX_THREADS 256
+#define VDI__BLOCK 8      /* pixels per edge of the coarse DDA's blocks */
 
 struct vdi_cpu_renderer {
     uint32_t gw, gh;          /* generating image size */
@@ -89,6 +90,8 @@ struct vdi_cpu_renderer {
     double *cell_lo, *cell_hi;/* per pixel: min front, max back (or +inf, -inf) */
     double *cell_ic;          /* per non-empty pixel: 1 / cos theta (Eq. 6) */
     unsigned char *cell_disjoint; /* per pixel: sorted list with back_i <= front_i+1 */
+    uint32_t nbx, nby;        /* blocks of VDI__BLOCK^2 pixels */
+    double *block_lo, *block_hi; /* per block: min front, max back (or +inf, -inf) */
     uint32_t max_list;
     double dmin, dmax;        /* depth range of all supersegments */
     uint32_t bx0, bx1, by0, by1; /* inclusive rectangle of non-empty pixels */
@@ -304,14 +307,22 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
     r->cell_hi = malloc((size_t)npix * sizeof *r->cell_hi);
     r->cell_ic = malloc((size_t)npix * sizeof *r->cell_ic);
     r->cell_disjoint = malloc((size_t)npix);
+    r->nbx = (r->gw + VDI__BLOCK - 1) / VDI__BLOCK;
+    r->nby = (r->gh + VDI__BLOCK - 1) / VDI__BLOCK;
+    r->block_lo = malloc((size_t)r->nbx * r->nby * sizeof *r->block_lo);
+    r->block_hi = malloc((size_t)r->nbx * r->nby * sizeof *r->block_hi);
     r->seg = malloc((size_t)(img->count ? img->count : 1) * sizeof *r->seg);
     if (!r->first || !r->cell_lo || !r->cell_hi || !r->cell_ic || !r->cell_disjoint ||
-        !r->seg) {
+        !r->block_lo || !r->block_hi || !r->seg) {
         vdi_cpu_destroy(r);
         return VDI_CPU_ERR_NOMEM;
     }
     r->dmin = INFINITY;
     r->dmax = -INFINITY;
+    for (i = 0; i < (uint64_t)r->nbx * r->nby; i++) {
+        r->block_lo[i] = INFINITY;
+        r->block_hi[i] = -INFINITY;
+    }
     r->bx0 = r->gw;
     r->by0 = r->gh;
     k = 0;
@@ -392,8 +403,11 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
                                                                   : k - r->first[p]);
         if (k > r->first[p]) {
             uint32_t x = (uint32_t)(p % r->gw), y = (uint32_t)(p / r->gw);
+            uint64_t q = (uint64_t)(y / VDI__BLOCK) * r->nbx + x / VDI__BLOCK;
             if (lo < r->dmin) r->dmin = lo;
             if (hi > r->dmax) r->dmax = hi;
+            if (lo < r->block_lo[q]) r->block_lo[q] = lo;
+            if (hi > r->block_hi[q]) r->block_hi[q] = hi;
             if (x < r->bx0) r->bx0 = x;
             if (x > r->bx1) r->bx1 = x;
             if (y < r->by0) r->by0 = y;
@@ -434,6 +448,8 @@ void vdi_cpu_destroy(vdi_cpu_renderer *r)
     free(r->cell_hi);
     free(r->cell_ic);
     free(r->cell_disjoint);
+    free(r->block_lo);
+    free(r->block_hi);
     free(r);
 }
 
@@ -451,6 +467,7 @@ typedef struct worker {
     float *rgba;
     int index, count;
     double *xs, *ys;       /* crossings of the pixel lines, ascending t */
+    double *cxs, *cys;     /* crossings of the block lines */
     piece *pc, *pc_tmp;    /* pieces of one pixel; a sort buffer */
     uint64_t pieces, covered;
 } worker;
@@ -483,22 +500,34 @@ static void sort_pieces(piece *pc, uint32_t n, piece *tmp)
     }
 }
 
-/* Crossings of the lines k in (k_from, k_to] (or [k_to, k_from) going
- * down) of one axis: line k is the plane c - L_k w = 0 with L_k its NDC
- * coordinate; written to out[] in ascending t, clamped to [lo, hi]. */
-static uint32_t axis_crossings(const double c0[4], const double cu[4], int axis,
-                               uint32_t size, int flip, long ka, long kb, double lo,
-                               double hi, double *out)
+/* One ray: its generating clip coordinates c0 + t cu and planar depth
+ * d0 + t dd, and the running composite. */
+typedef struct ray {
+    double c0[4], cu[4];
+    double d0, dd;
+    double C[3], T;
+    int covered;
+} ray;
+
+/* Crossings of the pixel lines k * unit for k in (ka, kb] (going up) or
+ * (kb, ka] (going down) of one axis: line j is the plane c - L_j w = 0, L_j
+ * its NDC coordinate, computed from the integer j alone so that the coarse
+ * and the fine walk find the same t for the same line. Written to out[] in
+ * ascending t, clamped to [lo, hi]. */
+static uint32_t axis_crossings(const ray *ry, int axis, uint32_t size, int flip,
+                               uint32_t unit, long ka, long kb, double lo, double hi,
+                               double *out)
 {
     uint32_t n = 0;
     long k, step = kb > ka ? 1 : -1;
     double prev = lo;
     if (ka == kb)
         return 0;
-    /* Going up in pixel index crosses line ka+1 first; going down, line ka. */
+    /* Going up crosses line ka+1 first; going down, line ka. */
     for (k = step > 0 ? ka + 1 : ka; step > 0 ? k <= kb : k > kb; k += step) {
-        double L = flip ? 1.0 - 2.0 * (double)k / size : -1.0 + 2.0 * (double)k / size;
-        double a = c0[axis] - L * c0[3], b = cu[axis] - L * cu[3], t;
+        double j = (double)k * (double)unit;
+        double L = flip ? 1.0 - 2.0 * j / size : -1.0 + 2.0 * j / size;
+        double a = ry->c0[axis] - L * ry->c0[3], b = ry->cu[axis] - L * ry->cu[3], t;
         t = b != 0.0 ? -a / b : lo;
         /* Rounding must not reorder them: keep them ascending in [lo, hi]. */
         if (!(t > prev))
@@ -511,46 +540,186 @@ static uint32_t axis_crossings(const double c0[4], const double cu[4], int axis,
     return n;
 }
 
-static long cell_of(double c, double w, uint32_t size, int flip, uint32_t lo, uint32_t hi)
+/* The pixel index along one axis at clip coordinate c, w, within [lo, hi]. */
+static long cell_of(double c, double w, uint32_t size, int flip, long lo, long hi)
 {
     double ndc = c / w, f;
     long k;
     f = flip ? (1.0 - ndc) * 0.5 * size : (ndc + 1.0) * 0.5 * size;
     if (!(f >= (double)lo))  /* also NaN */
-        return (long)lo;
+        return lo;
     if (f >= (double)hi + 1.0)
-        return (long)hi;
+        return hi;
     k = (long)floor(f);
-    if (k < (long)lo) k = (long)lo;
-    if (k > (long)hi) k = (long)hi;
+    if (k < lo) k = lo;
+    if (k > hi) k = hi;
     return k;
+}
+
+/* The pieces of pixel p's supersegments on [s0, s1] (an interval of the
+ * ray inside that pixel), composited in t order. */
+static void process_cell(worker *wk, ray *ry, uint64_t p, double s0, double s1)
+{
+    const vdi_cpu_renderer *r = wk->r;
+    const double d0 = ry->d0, dd = ry->dd;
+    double da = d0 + s0 * dd, db = d0 + s1 * dd, dlo, dhi;
+    uint64_t b0 = r->first[p], e0 = r->first[p + 1], m, i;
+    uint32_t n = 0, j;
+    int ordered = 0;
+
+    dlo = da < db ? da : db;
+    dhi = da < db ? db : da;
+    if (e0 == b0 || r->cell_hi[p] < dlo || r->cell_lo[p] > dhi)
+        return;
+    if (r->cell_disjoint[p]) {
+        /* Sorted, disjoint: fronts and backs both ascend. Only the run
+         * from the first with back >= dlo to the last with front <= dhi
+         * can meet [dlo, dhi]. */
+        uint64_t lo_i = b0, hi_i = e0;
+        while (lo_i < hi_i) {
+            uint64_t mid_i = lo_i + (hi_i - lo_i) / 2;
+            if (r->seg[mid_i].back < dlo)
+                lo_i = mid_i + 1;
+            else
+                hi_i = mid_i;
+        }
+        b0 = lo_i;
+        for (hi_i = b0; hi_i < e0 && !(r->seg[hi_i].front > dhi); hi_i++)
+            ;
+        e0 = hi_i;
+        /* Taken in depth order along the ray (ascending depth when depth
+         * grows with t, else descending), the pieces come in t order, a
+         * thin surface before the piece that starts on it: no sort. */
+        ordered = 1;
+    }
+    for (m = 0; m < e0 - b0; m++) {
+        const cpu_seg *s;
+        i = (ordered && dd < 0.0) ? e0 - 1 - m : b0 + m;
+        s = &r->seg[i];
+        if (s->back < dlo || s->front > dhi)
+            continue;
+        if (s->front < s->back) {
+            double a = s0, b = s1;
+            /* front <= d (closed), d < back (open). */
+            clip_lin(d0 - s->front, dd, 0, &a, &b);
+            clip_lin(s->back - d0, -dd, 1, &a, &b);
+            if (b > a) {
+                wk->pc[n].t = a;
+                wk->pc[n].l = b - a;
+                wk->pc[n].s = s;
+                wk->pc[n].mu = (s->back - s->front) * r->cell_ic[p];
+                n++;
+            }
+        } else if (dd != 0.0) {
+            double tc = (s->front - d0) / dd;
+            if (tc >= s0 && tc < s1) {
+                wk->pc[n].t = tc;
+                wk->pc[n].l = 0.0;
+                wk->pc[n].s = s;
+                wk->pc[n].mu = 0.0;
+                n++;
+            }
+        }
+    }
+    if (!n)
+        return;
+    if (!ordered)
+        sort_pieces(wk->pc, n, wk->pc_tmp);
+    for (j = 0; j < n; j++) {
+        const cpu_seg *s = wk->pc[j].s;
+        double kp = kappa(s->a, s->lg, wk->pc[j].l, wk->pc[j].mu);
+        ry->C[0] += ry->T * kp * s->c[0];
+        ry->C[1] += ry->T * kp * s->c[1];
+        ry->C[2] += ry->T * kp * s->c[2];
+        ry->T *= 1.0 - kp;
+    }
+    wk->pieces += n;
+    ry->covered = 1;
+}
+
+/* The DDA over [lo, hi] through the grid of cells `unit` pixels wide,
+ * limited to the pixel rectangle [x0, x1] x [y0, y1]. The coarse level
+ * (unit = VDI__BLOCK) skips blocks with no supersegment in the ray's depth
+ * range over the interval and walks the others at unit 1. The crossings
+ * tile [lo, hi]: each interval lies in one cell, found from its midpoint. */
+static void walk(worker *wk, ray *ry, uint32_t unit, long x0, long x1, long y0, long y1,
+                 double lo, double hi)
+{
+    const vdi_cpu_renderer *r = wk->r;
+    double *xs = unit > 1 ? wk->cxs : wk->xs, *ys = unit > 1 ? wk->cys : wk->ys;
+    double wa = ry->c0[3] + lo * ry->cu[3], wb = ry->c0[3] + hi * ry->cu[3], s_prev;
+    long ka, kb;
+    uint32_t nx, ny, ix = 0, iy = 0;
+
+    ka = cell_of(ry->c0[0] + lo * ry->cu[0], wa, r->gw, 0, x0, x1) / (long)unit;
+    kb = cell_of(ry->c0[0] + hi * ry->cu[0], wb, r->gw, 0, x0, x1) / (long)unit;
+    nx = axis_crossings(ry, 0, r->gw, 0, unit, ka, kb, lo, hi, xs);
+    ka = cell_of(ry->c0[1] + lo * ry->cu[1], wa, r->gh, 1, y0, y1) / (long)unit;
+    kb = cell_of(ry->c0[1] + hi * ry->cu[1], wb, r->gh, 1, y0, y1) / (long)unit;
+    ny = axis_crossings(ry, 1, r->gh, 1, unit, ka, kb, lo, hi, ys);
+
+    s_prev = lo;
+    while (ry->T > 0.0) {
+        double s1, mid, wm;
+        long px, py;
+        if (ix < nx && (iy >= ny || xs[ix] <= ys[iy]))
+            s1 = xs[ix++];
+        else if (iy < ny)
+            s1 = ys[iy++];
+        else if (s_prev < hi)
+            s1 = hi;
+        else
+            break;
+        if (!(s1 > s_prev))
+            continue;
+        mid = 0.5 * (s_prev + s1);
+        wm = ry->c0[3] + mid * ry->cu[3];
+        px = cell_of(ry->c0[0] + mid * ry->cu[0], wm, r->gw, 0, x0, x1);
+        py = cell_of(ry->c0[1] + mid * ry->cu[1], wm, r->gh, 1, y0, y1);
+        if (unit == 1) {
+            process_cell(wk, ry, (uint64_t)py * r->gw + (uint64_t)px, s_prev, s1);
+        } else {
+            long bx = px / (long)unit, by = py / (long)unit;
+            uint64_t q = (uint64_t)by * r->nbx + (uint64_t)bx;
+            double da = ry->d0 + s_prev * ry->dd, db = ry->d0 + s1 * ry->dd;
+            double dlo = da < db ? da : db, dhi = da < db ? db : da;
+            if (!(r->block_hi[q] < dlo) && !(r->block_lo[q] > dhi)) {
+                long fx0 = bx * (long)unit, fx1 = fx0 + (long)unit - 1;
+                long fy0 = by * (long)unit, fy1 = fy0 + (long)unit - 1;
+                walk(wk, ry, 1, fx0 > x0 ? fx0 : x0, fx1 < x1 ? fx1 : x1,
+                     fy0 > y0 ? fy0 : y0, fy1 < y1 ? fy1 : y1, s_prev, s1);
+            }
+        }
+        s_prev = s1;
+    }
 }
 
 static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
 {
     const vdi_cpu_renderer *r = wk->r;
-    double A[3], u[3], len, c0[4], cu[4], e0[4], eu[4], d0, dd, lo, hi, pad, T = 1.0;
-    double C[3] = { 0.0, 0.0, 0.0 };
-    double Xl, Xh, Yl, Yh;
-    uint32_t nx, ny, ix, iy;
-    long ka, kb;
-    double s_prev;
-    int covered = 0;
+    double A[3], u[3], len, e0[4], eu[4], lo, hi, pad, Xl, Xh, Yl, Yh;
+    const double *c0, *cu;
+    ray ry;
 
     outp[0] = outp[1] = outp[2] = outp[3] = 0.0f;
     if (!r->any || !pixel_ray(r->inv, x, y, r->w, r->h, A, u, &len))
         return;
-    xform(r->M, A[0], A[1], A[2], 1.0, c0);
-    xform(r->M, u[0], u[1], u[2], 0.0, cu);
+    xform(r->M, A[0], A[1], A[2], 1.0, ry.c0);
+    xform(r->M, u[0], u[1], u[2], 0.0, ry.cu);
     xform(r->view, A[0], A[1], A[2], 1.0, e0);
     xform(r->view, u[0], u[1], u[2], 0.0, eu);
-    d0 = -e0[2];
-    dd = -eu[2];
+    ry.d0 = -e0[2];
+    ry.dd = -eu[2];
+    ry.C[0] = ry.C[1] = ry.C[2] = 0.0;
+    ry.T = 1.0;
+    ry.covered = 0;
+    c0 = ry.c0;
+    cu = ry.cu;
 
     /* Clip to near..far, to the depth range of the data (padded so that an
      * all-thin VDI keeps a non-empty slab; in perspective never to d <= 0,
      * so that w > 0 holds after clipping) and to the rectangle of non-empty
-     * pixels. All of it is only acceleration: the faces below decide. */
+     * pixels. All of it is only acceleration: the faces decide. */
     lo = 0.0;
     hi = len;
     pad = 1e-9 * (fabs(r->dmin) + fabs(r->dmax)) + 1e-300;
@@ -558,8 +727,8 @@ static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
         double dlo = r->dmin - pad;
         if (r->perspective && dlo < 0.5 * r->dmin)
             dlo = 0.5 * r->dmin;
-        clip_lin(d0 - dlo, dd, 0, &lo, &hi);
-        clip_lin(r->dmax + pad - d0, -dd, 0, &lo, &hi);
+        clip_lin(ry.d0 - dlo, ry.dd, 0, &lo, &hi);
+        clip_lin(r->dmax + pad - ry.d0, -ry.dd, 0, &lo, &hi);
     }
     Xl = -1.0 + 2.0 * (double)r->bx0 / r->gw;
     Xh = -1.0 + 2.0 * (double)(r->bx1 + 1) / r->gw;
@@ -572,125 +741,14 @@ static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
     if (!(hi > lo))
         return;
 
-    /* The DDA: crossings of the column lines and of the row lines. */
-    {
-        double wa = c0[3] + lo * cu[3], wb = c0[3] + hi * cu[3];
-        ka = cell_of(c0[0] + lo * cu[0], wa, r->gw, 0, r->bx0, r->bx1);
-        kb = cell_of(c0[0] + hi * cu[0], wb, r->gw, 0, r->bx0, r->bx1);
-        nx = axis_crossings(c0, cu, 0, r->gw, 0, ka, kb, lo, hi, wk->xs);
-        ka = cell_of(c0[1] + lo * cu[1], wa, r->gh, 1, r->by0, r->by1);
-        kb = cell_of(c0[1] + hi * cu[1], wb, r->gh, 1, r->by0, r->by1);
-        ny = axis_crossings(c0, cu, 1, r->gh, 1, ka, kb, lo, hi, wk->ys);
-    }
-
-    s_prev = lo;
-    ix = iy = 0;
-    while (T > 0.0) {
-        double s1, mid, wm, da, db, dlo, dhi;
-        uint64_t p;
-        uint32_t n = 0;
-        long px, py;
-        if (ix < nx && (iy >= ny || wk->xs[ix] <= wk->ys[iy]))
-            s1 = wk->xs[ix++];
-        else if (iy < ny)
-            s1 = wk->ys[iy++];
-        else if (s_prev < hi)
-            s1 = hi;
-        else
-            break;
-        if (!(s1 > s_prev))
-            continue;
-        mid = 0.5 * (s_prev + s1);
-        wm = c0[3] + mid * cu[3];
-        px = cell_of(c0[0] + mid * cu[0], wm, r->gw, 0, r->bx0, r->bx1);
-        py = cell_of(c0[1] + mid * cu[1], wm, r->gh, 1, r->by0, r->by1);
-        p = (uint64_t)py * r->gw + (uint64_t)px;
-        da = d0 + s_prev * dd;
-        db = d0 + s1 * dd;
-        dlo = da < db ? da : db;
-        dhi = da < db ? db : da;
-        if (r->first[p + 1] > r->first[p] && !(r->cell_hi[p] < dlo) &&
-            !(r->cell_lo[p] > dhi)) {
-            uint64_t b0 = r->first[p], e0 = r->first[p + 1], m, i;
-            int ordered = 0;
-            if (r->cell_disjoint[p]) {
-                /* Sorted, disjoint: fronts and backs both ascend. Only the
-                 * run [b0, e0) can meet [dlo, dhi]: the first with
-                 * back >= dlo, up to the last with front <= dhi. */
-                uint64_t lo_i = b0, hi_i = e0;
-                while (lo_i < hi_i) {
-                    uint64_t mid_i = lo_i + (hi_i - lo_i) / 2;
-                    if (r->seg[mid_i].back < dlo)
-                        lo_i = mid_i + 1;
-                    else
-                        hi_i = mid_i;
-                }
-                b0 = lo_i;
-                for (hi_i = b0; hi_i < e0 && !(r->seg[hi_i].front > dhi); hi_i++)
-                    ;
-                e0 = hi_i;
-                /* In depth order along the ray: ascending depth when depth
-                 * grows with t, else descending; pieces then come in t
-                 * order (a thin surface before the piece that starts on
-                 * it), and need no sort. */
-                ordered = 1;
-            }
-            for (m = 0; m < e0 - b0; m++) {
-                const cpu_seg *s;
-                i = (ordered && dd < 0.0) ? e0 - 1 - m : b0 + m;
-                s = &r->seg[i];
-                if (s->back < dlo || s->front > dhi)
-                    continue;
-                if (s->front < s->back) {
-                    double a = s_prev, b = s1;
-                    /* front <= d (closed), d < back (open). */
-                    clip_lin(d0 - s->front, dd, 0, &a, &b);
-                    clip_lin(s->back - d0, -dd, 1, &a, &b);
-                    if (b > a) {
-                        wk->pc[n].t = a;
-                        wk->pc[n].l = b - a;
-                        wk->pc[n].s = s;
-                        wk->pc[n].mu = -1.0;  /* computed when composited */
-                        n++;
-                    }
-                } else if (dd != 0.0) {
-                    double tc = (s->front - d0) / dd;
-                    if (tc >= s_prev && tc < s1) {
-                        wk->pc[n].t = tc;
-                        wk->pc[n].l = 0.0;
-                        wk->pc[n].s = s;
-                        wk->pc[n].mu = 0.0;
-                        n++;
-                    }
-                }
-            }
-            if (n) {
-                uint32_t j;
-                if (!ordered)
-                    sort_pieces(wk->pc, n, wk->pc_tmp);
-                for (j = 0; j < n; j++) {
-                    const cpu_seg *s = wk->pc[j].s;
-                    double kp, mu = wk->pc[j].mu;
-                    if (mu < 0.0)
-                        mu = (s->back - s->front) * r->cell_ic[p];
-                    kp = kappa(s->a, s->lg, wk->pc[j].l, mu);
-                    C[0] += T * kp * s->c[0];
-                    C[1] += T * kp * s->c[1];
-                    C[2] += T * kp * s->c[2];
-                    T *= 1.0 - kp;
-                }
-                wk->pieces += n;
-                covered = 1;
-            }
-        }
-        s_prev = s1;
-    }
-    if (covered)
+    walk(wk, &ry, VDI__BLOCK, (long)r->bx0, (long)r->bx1, (long)r->by0, (long)r->by1, lo,
+         hi);
+    if (ry.covered)
         wk->covered++;
-    outp[0] = (float)C[0];
-    outp[1] = (float)C[1];
-    outp[2] = (float)C[2];
-    outp[3] = (float)(1.0 - T);
+    outp[0] = (float)ry.C[0];
+    outp[1] = (float)ry.C[1];
+    outp[2] = (float)ry.C[2];
+    outp[3] = (float)(1.0 - ry.T);
 }
 
 static void *worker_main(void *arg)
@@ -728,9 +786,12 @@ vdi_cpu_result vdi_cpu_render(vdi_cpu_renderer *r, float *rgba, vdi_cpu_stats *s
         wk[i].count = n;
         wk[i].xs = malloc(((size_t)r->gw + 2) * sizeof *wk[i].xs);
         wk[i].ys = malloc(((size_t)r->gh + 2) * sizeof *wk[i].ys);
+        wk[i].cxs = malloc(((size_t)r->nbx + 2) * sizeof *wk[i].cxs);
+        wk[i].cys = malloc(((size_t)r->nby + 2) * sizeof *wk[i].cys);
         wk[i].pc = malloc(((size_t)r->max_list + 1) * sizeof *wk[i].pc);
         wk[i].pc_tmp = malloc(((size_t)r->max_list + 1) * sizeof *wk[i].pc_tmp);
-        if (!wk[i].xs || !wk[i].ys || !wk[i].pc || !wk[i].pc_tmp)
+        if (!wk[i].xs || !wk[i].ys || !wk[i].cxs || !wk[i].cys || !wk[i].pc ||
+            !wk[i].pc_tmp)
             res = VDI_CPU_ERR_NOMEM;
     }
     if (res == VDI_CPU_OK) {
@@ -753,6 +814,8 @@ vdi_cpu_result vdi_cpu_render(vdi_cpu_renderer *r, float *rgba, vdi_cpu_stats *s
         }
         free(wk[i].xs);
         free(wk[i].ys);
+        free(wk[i].cxs);
+        free(wk[i].cys);
         free(wk[i].pc);
         free(wk[i].pc_tmp);
     }

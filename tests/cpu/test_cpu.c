@@ -538,8 +538,9 @@ static void test_block(int gen_ortho)
      * plane of an inner pixel line X_k, and one whose centre row lies in the
      * inner depth plane d = z between the two supersegments of every list.
      * Those rays run inside a face for their whole length. */
-    {
-        uint32_t kx = 7;
+    /* Line 7 lies inside a block of the coarse DDA, line 8 on its edge. */
+    for (k = 7; k <= 8; k++) {
+        uint32_t kx = (uint32_t)k;
         double X = -1.0 + 2.0 * kx / bk.cam.width;
         double o4[4] = { 0, 0, 0, 1 }, aw[3], bw[3], ow[3];
         double d0 = 0.5 * (bk.f + bk.b);
@@ -575,11 +576,11 @@ static void test_block(int gen_ortho)
             }
         }
         look(&bk, eye, ctr, up, 0, 31, 23, view, proj);
-        snprintf(name, sizeof name, "%s: centre column in a pixel face", g);
+        snprintf(name, sizeof name, "%s: centre column in pixel face %u", g, kx);
         check_block_view(&bk, name, view, proj, 31, 23, &worst, &covered);
         CHECK(covered > 0, "%s: nothing covered", name);
         look(&bk, eye, ctr, up, 1, 31, 23, view, proj);
-        snprintf(name, sizeof name, "%s: ortho, centre column in a pixel face", g);
+        snprintf(name, sizeof name, "%s: ortho, centre column in pixel face %u", g, kx);
         check_block_view(&bk, name, view, proj, 31, 23, &worst, NULL);
     }
     {
