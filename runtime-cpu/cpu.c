@@ -20,7 +20,12 @@
  * the ray into intervals that tile it exactly, with neither gap nor
  * overlap (a 2D DDA through the generating pixel grid, in t). Each interval
  * lies in one pixel, found from its midpoint; only that pixel's list is
- * tested, and only its supersegments whose depth range meets the interval's.
+ * tested, and only its supersegments whose depth range meets the interval's
+ * (a binary search in the list, which the renderer sorts itself). The DDA
+ * runs on two levels: blocks of 8 x 8 pixels first, skipping the blocks
+ * with nothing in the ray's depth range there, then the pixels of the
+ * others; a block line is the pixel line of the same index, computed alike,
+ * so the two levels split the ray at the same t.
  * Faces are half-open (front closed, back open; a pixel owns its left/top
  * line through the floor of the midpoint), so a ray lying exactly in a face
  * plane is counted once, never twice or not at all.

@@ -38,11 +38,12 @@
  * skipped; colours and opacities are clamped to [0, 1]; inconsistent
  * offsets give VDI_CPU_ERR_ARG. It never prints, exits or asserts.
  *
- * Cost: a 2D DDA through the generating pixel grid, in t along each ray
- * (after clipping to the data's depth range and to the rectangle of
- * non-empty pixels); only visited lists are tested. Output pixels are
- * computed independently, so the image does not depend on the thread count.
- * Memory: 40 bytes per supersegment plus 32 per generating pixel. */
+ * Cost: a two-level 2D DDA through the generating pixel grid (8 x 8 blocks,
+ * then pixels), in t along each ray, after clipping to the data's depth
+ * range and to the rectangle of non-empty pixels; only visited lists are
+ * tested, by binary search in depth. Output pixels are computed
+ * independently, so the image does not depend on the thread count.
+ * Memory: 40 bytes per supersegment plus 33 per generating pixel. */
 #ifndef VDI_CPU_H
 #define VDI_CPU_H
 
