@@ -177,8 +177,11 @@ vdi_enc_result vdi_volume_read_nifti(const char *path, const vdi_volume_limits *
     vdi__convert_voxels(raw, n, type, big, vol->data);
     if (isfinite(slope) && slope != 0.0f && isfinite(inter)) {
         uint64_t k;
-        for (k = 0; k < n; k++)
-            vol->data[k] = vol->data[k] * slope + inter;
+        for (k = 0; k < n; k++) {
+            float f = vol->data[k] * slope + inter;
+            /* An overflowing scale would poison the min/max normalisation. */
+            vol->data[k] = isfinite(f) ? f : 0.0f;
+        }
     }
     vdi_volume_update_range(vol);
     *out = vol;

@@ -138,11 +138,16 @@ static void build_lut(rc *c, const vdi_tf *tf, double step_vox)
     }
 }
 
+/* Nearest table entry; written so that NaN and infinities (a caller's
+ * volume may hold them) land on an end without undefined conversions. */
 static int lut_index(const rc *c, float val)
 {
     float f = (val - c->lut_lo) * c->lut_scale + 0.5f;
-    int i = (int)f;
-    return i < 0 ? 0 : i >= LUT_N ? LUT_N - 1 : i;
+    if (!(f >= 0.0f))
+        return 0;
+    if (f >= (float)(LUT_N - 1))
+        return LUT_N - 1;
+    return (int)f;
 }
 
 /* Min/max blocks: a block of 2^bshift cells is empty when every table entry

@@ -126,7 +126,8 @@ typedef struct vdi_enc_error {
 typedef struct vdi_volume {
     uint32_t dim[3];        /* voxels along x, y, z (x fastest in data) */
     double spacing[3];      /* world units per voxel step, > 0 */
-    float *data;            /* dim[0]*dim[1]*dim[2] values in data units */
+    float *data;            /* dim[0]*dim[1]*dim[2] finite values in data units
+                               (the readers replace non-finite ones by 0) */
     float vmin, vmax;       /* range of data[] (presets normalise over it) */
 } vdi_volume;
 

@@ -99,7 +99,7 @@ static void test_phantom(const char *spec, const char *tfname, int ortho, int ex
     vdi_raycast_options o;
     vdi_raycast_output a, b, c;
     vdi_error fe;
-    const uint32_t W = 72, H = 56;
+    const uint32_t W = 72, H = 55;   /* not a whole number of bands */
     size_t n = (size_t)W * H * 4;
     float *comp = (float *)malloc(n * sizeof *comp);
     double d;
