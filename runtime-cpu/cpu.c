@@ -91,6 +91,8 @@ struct vdi_cpu_renderer {
     double invM[16];          /* world from generating clip */
     int perspective;
     cpu_seg *seg;             /* all valid supersegments, list by list */
+    double *fb;               /* front, back of seg[i] at 2i, 2i+1: the depth
+                                 searches touch this compact copy only */
     uint64_t *first;          /* gw*gh + 1 offsets into seg */
     double *cell_lo, *cell_hi;/* per pixel: min front, max back (or +inf, -inf) */
     double *cell_ic;          /* per non-empty pixel: 1 / cos theta (Eq. 6) */
@@ -422,6 +424,15 @@ vdi_cpu_result vdi_cpu_create(const vdi_image *img, const vdi_cpu_options *opt,
     }
     r->first[npix] = k;
     free(tmp);
+    r->fb = malloc((size_t)(k ? k : 1) * 2 * sizeof *r->fb);
+    if (!r->fb) {
+        vdi_cpu_destroy(r);
+        return VDI_CPU_ERR_NOMEM;
+    }
+    for (i = 0; i < k; i++) {
+        r->fb[2 * i] = r->seg[i].front;
+        r->fb[2 * i + 1] = r->seg[i].back;
+    }
     *out = r;
     return VDI_CPU_OK;
 }
@@ -448,6 +459,7 @@ void vdi_cpu_destroy(vdi_cpu_renderer *r)
     if (!r)
         return;
     free(r->seg);
+    free(r->fb);
     free(r->first);
     free(r->cell_lo);
     free(r->cell_hi);
@@ -583,13 +595,13 @@ static void process_cell(worker *wk, ray *ry, uint64_t p, double s0, double s1)
         uint64_t lo_i = b0, hi_i = e0;
         while (lo_i < hi_i) {
             uint64_t mid_i = lo_i + (hi_i - lo_i) / 2;
-            if (r->seg[mid_i].back < dlo)
+            if (r->fb[2 * mid_i + 1] < dlo)
                 lo_i = mid_i + 1;
             else
                 hi_i = mid_i;
         }
         b0 = lo_i;
-        for (hi_i = b0; hi_i < e0 && !(r->seg[hi_i].front > dhi); hi_i++)
+        for (hi_i = b0; hi_i < e0 && !(r->fb[2 * hi_i] > dhi); hi_i++)
             ;
         e0 = hi_i;
         /* Taken in depth order along the ray (ascending depth when depth
@@ -600,9 +612,9 @@ static void process_cell(worker *wk, ray *ry, uint64_t p, double s0, double s1)
     for (m = 0; m < e0 - b0; m++) {
         const cpu_seg *s;
         i = (ordered && dd < 0.0) ? e0 - 1 - m : b0 + m;
-        s = &r->seg[i];
-        if (s->back < dlo || s->front > dhi)
+        if (r->fb[2 * i + 1] < dlo || r->fb[2 * i] > dhi)
             continue;
+        s = &r->seg[i];
         if (s->front < s->back) {
             double a = s0, b = s1;
             /* front <= d (closed), d < back (open). */

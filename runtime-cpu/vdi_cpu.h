@@ -43,7 +43,7 @@
  * range and to the rectangle of non-empty pixels; only visited lists are
  * tested, by binary search in depth. Output pixels are computed
  * independently, so the image does not depend on the thread count.
- * Memory: 40 bytes per supersegment plus 33 per generating pixel. */
+ * Memory: 56 bytes per supersegment plus 33 per generating pixel. */
 #ifndef VDI_CPU_H
 #define VDI_CPU_H
 
