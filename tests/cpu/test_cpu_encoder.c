@@ -11,11 +11,13 @@
  * (front and back enter l and mu alike): depth codes cost nothing there and
  * kappa = alpha. With C = sum_i T_i a_i c_i, T_i = prod_{j<i} (1 - a_j):
  * dC/dc_i = T_i a_i and dC/da_i = T_i (c_i - R_i), R_i in [0, 1] the
- * composite behind i, so |dC/da_i| <= T_i. Codes round to nearest (spec §7):
- * |da_i|, |dc_i| <= 1/510. First order:
- *     |dC| <= (1/510) (sum_i T_i + sum_i T_i a_i) = (1/510) (sum_i T_i + A),
- * and |dA| <= (1/510) sum_i T_i. The test allows that plus the second-order
- * term (n/510)^2 and float rounding. */
+ * composite behind i, so |dC/da_i| <= T_i. With da_i, dc_i the actual
+ * errors of the codes (decoded minus float; linear 8-bit codes of spec §7
+ * give at most 1/510, but the bound does not assume the codec), to first
+ * order
+ *     |dC| <= sum_i T_i (|da_i| + a_i max|dc_i|),   |dA| <= sum_i T_i |da_i|,
+ * T_i and a_i of the float list. The test allows that plus the second-order
+ * term (sum_i |da_i| + max |dc|)^2 and float rounding. */
 #include "vdi_cpu.h"
 #include "vdi_encoder.h"
 
@@ -90,16 +92,24 @@ static void run(const vdi_volume *vol, const vdi_tf *tf, int ortho, double gamma
         exit(1);
     q = render(out.vdi, &out.vdi->h, 1);
     for (p = 0; p < n; p++) {
-        double T = 1.0, sumT = 0.0, A, bound_c, bound_a, m = 0.0;
-        uint64_t i, cnt = out.vdi->offsets[p + 1] - out.vdi->offsets[p];
+        double T = 1.0, bc = 0.0, ba = 0.0, sda = 0.0, mdc = 0.0, bound_c, bound_a, m = 0.0;
+        uint64_t i;
         int c;
         for (i = out.vdi->offsets[p]; i < out.vdi->offsets[p + 1]; i++) {
-            sumT += T;
-            T *= 1.0 - out.vdi->seg[i].a;
+            const vdi_segment *s = &out.vdi->seg[i];
+            const vdi_qsegment *qs = &out.vdi->qseg[i];
+            double da = fabs((double)vdi_alpha_decode(qs->a) - s->a);
+            double dc = fabs((double)vdi_colour_decode(qs->r) - s->r);
+            dc = fmax(dc, fabs((double)vdi_colour_decode(qs->g) - s->g));
+            dc = fmax(dc, fabs((double)vdi_colour_decode(qs->b) - s->b));
+            ba += T * da;
+            bc += T * (da + s->a * dc);
+            sda += da;
+            mdc = fmax(mdc, dc);
+            T *= 1.0 - s->a;
         }
-        A = 1.0 - T;
-        bound_a = sumT / 510.0 + (cnt / 510.0) * (cnt / 510.0) + 1e-5;
-        bound_c = (sumT + A) / 510.0 + (cnt / 510.0) * (cnt / 510.0) + 1e-5;
+        bound_a = ba + sda * sda + 1e-5;
+        bound_c = bc + (sda + mdc) * (sda + mdc) + 1e-5;
         for (c = 0; c < 3; c++) {
             double d = fabs((double)q[4 * p + c] - f[4 * p + c]);
             m = fmax(m, d);
