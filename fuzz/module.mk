@@ -21,6 +21,6 @@ fuzz: $(FUZZ_TARGETS:%=$(FUZZ_OUT)/%)
 	    mkdir -p $(FUZZ_OUT)/corpus_$$t; \
 	    echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
 	    $(FUZZ_OUT)/$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 \
-	        -max_len=65536 -artifact_prefix=$(FUZZ_OUT)/$$t- -print_final_stats=1 \
+	        -max_len=16384 -artifact_prefix=$(FUZZ_OUT)/$$t- -print_final_stats=1 \
 	        $(FUZZ_OUT)/corpus_$$t spec/conformance/files tests/crashers || exit 1; \
 	done

@@ -2,15 +2,23 @@
 # Every conformance file through `vdi validate` (and `vdi info`): valid files
 # print "valid" and exit 0; invalid ones exit 2, print "invalid: RULE ..."
 # with the rule of their MANIFEST line and one stderr line naming the file.
+# Under a sanitizer build (BUILD other than build) each start of the tool
+# costs much, and the library is checked file by file by test_conformance,
+# so that pass takes the valid files and the first file of each rule only.
 set -eu
 B=${BUILD:-build}
 VDI="$B/bin/vdi"
 D=spec/conformance/files
 n=0
 fail=0
+prev=
 err=$(mktemp)
 trap 'rm -f "$err"' EXIT
 while read -r name expect rest; do
+    if [ "$B" != build ] && [ "$expect" != valid ] && [ "$expect" = "$prev" ]; then
+        continue
+    fi
+    prev=$expect
     n=$((n + 1))
     set +e
     out=$("$VDI" validate "$D/$name" 2>"$err")
