@@ -44,4 +44,22 @@ vdi_enc_result vdi__read_voxels(FILE *f, vdi_volume *vol, int type, int big_endi
 /* Bytes per element of a voxel type code. */
 unsigned vdi__voxel_size(int type);
 
+/* A large block, freed with free() (memory.c: huge pages where there are). */
+void *vdi__big_alloc(size_t size);
+
+/* The raycaster's path into the segmenter: a ray's non-empty samples as
+ * (step index, table entry), the table of colour and opacity per step, and
+ * per entry {optical depth, Eq. 5 lower and upper bound} from
+ * vdi__segmenter_bounds() at the segmenter's gamma. Equivalent to pushing
+ * each sample (with an empty one wherever k jumps), without the per-sample
+ * cache lookups. Sample k spans depths dnear + k sc .. dnear + (k + 1) sc. */
+typedef struct vdi__hit {
+    int64_t k;
+    int li;
+} vdi__hit;
+void vdi__segmenter_bounds(double gamma, float alpha, double out[3]);
+void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
+                              const float (*lut)[4], const double (*bounds)[3],
+                              double dnear, double sc, double step);
+
 #endif

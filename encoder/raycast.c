@@ -28,7 +28,7 @@ typedef struct band_out {
 
 /* A thread's supersegments in chunks that never move (growing one array
  * would copy it again and again). Element i is in chunk i >> CHUNK_BITS. */
-#define CHUNK_BITS 16
+#define CHUNK_BITS 19    /* 12 MiB: whole huge pages */
 #define CHUNK ((uint64_t)1 << CHUNK_BITS)
 typedef struct arena {
     vdi_segment **chunks;
@@ -44,6 +44,7 @@ typedef struct rc {
     double bmin[3];
     /* transfer function: r, g, b, alpha of one step (Eq. 2) */
     float (*lut)[4];
+    double (*bounds)[3];    /* the segmenter's Eq. 5 bounds per entry */
     float lut_lo, lut_scale;
     /* empty-space skipping */
     unsigned char *empty;
@@ -237,10 +238,7 @@ static int slab(const double o[3], const double d[3], const double lo[3],
 /* Non-empty samples of one ray (step index, table entry), kept while the
  * ray is marched and fed to the segmenter afterwards: the marching loop
  * then makes no calls, which keeps its state in registers. */
-typedef struct hit {
-    int64_t k;
-    int li;
-} hit;
+typedef vdi__hit hit;
 
 typedef struct hitbuf {
     hit *h;
@@ -260,7 +258,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     float C0 = 0.0f, C1 = 0.0f, C2 = 0.0f, A = 0.0f;
     int64_t k, kend;
     uint64_t samples = 0;
-    size_t nh = 0, j;
+    size_t nh = 0;
     hit *hits = NULL;
     int i;
 
@@ -368,16 +366,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     out[2] = C2;
     out[3] = A;
     *samples_out += samples;
-    /* Samples that do not follow each other had empty space between them:
-     * an empty sample closes the open supersegment (Alg. 1). */
-    for (j = 0; j < nh; j++) {
-        const float *e = c->lut[hits[j].li];
-        if (j > 0 && hits[j].k != hits[j - 1].k + 1)
-            vdi_segmenter_push(sg, 0.0, 0.0, 0.0, 0.0f, 0.0f, 0.0f, 0.0f);
-        vdi_segmenter_push(sg, dnear + (double)hits[j].k * sc,
-                           dnear + (double)(hits[j].k + 1) * sc, c->step, e[0], e[1], e[2],
-                           e[3]);
-    }
+    if (sg && nh)
+        vdi__segmenter_feed_hits(sg, hits, nh, (const float (*)[4])c->lut,
+                                 (const double (*)[3])c->bounds, dnear, sc, c->step);
     return 1;
 }
 
@@ -394,7 +385,7 @@ static int arena_push(arena *a, const vdi_segment *s, uint32_t n)
                 a->chunks = nc;
                 a->cap = ncap;
             }
-            a->chunks[a->nchunks] = (vdi_segment *)malloc((size_t)CHUNK * sizeof **a->chunks);
+            a->chunks[a->nchunks] = (vdi_segment *)vdi__big_alloc((size_t)CHUNK * sizeof **a->chunks);
             if (!a->chunks[a->nchunks])
                 return 0;
             a->nchunks++;
@@ -509,6 +500,12 @@ static vdi_enc_result run_pass(rc *c, int threads)
 {
     pthread_t *th = NULL;
     int i, started = 0;
+    if (c->want_vdi) {
+        int i;
+        for (i = 0; i < LUT_N; i++)
+            if (c->lut[i][3] > 0.0f)
+                vdi__segmenter_bounds(c->seg.gamma, c->lut[i][3], c->bounds[i]);
+    }
     c->nbands = (c->H + BAND - 1) / BAND;
     c->next_band = c->done_bands = c->next_id = 0;
     c->status = VDI_ENC_OK;
@@ -608,9 +605,9 @@ static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
     }
     /* Every element is written below, so the array is not zeroed as
      * vdi_image_alloc() would: the image was made with the default
-     * allocator (malloc), which vdi_image_destroy() frees it with. */
+     * allocator, whose free() releases a vdi__big_alloc() block. */
     if (total > SIZE_MAX / sizeof *img->seg ||
-        !(img->seg = (vdi_segment *)malloc(total ? (size_t)total * sizeof *img->seg : 1))) {
+        !(img->seg = (vdi_segment *)vdi__big_alloc((size_t)total * sizeof *img->seg))) {
         vdi_image_destroy(img);
         return VDI_ENC_ERR_NOMEM;
     }
@@ -716,8 +713,12 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
         c.seg.per_ray_budget = b < 1.0 ? 1u : b > 65535.0 ? 65535u : (uint32_t)b;
     }
     c.lut = (float (*)[4])malloc(LUT_N * sizeof *c.lut);
-    if (!c.lut)
+    c.bounds = (double (*)[3])calloc(LUT_N, sizeof *c.bounds);
+    if (!c.lut || !c.bounds) {
+        free(c.lut);
+        free(c.bounds);
         return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "raycast: out of memory");
+    }
     build_lut(&c, tf, step_vox);
     r = build_blocks(&c, o.block);
     if (r != VDI_ENC_OK)
@@ -771,6 +772,7 @@ done:
     free(c.counts);
     free(c.rgba);
     free(c.lut);
+    free(c.bounds);
     free(c.empty);
     if (r != VDI_ENC_OK)
         return vdi__enc_fail(err, r, "raycast: %s", vdi_enc_result_string(r));

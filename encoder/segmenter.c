@@ -110,11 +110,27 @@ static double alpha_hat(double tau, double len, double lref)
  * way costs no transcendental function per sample: the bounds depend only
  * on the sample's opacity, and a raycaster's opacities come from a table,
  * so they are cached by the opacity's bits. */
+/* The bounds for a sample whose length-corrected opacity is ah. */
+static void bounds_of(double gamma, double ah, double *lo, double *hi)
+{
+    double x = ah - gamma;
+    *lo = x < 0.0 ? -INFINITY : -log1p(-x);
+    x = ah + gamma;
+    *hi = x >= 1.0 ? INFINITY : -log1p(-x);
+}
+
+void vdi__segmenter_bounds(double gamma, float alpha, double out[3])
+{
+    if (alpha > 1.0f)
+        alpha = 1.0f;
+    out[0] = -log1p(-(double)alpha);
+    bounds_of(gamma, alpha, &out[1], &out[2]);
+}
+
 static void sample_bounds(vdi_segmenter *s, double gamma, double len, float alpha,
                           double *tau, double *lo, double *hi)
 {
     struct bound *c = NULL;
-    double ah, x;
     if (len == s->lref) {
         uint32_t key;
         memcpy(&key, &alpha, sizeof key);
@@ -127,11 +143,7 @@ static void sample_bounds(vdi_segmenter *s, double gamma, double len, float alph
         }
     }
     *tau = -log1p(-(double)alpha);
-    ah = len == s->lref ? (double)alpha : alpha_hat(*tau, len, s->lref);
-    x = ah - gamma;
-    *lo = x < 0.0 ? -INFINITY : -log1p(-x);
-    x = ah + gamma;
-    *hi = x >= 1.0 ? INFINITY : -log1p(-x);
+    bounds_of(gamma, len == s->lref ? (double)alpha : alpha_hat(*tau, len, s->lref), lo, hi);
     if (c) {
         memcpy(&c->key, &alpha, sizeof c->key);
         c->gamma = gamma;
@@ -176,21 +188,13 @@ static void close_open(vdi_segmenter *s)
     s->list[s->n++] = s->cur;
 }
 
-/* Alg. 1 for one sample at threshold gamma. */
-static void feed(vdi_segmenter *s, double gamma, double front, double back,
-                 double len, float r, float g, float b, float alpha)
+/* Alg. 1 for one non-empty sample (alpha in (0, 1]) whose optical depth
+ * and Eq. 5 bounds are known. */
+static inline void feed_known(vdi_segmenter *s, double gamma, double front, double back,
+                              double len, float r, float g, float b, float alpha,
+                              double tau, double lo, double hi)
 {
-    double tau, lo, hi, w;
     ss *c = &s->cur;
-    if (!(alpha > 0.0f)) {
-        close_open(s);   /* empty space closes the open supersegment */
-        return;
-    }
-    if (alpha > 1.0f)
-        alpha = 1.0f;
-    if (s->lref == 0.0)
-        s->lref = len;
-    sample_bounds(s, gamma, len, alpha, &tau, &lo, &hi);
     if (s->open) {
         /* Eq. 5, strict so that gamma = 0 never merges. The colour test
          * |c - C_S / A_S| < gamma is written |c A_S - C_S| < gamma A_S to
@@ -198,7 +202,7 @@ static void feed(vdi_segmenter *s, double gamma, double front, double back,
         double a = c->a, ga = gamma * a, ts = c->tau * (s->lref / c->len);
         if (fabs(r * a - c->cr) < ga && fabs(g * a - c->cg) < ga &&
             fabs(b * a - c->cb) < ga && ts > lo && ts < hi) {
-            w = (1.0 - a) * alpha;
+            double w = (1.0 - a) * alpha;
             c->cr += w * r;
             c->cg += w * g;
             c->cb += w * b;
@@ -221,30 +225,75 @@ static void feed(vdi_segmenter *s, double gamma, double front, double back,
     c->tau = tau;
 }
 
+/* Alg. 1 for one sample at threshold gamma. */
+static void feed(vdi_segmenter *s, double gamma, double front, double back,
+                 double len, float r, float g, float b, float alpha)
+{
+    double tau, lo, hi;
+    if (!(alpha > 0.0f)) {
+        close_open(s);   /* empty space closes the open supersegment */
+        return;
+    }
+    if (alpha > 1.0f)
+        alpha = 1.0f;
+    if (s->lref == 0.0)
+        s->lref = len;
+    sample_bounds(s, gamma, len, alpha, &tau, &lo, &hi);
+    feed_known(s, gamma, front, back, len, r, g, b, alpha, tau, lo, hi);
+}
+
+static int buffer_sample(vdi_segmenter *s, double front, double back, double length,
+                         float r, float g, float b, float alpha)
+{
+    sample *p;
+    if (s->ns == s->scap) {
+        size_t ncap = s->scap ? 2 * s->scap : 256;
+        sample *np = (sample *)realloc(s->smp, ncap * sizeof *np);
+        if (!np) {
+            s->err = VDI_ENC_ERR_NOMEM;
+            return 0;
+        }
+        s->smp = np;
+        s->scap = ncap;
+    }
+    p = &s->smp[s->ns++];
+    p->front = front;
+    p->back = back;
+    p->len = length;
+    p->r = r;
+    p->g = g;
+    p->b = b;
+    p->alpha = alpha;
+    return 1;
+}
+
+void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
+                              const float (*lut)[4], const double (*bounds)[3],
+                              double dnear, double sc, double step)
+{
+    size_t j;
+    const double gamma = s->opt.gamma;
+    if (s->lref == 0.0)
+        s->lref = step;
+    for (j = 0; j < n; j++) {
+        const float *e = lut[hits[j].li];
+        const double *bd = bounds[hits[j].li];
+        double front = dnear + (double)hits[j].k * sc, back = dnear + (double)(hits[j].k + 1) * sc;
+        if (j > 0 && hits[j].k != hits[j - 1].k + 1)
+            close_open(s);   /* empty space between the two */
+        if (s->buffered && !buffer_sample(s, front, back, step, e[0], e[1], e[2], e[3]))
+            return;
+        feed_known(s, gamma, front, back, step, e[0], e[1], e[2], e[3], bd[0], bd[1], bd[2]);
+    }
+}
+
 vdi_enc_result vdi_segmenter_push(vdi_segmenter *s, double front, double back,
                                   double length, float r, float g, float b,
                                   float alpha)
 {
-    if (s->buffered && alpha > 0.0f) {
-        if (s->ns == s->scap) {
-            size_t ncap = s->scap ? 2 * s->scap : 256;
-            sample *np = (sample *)realloc(s->smp, ncap * sizeof *np);
-            if (!np) {
-                s->err = VDI_ENC_ERR_NOMEM;
-                return s->err;
-            }
-            s->smp = np;
-            s->scap = ncap;
-        }
-        s->smp[s->ns].front = front;
-        s->smp[s->ns].back = back;
-        s->smp[s->ns].len = length;
-        s->smp[s->ns].r = r;
-        s->smp[s->ns].g = g;
-        s->smp[s->ns].b = b;
-        s->smp[s->ns].alpha = alpha;
-        s->ns++;
-    }
+    if (s->buffered && alpha > 0.0f &&
+        !buffer_sample(s, front, back, length, r, g, b, alpha > 1.0f ? 1.0f : alpha))
+        return s->err;
     feed(s, s->opt.gamma, front, back, length, r, g, b, alpha);
     return s->err;
 }
