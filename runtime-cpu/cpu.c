@@ -39,8 +39,10 @@
  * mu = 0 (front == back, a surface of no thickness, as in an LDI) gives
  * kappa = alpha where the ray crosses its plane, the limit of a thin slab
  * crossed transversally (a ray lying in such a plane sees nothing: the
- * surface has no projected area). Pieces within a pixel are sorted by entry
- * t; the pixels are visited in t order and pieces of different frustums do
+ * surface has no projected area). Pieces within a pixel come in entry-t
+ * order (its list, sorted at creation, walked in the ray's depth direction;
+ * lists that overlap, which valid files never have, are sorted by entry t);
+ * the pixels are visited in t order and pieces of different frustums do
  * not overlap, so this is a full depth sort. Front to back:
  * C += T kappa c, T *= 1 - kappa; output (C, 1 - T), premultiplied. The
  * list order of the VDI is never used.
