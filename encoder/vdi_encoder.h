@@ -64,11 +64,13 @@
  *     rest of the ray. For comparison only.
  *   Merging composites, so all three are exact at the generating view; they
  *   differ at other views. Measured (tests/encoder/measure_encoder, 256^2,
- *   PSNR at 10 and 45 degrees against the raycast): RESEGMENT and MERGE are
- *   within 0.4 dB of each other at equal K, RESEGMENT using 2-20% fewer
- *   supersegments, so it is the better at equal count; SMEAR is up to 7 dB
- *   worse on CT (headsq K = 2: 25.4 / 21.4 dB against 32.3 / 27.2 dB).
-
+ *   PSNR at 10 and 45 degrees of the CPU reference renderer against the
+ *   raycast of that view; headsq, lidc2, Shepp-Logan): at equal K, MERGE and
+ *   RESEGMENT are within 0.4 dB, RESEGMENT using 1-19% fewer supersegments;
+ *   at equal count RESEGMENT is 0.4-0.6 dB better at 45 degrees (within
+ *   0.2 dB at 10). SMEAR is up to 7 dB worse on CT (headsq, K = 2: 25.4 /
+ *   21.4 dB against 32.3 / 27.2 dB for RESEGMENT).
+ *
  * Budget mode (budget > 0: about `budget` supersegments per non-empty list)
  *   VDI_BUDGET_GLOBAL (default): one gamma for the whole image, found by
  *     bisection on a 1/16 subset of the rays (every 4th pixel of every
@@ -76,9 +78,21 @@
  *   VDI_BUDGET_PER_RAY: every ray bisects its own gamma so that its list has
  *     at most round(budget) supersegments (the scenery approach); the mean
  *     comes out below the budget.
- *   Measured as above: at about equal size GLOBAL is 0.5-2.3 dB better at
- *   45 degrees on all three test volumes (and within 0.3 dB at 10).
-
+ *   Measured as above at about equal size: GLOBAL is 0.8-1.4 dB better at
+ *   45 degrees on headsq and Shepp-Logan, equal (within 0.1 dB) on lidc2.
+ *   A target file size is not offered: bytes follow the count (about 4-7
+ *   bytes per supersegment after compression), so scale the budget.
+ *
+ * Empty-space skipping: the volume is cut into blocks of opt.block^3 cells
+ *   (default 8, rounded up to a power of two); a block whose voxel range
+ *   (with a one-voxel apron, one table entry of slack) maps to zero opacity
+ *   everywhere is jumped over to its exit, to the next sample of the same
+ *   k * step grid, so results equal those without skipping bit for bit.
+ *
+ * Threads: the image is cut into bands of 4 rows handed out to the threads
+ *   in order; every ray is computed by the same code whatever thread runs
+ *   it, so the result is the same bit for bit for any thread count.
+ *
  * What it does not do: shading, segmentation, GPU raycasting, printing. It
  * never prints, exits or asserts on input data; errors come back as a
  * vdi_enc_result with a message naming the file and the field.
