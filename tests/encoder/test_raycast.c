@@ -191,8 +191,22 @@ static void test_phantom(const char *spec, const char *tfname, int ortho, int ex
     vdi_enc_composite(b.vdi, comp);
     d = max_diff(comp, b.rgba, n);
     CHECK(d < 1e-5, "%s: budget divisibility error %g", spec, d);
+    /* The gamma search and the cap are deterministic across threads too. */
+    o.threads = 1;
+    o.seg.max_per_list = 2;
+    cast(v, &tf, &cam, &o, &c);
+    o.threads = 3;
+    {
+        vdi_raycast_output e;
+        cast(v, &tf, &cam, &o, &e);
+        CHECK(c.gamma == e.gamma && same_vdi(c.vdi, e.vdi),
+              "%s: budget + cap differ with 3 threads", spec);
+        vdi_raycast_output_free(&e);
+    }
+    vdi_raycast_output_free(&c);
     vdi_raycast_output_free(&b);
     o.budget = 0.0;
+    o.seg.max_per_list = 0;
 
     /* The format accepts it: validate, quantize, write to memory. */
     CHECK(vdi_validate(a.vdi, &fe) == VDI_OK, "%s: invalid VDI: %s %s", spec, fe.rule,
