@@ -17,7 +17,7 @@ convert -size 96x72 gradient:'#2040c0-#f0a010' -depth 8 -type TrueColor "PNG24:$
 convert "$tmp/a.png" -seed 7 -attenuate 0.5 +noise Gaussian -depth 8 -type TrueColor \
     "PNG24:$tmp/b.png"
 convert "$tmp/a.png" -blur 0x1.5 -depth 8 -type TrueColor "PNG24:$tmp/c.png"
-convert -size 31x17 plasma:fractal -seed 3 -depth 8 -type TrueColor "PNG24:$tmp/d.png"
+convert -seed 3 -size 31x17 plasma:fractal -depth 8 -type TrueColor "PNG24:$tmp/d.png"
 convert "$tmp/d.png" -seed 9 +noise Impulse -depth 8 -type TrueColor "PNG24:$tmp/e.png"
 
 fails=0
