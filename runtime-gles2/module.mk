@@ -17,7 +17,7 @@ $(GLES2_GEN): $(GLES2_SHADERS) runtime-gles2/module.mk
 	     printf 'static const char *const vdi__src_%s[] = {\n' $$n; \
 	     sed -e 's/\\/\\\\/g' -e 's/"/\\"/g' -e 's/^/    "/' -e 's/$$/\\n",/' $$f; \
 	     printf '    0\n};\n'; \
-	   done; } > $@.tmp && mv $@.tmp $@
+	   done; } > $@.$$$$.tmp && mv $@.$$$$.tmp $@
 
 $(OBJ)/runtime-gles2/shaders.o: $(GLES2_GEN)
 $(OBJ)/runtime-gles2/shaders.o: CPPFLAGS += -I$(OBJ)/runtime-gles2/gen

@@ -1,11 +1,14 @@
 // box.frag -- opacity-corrected compositing of one back-face fragment of a
 // frustum (paper Alg. 2, Eq. 6), GLSL ES 1.00. Defines as in box.vert.
-// The fragment P lies on the box's exit face. Going back along the view
-// ray, X(u) = P + u V (V = E - P for a perspective camera, the unit
-// direction towards the viewer for an orthographic one), each constraint
-// g(X(u)) = g(P) + u g(V) stays >= 0 until u = g(P) / -g(V); the entry is
-// the smallest such u, bounded by the near plane. Then l = u |V| and
-// kappa = 1 - (1 - alpha)^(l / mu) = 1 - exp2(log2(1 - alpha) * u |V| / mu)
+// The fragment P lies on a back face of the box dilated by a small margin
+// (box.vert), so that every pixel centre whose ray meets the exact box gets
+// a fragment whatever the rasterizer's sub-pixel snapping. Going back along
+// the view ray, X(u) = P + u V (V = E - P for a perspective camera, the
+// unit direction towards the viewer for an orthographic one), each exact
+// constraint g(X(u)) = g(P) + u g(V) (linear, so interpolated exactly) is
+// >= 0 on an interval of u; their intersection with [0, near plane] is the
+// piece [ulo, uhi] of the ray inside the box. Then l = (uhi - ulo) |V| and
+// kappa = 1 - (1 - alpha)^(l / mu) = 1 - exp2(log2(1 - alpha) l / mu)
 // (never pow()); a thin box (mu = 0) composites kappa = alpha.
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 precision highp float;
@@ -17,35 +20,48 @@ precision mediump float;
 #define VDI_BIG 16384.0
 #endif
 
-uniform float u_near;        // near-plane depth of the new camera
-
 varying vec3 v_plo, v_phi;
 varying vec3 v_klo, v_khi;
 varying vec4 v_col;
 varying vec3 v_aux;
+varying vec3 v_pe;
 
 void main()
 {
-    vec3 plo = max(v_plo, 0.0);
-    vec3 phi = max(v_phi, 0.0);
 #ifdef NEW_ORTHO
     vec3 vlo = v_klo;
     vec3 vhi = v_khi;
-    float umax = v_aux.z - u_near;
+    float umax = v_aux.z;
 #else
-    vec3 vlo = v_klo - plo;
-    vec3 vhi = v_khi - phi;
-    float umax = 1.0 - u_near / v_aux.z;
+    vec3 vlo = v_klo - v_plo;
+    vec3 vhi = v_khi - v_phi;
+    float umax = 1.0 - v_aux.z / max(-v_pe.z, VDI_EPS);
 #endif
-    // A constraint with g(V) >= 0 never binds going back (this includes
-    // the exit face itself, where g(P) = 0): it contributes VDI_BIG.
-    vec3 u3 = min(plo / max(-vlo, VDI_EPS) + step(0.0, vlo) * VDI_BIG,
-                  phi / max(-vhi, VDI_EPS) + step(0.0, vhi) * VDI_BIG);
-    float u = clamp(min(min(u3.x, u3.y), u3.z), 0.0, max(umax, 0.0));
+    // Slab test of the exact box: g(u) = g(P) + u g(V) >= 0 holds for
+    // u <= g(P) / -g(V) when g(V) < 0 and for u >= -g(P) / g(V) when
+    // g(V) > 0; when g(V) = 0, always or never (sign of g(P)).
+    vec3 rlo = v_plo / max(abs(vlo), VDI_EPS);
+    vec3 rhi = v_phi / max(abs(vhi), VDI_EPS);
+    vec3 neverlo = mix(vec3(-VDI_BIG), vec3(VDI_BIG), vec3(lessThan(v_plo, vec3(0.0))));
+    vec3 neverhi = mix(vec3(-VDI_BIG), vec3(VDI_BIG), vec3(lessThan(v_phi, vec3(0.0))));
+    vec3 hi3 = min(mix(vec3(VDI_BIG), rlo, vec3(lessThan(vlo, vec3(0.0)))),
+                   mix(vec3(VDI_BIG), rhi, vec3(lessThan(vhi, vec3(0.0)))));
+    vec3 lo3 = max(mix(neverlo, -rlo, vec3(greaterThan(vlo, vec3(0.0)))),
+                   mix(neverhi, -rhi, vec3(greaterThan(vhi, vec3(0.0)))));
+    float uhi = min(min(min(hi3.x, hi3.y), hi3.z), umax);
+    float ulo = max(max(max(lo3.x, lo3.y), lo3.z), 0.0);
     // l / mu, capped at 2048: with alpha >= 1/255 the exponent is then
     // below -11.6 (kappa within 3.2e-4 of its true value) and stays in
     // the fp16 range.
-    float lmu = min(u * v_aux.y, 2048.0);
-    float kappa = 1.0 - exp2(v_aux.x + v_col.a * lmu);
+#ifdef NEW_ORTHO
+    float lmu = min(max(uhi - ulo, 0.0) * v_aux.y, 2048.0);
+#else
+    float lmu = min(max(uhi - ulo, 0.0) * length(v_pe) * v_aux.y, 2048.0);
+#endif
+    // A thin or opaque box composites alpha wherever the ray crosses it
+    // (a step in l, decided by the exact slab test above, not by the
+    // rasterizer's snapped edges: the geometry is dilated for that).
+    float crosses = step(ulo, uhi);
+    float kappa = 1.0 - exp2(v_aux.x * crosses + v_col.a * lmu);
     gl_FragColor = vec4(v_col.rgb * kappa, kappa);
 }

@@ -19,6 +19,7 @@ uniform mat4 u_geye;     // Q -> eye space of the generating camera
 uniform vec4 u_k;        // Q of the new eye (a point), or of the direction
                          // towards the viewer (orthographic new camera)
 uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
+uniform float u_near;    // near-plane depth of the new camera
 
 // Box-local constraint values, each divided by the box's own extent so
 // that they lie in [0, 1] at the fragment (P) and are O(distance in box
@@ -26,8 +27,11 @@ uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
 varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
 varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction
 varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0)
-varying vec3 v_aux;          // log2(1 - alpha) of a thin box (else 0),
-                             // |V| / mu, depth of the corner in the new eye space
+varying vec3 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0),
+                             // L / mu (ortho: 1 / mu), near / L (ortho: depth - near)
+varying vec3 v_pe;           // eye-space position / L (perspective new camera)
+
+#define VDI_MARGIN (1.0 / 64.0)
 
 void main()
 {
@@ -42,7 +46,14 @@ void main()
     float x1 = x0 + u_grid.x;
     float y1 = 1.0 - cell.y * u_grid.y;
     float y0 = y1 - u_grid.y;
-    vec2 c = vec2(mix(x0, x1, hi.x), mix(y1, y0, hi.y));
+    // The corner of the box dilated by VDI_MARGIN of its extent on every
+    // axis: the rasterized faces then cover the exact box with a margin of
+    // a few hundredths of its projected size, more than any sub-pixel
+    // snapping; the constraints below stay those of the exact box.
+    vec2 c = vec2(mix(x0 - VDI_MARGIN * u_grid.x, x1 + VDI_MARGIN * u_grid.x, hi.x),
+                  mix(y1 + VDI_MARGIN * u_grid.y, y0 - VDI_MARGIN * u_grid.y, hi.y));
+    float dm = VDI_MARGIN * max(db - df, u_grid.w);
+    dz += (a_depth.x > a_depth.y ? dm : (a_depth.x < a_depth.y ? -dm : 0.0));
 #ifdef GEN_ORTHO
     vec4 q = vec4(c, dz, 1.0);
     float wq = q.w;
@@ -75,9 +86,25 @@ void main()
     // front and back planes = (back - front) / cos(theta).
     float mu = (cb - cf) * u_grid.w * length((u_geye * dq).xyz);
 #ifdef NEW_ORTHO
-    float lenv = 1.0;        // V is the unit direction towards the viewer
+    // V is the unit direction towards the viewer: l = (uhi - ulo).
+    v_pe = vec3(0.0);
+    float lv = 1.0 / max(mu, 1.0e-30);
+    float az = -pe.z - u_near;   // distance to the near plane (linear in world)
 #else
-    float lenv = length(pe); // V = E - P, |V| = distance to the eye
+    // V = E - P: |V| per fragment from the eye-space position, which is
+    // linear in world space (exact when interpolated, unlike |V| itself
+    // when the eye is close to the box). It is scaled by the distance L to
+    // the box centre, a per-box constant, to stay O(1) for mediump.
+    float xm = 0.5 * (x0 + x1), ym = 0.5 * (y0 + y1), dmid = 0.5 * (df + db);
+  #ifdef GEN_ORTHO
+    vec4 qc = vec4(xm, ym, dmid, 1.0);
+  #else
+    vec4 qc = vec4(xm * dmid, ym * dmid, dmid, 1.0);
+  #endif
+    float lbox = max(length((u_eye * qc).xyz), 1.0e-30);
+    v_pe = pe / lbox;
+    float lv = lbox / max(mu, 1.0e-30);
+    float az = u_near / lbox;
 #endif
 #ifdef GREY
     vec3 rgb = vec3(a_col.x);
@@ -89,11 +116,14 @@ void main()
     // log2(1 - alpha), clamped at -24 for alpha = 1 (exp2(-24) < 2^-9 of
     // one 8-bit step: an opaque box stays opaque), never log2(0).
     float l2 = max(log2(max(1.0 - alpha, 5.9604645e-8)), -24.0);
-    float thin = step(cb, cf);   // 1 when the codes are equal
-    float lv = (1.0 - thin) * lenv / max(mu, 1.0e-30);
+    // kappa = alpha wherever the ray crosses the box for a thin box (mu = 0,
+    // the stable limit) and for an opaque one (alpha = 1: kappa = 1 for any
+    // l > 0, which no finite exponent would give at a grazing corner).
+    float thin = max(step(cb, cf), step(1.0, alpha));
+    lv *= 1.0 - thin;
 #ifndef GL_FRAGMENT_PRECISION_HIGH
     lv = min(lv, 16384.0);
 #endif
     v_col = vec4(rgb, (1.0 - thin) * l2);
-    v_aux = vec3(thin * l2, lv, -pe.z);
+    v_aux = vec3(thin * l2, lv, az);
 }

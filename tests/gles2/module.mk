@@ -8,3 +8,17 @@ $(TBIN)/test_gles2_order: $(OBJ)/tests/gles2/test_gles2_order.o $(GLES2_LIB) $(F
 	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_gles2_order
+
+# Golden images through the backends of `vdi render` (EGL and OSMesa).
+GLES2_TEST_GL_OBJ := $(OBJ)/samples/vdi/render_gl.o $(OBJ)/samples/vdi/cli.o
+GLES2_TEST_GL_LIBS := $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(FORMAT_LIB)
+GLES2_TEST_GL_LDLIBS := $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) \
+                        $(FORMAT_LDLIBS) -lm
+
+$(OBJ)/tests/gles2/test_gles2_render.o: CPPFLAGS += -Isamples/vdi
+$(TBIN)/test_gles2_render: $(OBJ)/tests/gles2/test_gles2_render.o $(GLES2_TEST_GL_OBJ) \
+                           $(GLES2_TEST_GL_LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_TEST_GL_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_gles2_render

@@ -1,0 +1,283 @@
+/* test_gles2_render.c — golden images of the GLES2 runtime against the CPU
+ * reference renderer (runtime-cpu on the same quantized codes), through the
+ * gles2 (EGL surfaceless) and osmesa backends of `vdi render`
+ * (samples/vdi/render_gl.c), at 22 poses per VDI (scenes.h: orbits, a
+ * sphere of eyes, behind the generating eye, in its eye plane, inside the
+ * volume, orthographic, grazing, far): PSNR >= 45 dB over premultiplied
+ * RGBA and no NaN, on both index paths (32-bit, and 16-bit batches by
+ * ignoring GL_OES_element_index_uint) and both targets (RGBA16F, and RGBA8
+ * by ignoring GL_EXT_color_buffer_half_float).
+ *
+ * VDIs: a synthetic RGBA one (perspective generation, thin and contiguous
+ * boxes), a synthetic grey one (orthographic generation, the L+A shader
+ * variant), and an encoder phantom (Shepp-Logan, real supersegments).
+ * At the generating view the phantom must also match the encoder's raycast
+ * within the quantization bound of tests/cpu/test_cpu_encoder.c (8-bit
+ * colour and opacity codes) plus the target's rounding (one 8-bit readback
+ * rounding, and per layer 1/510 for RGBA8 or 2^-11 relative for RGBA16F).
+ *
+ * Argument "softpipe": one small case only (run by test_gles2_softpipe.sh
+ * with GALLIUM_DRIVER=softpipe, Mesa's second, independent rasterizer). */
+#include "render_backend.h"
+#include "scenes.h"
+#include "vdi_cpu.h"
+#include "vdi_encoder.h"
+
+static int failures;
+#define CHECK(cond, ...)                                                        \
+    do {                                                                        \
+        if (!(cond)) {                                                          \
+            failures++;                                                         \
+            fprintf(stderr, "%s:%d: ", __FILE__, __LINE__);                     \
+            fprintf(stderr, __VA_ARGS__);                                       \
+            fprintf(stderr, "\n");                                              \
+        }                                                                       \
+    } while (0)
+
+#define MIN_PSNR 45.0
+
+typedef struct config {
+    const render_backend *be;
+    const char *ignore;     /* VDI_GLES2_IGNORE */
+    const char *name;
+} config;
+
+static float *cpu_images(const vdi_image *img, uint32_t w, uint32_t h, int poses)
+{
+    vdi_cpu_options o;
+    vdi_cpu_renderer *r;
+    float *out = malloc((size_t)w * h * 4 * sizeof *out * (size_t)poses);
+    int i;
+    memset(&o, 0, sizeof o);
+    o.use_quantized = 1;
+    if (!out || vdi_cpu_create(img, &o, &r) != VDI_CPU_OK)
+        return NULL;
+    for (i = 0; i < poses; i++) {
+        double view[16], proj[16];
+        scene_pose(&img->h, i, w, h, view, proj);
+        if (vdi_cpu_set_view(r, view, proj, w, h) != VDI_CPU_OK ||
+            vdi_cpu_render(r, out + (size_t)i * w * h * 4, NULL) != VDI_CPU_OK)
+            return NULL;
+    }
+    vdi_cpu_destroy(r);
+    return out;
+}
+
+static double psnr(const float *a, const float *b, size_t n, double *maxabs, int *nan)
+{
+    double se = 0.0, m = 0.0;
+    size_t i;
+    *nan = 0;
+    for (i = 0; i < n; i++) {
+        double d = 255.0 * ((double)a[i] - b[i]);
+        if (a[i] != a[i] || b[i] != b[i]) {
+            *nan = 1;
+            continue;
+        }
+        se += d * d;
+        m = fmax(m, fabs(d));
+    }
+    *maxabs = m;
+    se /= (double)n;
+    return se <= 0.0 ? 100.0 : fmin(100.0, 10.0 * log10(255.0 * 255.0 / se));
+}
+
+/* Returns 0 when the backend cannot run here (skip), 1 otherwise. */
+static int run_config(const config *c, const char *vdi_name, const unsigned char *bytes,
+                      size_t size, const vdi_header *gh, uint32_t w, uint32_t h,
+                      const float *ref, int poses)
+{
+    void *ctx = NULL;
+    render_load_info li;
+    char err[256] = "";
+    float *img = malloc((size_t)w * h * 4 * sizeof *img);
+    double worst = 100.0, worst_max = 0.0;
+    int i;
+    if (c->ignore)
+        setenv("VDI_GLES2_IGNORE", c->ignore, 1);
+    else
+        unsetenv("VDI_GLES2_IGNORE");
+    memset(&li, 0, sizeof li);
+    if (c->be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
+        printf("%s: cannot open (%s)\n", c->name, err);
+        free(img);
+        return 0;
+    }
+    for (i = 0; i < poses; i++) {
+        double view[16], proj[16], p, mx;
+        render_frame_info fi;
+        const char *pose = scene_pose(gh, i, w, h, view, proj);
+        int nan;
+        memset(&fi, 0, sizeof fi);
+        if (c->be->frame(ctx, view, proj, img, &fi, err, sizeof err) != 0) {
+            CHECK(0, "%s %s pose %d: %s", c->name, vdi_name, i, err);
+            continue;
+        }
+        p = psnr(img, ref + (size_t)i * w * h * 4, (size_t)w * h * 4, &mx, &nan);
+        if (getenv("DUMP") && atoi(getenv("DUMP")) == i) { FILE *f = fopen("/tmp/g/gl.ppm","wb"), *g = fopen("/tmp/g/ref.ppm","wb"); size_t z; fprintf(f,"P6 %u %u 255\n",w,h); fprintf(g,"P6 %u %u 255\n",w,h); for (z=0;z<(size_t)w*h*4;z++) if (z%4!=3) { fputc((int)(img[z]*255+.5),f); fputc((int)(ref[(size_t)i*w*h*4+z]*255+.5),g);} fclose(f); fclose(g); exit(5);}
+        CHECK(p >= MIN_PSNR && !nan, "%s %s pose %d (%s): PSNR %.2f dB, max %.1f/255%s",
+              c->name, vdi_name, i, pose, p, mx, nan ? ", NaN" : "");
+        worst = fmin(worst, p);
+        worst_max = fmax(worst_max, mx);
+    }
+    printf("%-22s %-16s %3d poses: worst PSNR %6.2f dB, worst pixel %5.1f/255, "
+           "%llu boxes, %.1f GPU B/box\n", c->name, vdi_name, poses, worst, worst_max,
+           (unsigned long long)li.supersegments,
+           li.supersegments ? (double)li.gpu_bytes / (double)li.supersegments : 0.0);
+    c->be->close(ctx);
+    free(img);
+    return 1;
+}
+
+/* The generating view against the encoder's raycast (see the top). */
+static void check_generating_view(const config *c, const vdi_image *vdi, const float *raycast,
+                                  const unsigned char *bytes, size_t size, int half)
+{
+    uint32_t w = vdi->h.width, h = vdi->h.height, p;
+    void *ctx = NULL;
+    render_load_info li;
+    render_frame_info fi;
+    char err[256] = "";
+    double view[16], proj[16], worst = 0.0;
+    float *img = malloc((size_t)w * h * 4 * sizeof *img);
+    uint32_t bad = 0;
+    if (c->ignore)
+        setenv("VDI_GLES2_IGNORE", c->ignore, 1);
+    else
+        unsetenv("VDI_GLES2_IGNORE");
+    if (c->be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
+        free(img);
+        return;
+    }
+    scene_pose(&vdi->h, 0, w, h, view, proj);
+    if (c->be->frame(ctx, view, proj, img, &fi, err, sizeof err) != 0) {
+        CHECK(0, "%s: generating view: %s", c->name, err);
+        c->be->close(ctx);
+        free(img);
+        return;
+    }
+    for (p = 0; p < w * h; p++) {
+        double T = 1.0, sumT = 0.0, A, bc, ba, layer;
+        uint64_t i, n = vdi->offsets[p + 1] - vdi->offsets[p];
+        int k;
+        for (i = vdi->offsets[p]; i < vdi->offsets[p + 1]; i++) {
+            sumT += T;
+            T *= 1.0 - vdi->seg[i].a;
+        }
+        A = 1.0 - T;
+        layer = (half ? 1.0 / 2048.0 : 1.0 / 510.0) * (double)n + 1.0 / 510.0 + 1e-5;
+        ba = sumT / 510.0 + (n / 510.0) * (n / 510.0) + layer;
+        bc = (sumT + A) / 510.0 + (n / 510.0) * (n / 510.0) + layer;
+        for (k = 0; k < 4; k++) {
+            double d = fabs((double)img[4 * p + k] - raycast[4 * p + k]);
+            double b = k == 3 ? ba : bc;
+            bad += d > b;
+            worst = fmax(worst, d / b);
+        }
+    }
+    CHECK(bad == 0, "%s: generating view vs raycast: %u samples beyond the bound", c->name,
+          bad);
+    printf("%-22s generating view vs raycast: within the quantization bound "
+           "(%.0f%% of it at worst)\n", c->name, 100.0 * worst);
+    c->be->close(ctx);
+    free(img);
+}
+
+static vdi_image *phantom(float **raycast)
+{
+    vdi_volume *vol;
+    vdi_tf tf;
+    vdi_enc_error err;
+    vdi_orbit o;
+    vdi_header cam;
+    vdi_raycast_options ro;
+    vdi_raycast_output out;
+    double bmin[3], bmax[3];
+    vdi_image *img;
+    if (vdi_volume_phantom(VDI_PHANTOM_SHEPP_LOGAN, 48, &vol, &err) != VDI_ENC_OK ||
+        vdi_tf_preset("phantom", &tf) != VDI_ENC_OK)
+        return NULL;
+    vdi_volume_bounds(vol, bmin, bmax);
+    vdi_orbit_defaults(&o);
+    memset(&cam, 0, sizeof cam);
+    if (vdi_camera_orbit(&o, bmin, bmax, 64, 64, &cam) != VDI_OK)
+        return NULL;
+    cam.width = cam.height = 64;
+    memset(&ro, 0, sizeof ro);
+    ro.want_vdi = 1;
+    ro.seg.gamma = 0.02;
+    memset(&out, 0, sizeof out);
+    if (vdi_raycast(vol, &tf, &cam, &ro, &out, &err) != VDI_ENC_OK)
+        return NULL;
+    vdi_volume_destroy(vol);
+    if (vdi_image_quantize(out.vdi) != VDI_OK)
+        return NULL;
+    img = out.vdi;
+    *raycast = out.rgba;
+    return img;
+}
+
+int main(int argc, char **argv)
+{
+    static const config all[] = {
+        { &render_backend_gles2, NULL, "gles2 32-bit RGBA16F" },
+        { &render_backend_gles2, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
+          "gles2 16-bit RGBA8" },
+        { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F" },
+        { &render_backend_osmesa, "GL_OES_element_index_uint", "osmesa 16-bit RGBA16F" },
+    };
+    int softpipe = argc > 1 && strcmp(argv[1], "softpipe") == 0;
+    int ran = 0, v;
+    for (v = 0; v < 3; v++) {
+        vdi_image *img = NULL;
+        float *raycast = NULL, *ref;
+        unsigned char *bytes;
+        size_t size = 0, c;
+        const char *name = v == 0 ? "synthetic RGBA" : v == 1 ? "synthetic grey" : "phantom";
+        uint32_t w, h;
+        int poses = softpipe ? 6 : SCENE_POSES;
+        if (softpipe && v != 0)
+            break;
+        img = v == 0 ? scene_synthetic(softpipe ? 24 : 64, softpipe ? 20 : 48, 0, 0)
+            : v == 1 ? scene_synthetic(48, 40, 1, 1) : phantom(&raycast);
+        if (!img) {
+            fprintf(stderr, "cannot build the %s VDI\n", name);
+            return 1;
+        }
+        w = img->h.width;
+        h = img->h.height;
+        bytes = scene_bytes(img, &size);
+        ref = cpu_images(img, w, h, poses);
+        if (!bytes || !ref) {
+            fprintf(stderr, "cannot write or reference-render the %s VDI\n", name);
+            return 1;
+        }
+        for (c = 0; c < (softpipe ? 2u : sizeof all / sizeof all[0]); c++) {
+            /* every configuration on the phantom; the synthetic ones on the
+             * EGL paths (they are small: time goes to the 2 shared cores) */
+            if (v < 2 && !softpipe && all[c].be == &render_backend_osmesa && v == 1)
+                continue;
+            ran += run_config(&all[c], name, bytes, size, &img->h, w, h, ref, poses);
+        }
+        if (raycast) {
+            if (!img->seg && vdi_image_dequantize(img) != VDI_OK)
+                return 1;
+            check_generating_view(&all[0], img, raycast, bytes, size, 1);
+            check_generating_view(&all[1], img, raycast, bytes, size, 0);
+            free(raycast);
+        }
+        free(ref);
+        free(bytes);
+        vdi_image_destroy(img);
+    }
+    if (!ran) {
+        printf("no GL backend could start here (Mesa EGL surfaceless / OSMesa needed)\n");
+        return 77;
+    }
+    if (failures) {
+        fprintf(stderr, "%d checks failed\n", failures);
+        return 1;
+    }
+    printf("gles2 render: all checks passed\n");
+    return 0;
+}
