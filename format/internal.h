@@ -98,7 +98,7 @@ extern const unsigned char vdi__signature[8];
 uint32_t vdi__crc(const unsigned char *type, const unsigned char *payload,
                   uint32_t len);
 int vdi__type_is(const unsigned char *type, const char *name);
-/* spec §7: well-formed UTF-8 without NUL. */
+/* spec §11.2: well-formed UTF-8 without NUL. */
 int vdi__utf8_ok(const unsigned char *s, uint64_t n);
 
 /* A growable output buffer through the allocator hooks. */

@@ -104,7 +104,7 @@ static char *dup_bytes(const vdi_allocator *a, const unsigned char *s, uint32_t 
     return d;
 }
 
-/* spec §7 (meta): u32 count, then count x {u32 klen, key, u32 vlen, value}. */
+/* spec §11 (meta): u32 count, then count x {u32 klen, key, u32 vlen, value}. */
 static vdi_result parse_meta(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
                              const unsigned char *p, uint32_t len)
 {

@@ -19,9 +19,16 @@
  *              tile-level access without decoding the whole image.
  *   - Check:   vdi_validate() reports the first broken rule (R-xxxx).
  *
+ * Errors: every call returns a vdi_result; a caller-owned vdi_error (may be
+ * NULL) receives the rule of spec §13 that the input broke ("R-0301"), the
+ * chunk and pixel, and a message; the optional on_error callback receives
+ * the same. Structural rules are checked while reading (memory safety and
+ * bounded resources, before any allocation sized from the file, under
+ * vdi_limits); semantic rules by vdi_validate(). The writers validate the
+ * image first and never write a file that breaks a rule.
+ *
  * What it does not do: render, raycast, or print. It never exits, aborts or
- * asserts on input data; every error comes back as a vdi_result, with the
- * rule id and a message in a caller-owned vdi_error when one is passed.
+ * asserts on input data, and keeps no global state.
  *
  * Conventions: matrices are column-major (OpenGL), element (row r, col c) is
  * m[c * 4 + r]. Eye space looks down -z; the planar eye depth of a point is
@@ -205,15 +212,21 @@ typedef struct vdi_read_options {
 } vdi_read_options;
 
 /* Parses and decodes a whole file. Structural checks only; call
- * vdi_validate() for the semantic rules. */
+ * vdi_validate() for the semantic rules (or vdi_validate_memory()).
+ * img->h.layout is the layout the file used. Memory: 8 bytes per pixel of
+ * offsets plus 8 (16 with want_float) per supersegment, and a transient
+ * copy of the codes while tiles are gathered into raster order. */
 vdi_result vdi_read_memory(const void *data, size_t size,
                            const vdi_read_options *opt, vdi_image **out,
                            vdi_error *err);
 vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
                          vdi_image **out, vdi_error *err);
 
-/* Tile-level access. The reader keeps a pointer to `data`, which must stay
- * valid until vdi_reader_close(). */
+/* Tile-level access. Opening walks the chunk headers and checks every
+ * structural rule that does not need a tile's payload (TILE CRCs are checked
+ * when a tile is decoded); memory is proportional to the number of tiles,
+ * not pixels. The reader keeps a pointer to `data`, which must stay valid
+ * until vdi_reader_close(). */
 typedef struct vdi_reader vdi_reader;
 
 typedef struct vdi_tile_info {

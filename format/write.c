@@ -159,8 +159,18 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
             maxlen = img->offsets[p + 1] - img->offsets[p];
     hd.max_per_list = (uint32_t)maxlen;
 
-    /* Supersegments per tile decide which tiles are present (spec §8). */
-    ntiles = vdi__tiles_x(&hd.h) * vdi__tiles_y(&hd.h);
+    /* Supersegments per tile decide which tiles are present (spec §8).
+     * Tile indices are u32 and TIDX must fit a chunk: check both. */
+    {
+        uint64_t nt = (uint64_t)vdi__tiles_x(&hd.h) * vdi__tiles_y(&hd.h);
+        if (nt > UINT32_MAX) {
+            r = vdi__fail(&c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
+                          "%llu tiles: tile indices do not fit 32 bits; use larger tiles",
+                          (unsigned long long)nt);
+            goto done;
+        }
+        ntiles = (uint32_t)nt;
+    }
     tile_n = (uint64_t *)vdi__calloc(&c.a, ntiles, sizeof *tile_n);
     if (!tile_n) {
         r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
@@ -173,6 +183,12 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
     }
     for (t = 0; t < ntiles; t++)
         present += tile_n[t] != 0;
+    if (present > (UINT32_MAX - VDI__TIDX_FIXED) / VDI__TIDX_ENTRY ||
+        (uint64_t)present * VDI__TIDX_ENTRY > SIZE_MAX / 2) {
+        r = vdi__fail(&c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
+                      "%u present tiles do not fit one TIDX chunk", present);
+        goto done;
+    }
 
     vdi__head_encode(&hd, head);
     if (!vdi__buf_reserve(out, VDI__SIG_LEN)) {
