@@ -1,7 +1,9 @@
 /* spec_tables.c — prints Appendix A of spec/vdi-format.md (the value of
  * every 8-bit colour and opacity code) from the formulas of spec §7, and
  * exits 1 if the library's decoders disagree with the formulas. The test
- * spec_tables.sh compares the output with the appendix in the spec. */
+ * spec_tables.sh compares the output with the appendix in the spec. If the
+ * encodings of format/model.c change, change the formulas here with them and
+ * regenerate the appendix (build/tests/spec_tables, between the table markers). */
 #include "vdi.h"
 
 #include <stdio.h>
