@@ -31,10 +31,11 @@ vdi_img_result vdi_rgb8_alloc(vdi_rgb8 *img, uint32_t width, uint32_t height)
     img->pixels = NULL;
     if (width == 0 || height == 0 || width > VDI_IMG_MAX_DIM || height > VDI_IMG_MAX_DIM)
         return VDI_IMG_ERR_ARG;
-    /* width, height <= 2^16: the product times 3 fits 64 bits; check size_t. */
-    n = (size_t)width * (size_t)height;
-    if (n > SIZE_MAX / 3)
+    /* width, height <= 2^16: the product times 4 fits 64 bits; it must also
+     * fit size_t (32-bit builds), with room for png.c's RGBA rows. */
+    if ((uint64_t)width * height * 4 > (uint64_t)SIZE_MAX)
         return VDI_IMG_ERR_NOMEM;
+    n = (size_t)width * height;
     img->pixels = malloc(n * 3);
     if (!img->pixels)
         return VDI_IMG_ERR_NOMEM;

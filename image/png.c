@@ -95,7 +95,8 @@ vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out)
     if (vdi_rgb8_alloc(&s->img, w, h) != VDI_IMG_OK)
         goto nomem;
     /* The whole RGBA8 image at once: interlaced files need every pass over
-     * the same rows. w, h <= 2^16 were checked by libpng's user limits. */
+     * the same rows. w, h <= 2^16 (libpng's user limits) and w h 4 fits
+     * size_t (vdi_rgb8_alloc checked it). */
     s->rgba = malloc((size_t)w * h * 4);
     s->rows = malloc((size_t)h * sizeof *s->rows);
     if (!s->rgba || !s->rows)

@@ -152,6 +152,12 @@ int cmd_render(int argc, char **argv)
     free(data);
     data = NULL;
 
+    /* width, height <= 65536: the byte count fits 64 bits; it must fit
+     * size_t too (32-bit builds). */
+    if ((uint64_t)width * height * 4 * sizeof *rgba > (uint64_t)SIZE_MAX) {
+        cli_error(CLI_FAIL, "render", "a %ux%u image does not fit in memory", width, height);
+        goto done;
+    }
     rgba = malloc((size_t)width * height * 4 * sizeof *rgba);
     first = repeat > 1 ? malloc((size_t)width * height * 4 * sizeof *first) : NULL;
     order = malloc((size_t)repeat * sizeof *order);
