@@ -82,7 +82,7 @@ static unsigned char *scene_bytes(const vdi_image *img, size_t *size)
 #define SCENE_POSES 22
 
 /* Pose i of the image's generating camera: view and projection, and a name.
- * 0-8 orbits about the up axis (0 = the generating view; 180 faces it from
+ * 0-8 orbits about the up axis (0 = the generating view; 181 faces it from
  * the far side), 9-13 look-at eyes on a sphere, 14 behind the generating
  * eye (w < 0), 15 beside it in its eye plane (w = 0), 16-17 inside the
  * volume, 18-19 orthographic new cameras, 20 grazing (90 degrees, close),
@@ -90,7 +90,11 @@ static unsigned char *scene_bytes(const vdi_image *img, size_t *size)
 static const char *scene_pose(const vdi_header *g, int i, uint32_t w, uint32_t h,
                               double view[16], double proj[16])
 {
-    static const double orbits[9] = { 0, 5, 12, 30, 45, 90, 135, 180, 290 };
+    /* 181, not 180: the CLI's default elevation equals half its field of
+     * view, so at exactly 180 degrees the new eye lies on the plane of the
+     * grid's top edge and pixel rays meet box edges in exact ties (zero
+     * length pieces of opaque boxes) that no renderer resolves alike. */
+    static const double orbits[9] = { 0, 5, 12, 30, 45, 90, 135, 181, 290 };
     double c[3], r = 0.0, eye[3], fwd[3], right[3], up[3];
     double aspect = (double)w / h;
     int k;
