@@ -439,10 +439,10 @@ vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
          * only catch rounding of the division. */
         o->front = (float)p->front;
         o->back = (float)p->back;
-        o->r = (float)fmin(1.0, p->cr * inv);
-        o->g = (float)fmin(1.0, p->cg * inv);
-        o->b = (float)fmin(1.0, p->cb * inv);
-        o->a = (float)fmin(1.0, p->a);
+        o->r = (float)(p->cr * inv < 1.0 ? p->cr * inv : 1.0);
+        o->g = (float)(p->cg * inv < 1.0 ? p->cg * inv : 1.0);
+        o->b = (float)(p->cb * inv < 1.0 ? p->cb * inv : 1.0);
+        o->a = (float)(p->a < 1.0 ? p->a : 1.0);
     }
     *segs = s->out;
     *count = s->n;
