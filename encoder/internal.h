@@ -44,9 +44,6 @@ vdi_enc_result vdi__read_voxels(FILE *f, vdi_volume *vol, int type, int big_endi
 /* Bytes per element of a voxel type code. */
 unsigned vdi__voxel_size(int type);
 
-/* A large block, freed with free() (memory.c: huge pages where there are). */
-void *vdi__big_alloc(size_t size);
-
 /* The raycaster's path into the segmenter: a ray's non-empty samples as
  * (step index, table entry), the table of colour and opacity per step, and
  * per entry {optical depth, Eq. 5 lower and upper bound} from

@@ -18,23 +18,24 @@
 #define BAND 4         /* image rows per work unit of the threads */
 #define MAX_THREADS 256
 
-/* A band's lists are in pixel order in its thread's arena: bands are whole
- * rows, so the image's lists are the bands' lists one after the other. */
+/* A band's lists, in pixel order, in a buffer of the pool while the band is
+ * traced. Bands are whole rows, so the image's lists are the bands' lists
+ * one after the other: each finished band is appended to the output as soon
+ * as every band before it is, and its buffer goes back to the pool. The
+ * buffers stay few and warm, and the output is the only fresh memory the
+ * supersegments touch (first touch of fresh pages is what costs most when
+ * the segmenter itself is cheap; measured in a VM: 4.5 ms per MiB). */
 typedef struct band_out {
-    uint32_t arena;
-    uint64_t first, nseg;   /* where in the arena */
-    uint64_t samples, nonempty;
+    vdi_segment *buf;
+    size_t cap;
+    uint64_t nseg, samples, nonempty;
+    int done;
 } band_out;
 
-/* A thread's supersegments in chunks that never move (growing one array
- * would copy it again and again). Element i is in chunk i >> CHUNK_BITS. */
-#define CHUNK_BITS 19    /* 12 MiB: whole huge pages */
-#define CHUNK ((uint64_t)1 << CHUNK_BITS)
-typedef struct arena {
-    vdi_segment **chunks;
-    uint64_t n;             /* elements */
-    size_t nchunks, cap;    /* chunks allocated / slots in chunks[] */
-} arena;
+typedef struct pooled {
+    vdi_segment *buf;
+    size_t cap;
+} pooled;
 
 typedef struct rc {
     const vdi_volume *vol;
@@ -60,10 +61,14 @@ typedef struct rc {
     float *rgba;
     uint32_t *counts;       /* W*H list lengths */
     band_out *bands;
-    arena arenas[MAX_THREADS];
+    /* the placed lists, in pixel order (under lock) */
+    vdi_segment *out;
+    uint64_t nout, outcap;
+    pooled *pool;
+    size_t npool, poolcap;
     /* work queue */
     pthread_mutex_t lock;
-    uint32_t next_band, done_bands, nbands, next_id;
+    uint32_t next_band, done_bands, nbands, next_place;
     vdi_enc_result status;
     vdi_progress_fn progress;
     void *progress_user;
@@ -372,41 +377,69 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     return 1;
 }
 
-static int arena_push(arena *a, const vdi_segment *s, uint32_t n)
+static int band_push(band_out *b, const vdi_segment *s, uint32_t n)
 {
-    while (n > 0) {
-        uint64_t off = a->n & (CHUNK - 1), room = CHUNK - off, m = n < room ? n : room;
-        if ((a->n >> CHUNK_BITS) == a->nchunks) {
-            if (a->nchunks == a->cap) {
-                size_t ncap = a->cap ? 2 * a->cap : 16;
-                vdi_segment **nc = (vdi_segment **)realloc(a->chunks, ncap * sizeof *nc);
-                if (!nc)
-                    return 0;
-                a->chunks = nc;
-                a->cap = ncap;
-            }
-            a->chunks[a->nchunks] = (vdi_segment *)vdi__big_alloc((size_t)CHUNK * sizeof **a->chunks);
-            if (!a->chunks[a->nchunks])
-                return 0;
-            a->nchunks++;
-        }
-        memcpy(a->chunks[a->n >> CHUNK_BITS] + off, s, (size_t)m * sizeof *s);
-        a->n += m;
-        s += m;
-        n -= (uint32_t)m;
+    if (b->nseg + n > b->cap) {
+        size_t ncap = b->cap ? 2 * b->cap : 4096;
+        vdi_segment *nb;
+        while (ncap < b->nseg + n)
+            ncap *= 2;
+        if (ncap > SIZE_MAX / sizeof *nb)
+            return 0;
+        nb = (vdi_segment *)realloc(b->buf, ncap * sizeof *nb);
+        if (!nb)
+            return 0;
+        b->buf = nb;
+        b->cap = ncap;
     }
+    memcpy(b->buf + b->nseg, s, (size_t)n * sizeof *s);
+    b->nseg += n;
     return 1;
 }
 
-/* Copies elements [first, first + n) of an arena to dst. */
-static void arena_copy(const arena *a, uint64_t first, uint64_t n, vdi_segment *dst)
+/* Under lock: appends every finished band that now follows the placed
+ * ones to the output, and recycles its buffer. */
+static void place_bands(rc *c)
 {
-    while (n > 0) {
-        uint64_t off = first & (CHUNK - 1), room = CHUNK - off, m = n < room ? n : room;
-        memcpy(dst, a->chunks[first >> CHUNK_BITS] + off, (size_t)m * sizeof *dst);
-        dst += m;
-        first += m;
-        n -= m;
+    while (c->next_place < c->nbands && c->bands[c->next_place].done) {
+        band_out *p = &c->bands[c->next_place];
+        if (c->stride == 1 && p->nseg) {
+            if (c->nout + p->nseg > c->outcap) {
+                uint64_t ncap = c->outcap ? 2 * c->outcap : 65536;
+                vdi_segment *no;
+                while (ncap < c->nout + p->nseg)
+                    ncap *= 2;
+                no = ncap <= SIZE_MAX / sizeof *no
+                         ? (vdi_segment *)realloc(c->out, (size_t)ncap * sizeof *no)
+                         : NULL;
+                if (!no) {
+                    c->status = VDI_ENC_ERR_NOMEM;
+                    return;
+                }
+                c->out = no;
+                c->outcap = ncap;
+            }
+            memcpy(c->out + c->nout, p->buf, (size_t)p->nseg * sizeof *p->buf);
+            c->nout += p->nseg;
+        }
+        if (p->buf && c->npool == c->poolcap) {
+            size_t ncap = c->poolcap ? 2 * c->poolcap : 16;
+            pooled *np = (pooled *)realloc(c->pool, ncap * sizeof *np);
+            if (np) {
+                c->pool = np;
+                c->poolcap = ncap;
+            }
+        }
+        if (p->buf && c->npool < c->poolcap) {
+            c->pool[c->npool].buf = p->buf;
+            c->pool[c->npool].cap = p->cap;
+            c->npool++;
+        } else {
+            free(p->buf);
+        }
+        p->buf = NULL;
+        p->cap = 0;
+        c->next_place++;
     }
 }
 
@@ -415,13 +448,7 @@ static void *worker(void *arg)
     rc *c = (rc *)arg;
     vdi_segmenter *sg = NULL;
     vdi_enc_result st = VDI_ENC_OK;
-    uint32_t id;
-    arena *ar;
     hitbuf hb = { NULL, 0 };
-    pthread_mutex_lock(&c->lock);
-    id = c->next_id++;
-    pthread_mutex_unlock(&c->lock);
-    ar = &c->arenas[id];
     if (c->want_vdi && vdi_segmenter_create(&c->seg, &sg) != VDI_ENC_OK)
         st = VDI_ENC_ERR_NOMEM;
     for (;;) {
@@ -431,12 +458,15 @@ static void *worker(void *arg)
         if (st != VDI_ENC_OK && c->status == VDI_ENC_OK)
             c->status = st;
         bi = c->status == VDI_ENC_OK ? c->next_band++ : c->nbands;
+        if (bi < c->nbands && c->npool > 0) {
+            c->npool--;
+            c->bands[bi].buf = c->pool[c->npool].buf;
+            c->bands[bi].cap = c->pool[c->npool].cap;
+        }
         pthread_mutex_unlock(&c->lock);
         if (bi >= c->nbands)
             break;
         b = &c->bands[bi];
-        b->arena = id;
-        b->first = ar->n;
         y1 = (bi + 1) * BAND < c->H ? (bi + 1) * BAND : c->H;
         for (y = bi * BAND; y < y1 && st == VDI_ENC_OK; y++)
             for (x = 0; x < c->W; x++) {
@@ -456,7 +486,7 @@ static void *worker(void *arg)
                     st = vdi_segmenter_end(sg, &segs, &n);
                     if (st != VDI_ENC_OK)
                         break;
-                    if (n && !arena_push(ar, segs, n)) {
+                    if (n && !band_push(b, segs, n)) {
                         st = VDI_ENC_ERR_NOMEM;
                         break;
                     }
@@ -464,8 +494,12 @@ static void *worker(void *arg)
                     b->nonempty += n > 0;
                 }
             }
-        b->nseg = ar->n - b->first;
         pthread_mutex_lock(&c->lock);
+        b->done = st == VDI_ENC_OK;
+        if (st != VDI_ENC_OK && c->status == VDI_ENC_OK)
+            c->status = st;
+        if (c->status == VDI_ENC_OK)
+            place_bands(c);
         c->done_bands++;
         if (c->progress && st == VDI_ENC_OK)
             c->progress(c->progress_user, (double)c->done_bands / c->nbands);
@@ -482,16 +516,20 @@ static void *worker(void *arg)
 
 static void free_pass(rc *c)
 {
-    int i;
-    for (i = 0; i < MAX_THREADS; i++) {
-        size_t k;
-        for (k = 0; k < c->arenas[i].nchunks; k++)
-            free(c->arenas[i].chunks[k]);
-        free(c->arenas[i].chunks);
-        memset(&c->arenas[i], 0, sizeof c->arenas[i]);
-    }
+    size_t i;
+    if (c->bands)
+        for (i = 0; i < c->nbands; i++)
+            free(c->bands[i].buf);
     free(c->bands);
     c->bands = NULL;
+    for (i = 0; i < c->npool; i++)
+        free(c->pool[i].buf);
+    free(c->pool);
+    c->pool = NULL;
+    c->npool = c->poolcap = 0;
+    free(c->out);
+    c->out = NULL;
+    c->nout = c->outcap = 0;
 }
 
 /* Runs one pass over all bands with `threads` threads (the caller's thread
@@ -507,7 +545,7 @@ static vdi_enc_result run_pass(rc *c, int threads)
                 vdi__segmenter_bounds(c->seg.gamma, c->lut[i][3], c->bounds[i]);
     }
     c->nbands = (c->H + BAND - 1) / BAND;
-    c->next_band = c->done_bands = c->next_id = 0;
+    c->next_band = c->done_bands = c->next_place = 0;
     c->status = VDI_ENC_OK;
     c->bands = (band_out *)calloc(c->nbands, sizeof *c->bands);
     if (!c->bands)
@@ -603,23 +641,23 @@ static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
         total += c->bands[i].nseg;
         ne += c->bands[i].nonempty;
     }
-    /* Every element is written below, so the array is not zeroed as
-     * vdi_image_alloc() would: the image was made with the default
-     * allocator, whose free() releases a vdi__big_alloc() block. */
-    if (total > SIZE_MAX / sizeof *img->seg ||
-        !(img->seg = (vdi_segment *)vdi__big_alloc((size_t)total * sizeof *img->seg))) {
+    /* The placed lists become the image's array (the image was made with
+     * the default allocator, whose free() releases it). */
+    if (total != c->nout) {
         vdi_image_destroy(img);
         return VDI_ENC_ERR_NOMEM;
     }
+    if (!c->out && !(c->out = (vdi_segment *)malloc(sizeof *c->out))) {
+        vdi_image_destroy(img);
+        return VDI_ENC_ERR_NOMEM;
+    }
+    img->seg = c->out;
     img->count = total;
+    c->out = NULL;
+    c->nout = c->outcap = 0;
     img->offsets[0] = 0;
     for (p = 0; p < np; p++)
         img->offsets[p + 1] = img->offsets[p] + c->counts[p];
-    for (i = 0; i < c->nbands; i++) {
-        const band_out *b = &c->bands[i];
-        arena_copy(&c->arenas[b->arena], b->first, b->nseg,
-                   img->seg + img->offsets[(uint64_t)i * BAND * c->W]);
-    }
     fr = vdi_image_set_meta(img, "generator", "vdi-encoder " VDI_VERSION_STRING);
     if (fr == VDI_OK)
         fr = vdi_image_set_meta(img, "tf", tf->name);
