@@ -71,8 +71,7 @@ vdi_enc_result vdi__check_dims(const uint32_t dim[3], const vdi_volume_limits *l
             return vdi__enc_fail(err, VDI_ENC_ERR_LIMIT,
                                  "%s: field '%s': size %u exceeds the limit %u",
                                  file, field, (unsigned)dim[i], (unsigned)lim->max_dim);
-        n *= dim[i];   /* three factors below 2^32 each: checked below */
-        if (n > lim->max_voxels)
+        if (!vdi__enc_mul(n, dim[i], &n) || n > lim->max_voxels)
             return vdi__enc_fail(err, VDI_ENC_ERR_LIMIT,
                                  "%s: field '%s': more than %llu voxels", file, field,
                                  (unsigned long long)lim->max_voxels);
