@@ -3,8 +3,9 @@
  *
  *   measure_encoder INPUT TF [WxH] [sections]
  *
- * sections (default all): t = timing (plain raycast against encode, both
- * min of 3, all cores and one core: overhead and samples/s per core);
+ * sections (default all): t = timing (plain raycast against encode as the
+ * CLI runs them, wall clock, min of 5, all cores and one core: overhead and
+ * samples/s per core);
  * g = supersegments and bytes against gamma, with the error at 10 and 45
  * degrees; c = cap strategies at equal K; b = budget strategies at equal
  * budget. Errors: PSNR / SSIM (8-bit over black, as `vdi diff`) of the
@@ -109,7 +110,7 @@ static void timing(void)
     for (t = 0; t < 2; t++) {
         double best[2] = { 1e30, 1e30 };
         uint64_t samples = 0, segs = 0;
-        for (i = 0; i < 6; i++) {
+        for (i = 0; i < 10; i++) {   /* alternating, min of 5 each */
             vdi_raycast_options o;
             vdi_raycast_output out;
             double ms;
@@ -117,7 +118,8 @@ static void timing(void)
             o.threads = threads[t];
             mode = i & 1;
             o.want_vdi = mode;
-            o.seg.gamma = 0.02;
+            o.seg.gamma = 0.05;   /* the CLI's default */
+            o.no_image = mode;    /* as `vdi encode` without --image */
             if (!cast(&o, 0.0, &out, &ms))
                 return;
             if (ms < best[mode])
@@ -127,7 +129,7 @@ static void timing(void)
                 segs = out.vdi->count;
             vdi_raycast_output_free(&out);
         }
-        printf("timing %ux%u threads %s: raycast %.1f ms, encode %.1f ms (gamma 0.02, %llu "
+        printf("timing %ux%u threads %s: raycast %.1f ms, encode %.1f ms (gamma 0.05, %llu "
                "segs), overhead %.1f%%, %llu samples, %.1f Msamples/s%s\n",
                W, H, threads[t] ? "1" : "all", best[0], best[1], (unsigned long long)segs,
                100.0 * (best[1] / best[0] - 1.0), (unsigned long long)samples,
