@@ -197,11 +197,12 @@ static inline void feed_known(vdi_segmenter *s, double gamma, double front, doub
     ss *c = &s->cur;
     if (s->open) {
         /* Eq. 5, strict so that gamma = 0 never merges. The colour test
-         * |c - C_S / A_S| < gamma is written |c A_S - C_S| < gamma A_S to
-         * avoid a division; the opacity test is the interval above. */
-        double a = c->a, ga = gamma * a, ts = c->tau * (s->lref / c->len);
+         * |c - C_S / A_S| < gamma is written |c A_S - C_S| < gamma A_S, and
+         * the opacity test lo < tau_S lref / L_S < hi as
+         * lo L_S < tau_S lref < hi L_S (L_S > 0), to avoid divisions. */
+        double a = c->a, ga = gamma * a, ts = c->tau * s->lref;
         if (fabs(r * a - c->cr) < ga && fabs(g * a - c->cg) < ga &&
-            fabs(b * a - c->cb) < ga && ts > lo && ts < hi) {
+            fabs(b * a - c->cb) < ga && ts > lo * c->len && ts < hi * c->len) {
             double w = (1.0 - a) * alpha;
             c->cr += w * r;
             c->cg += w * g;
