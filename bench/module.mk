@@ -1,4 +1,25 @@
 # bench/ — rules added by its owner.
+
+# ---- encoding-study (issue 3 §2; the encoding helper's rule) ----------------
+# The measurement behind spec §6-7 and the table in spec/rationale.md: PSNR
+# and SSIM of each candidate 8-bit opacity/colour encoding and depth rounding
+# rule against the float VDI, through the CPU reference renderer. Built with
+# everything (so it keeps compiling); run by `make encoding-study`, which
+# prints the markdown tables and writes $(BUILD)/encoding_study.csv.
+# ENCODING_STUDY_FLAGS: e.g. --quick, or --size 256.
+ENCODING_STUDY := $(BUILD)/bench/encoding_study
+
+$(ENCODING_STUDY): $(OBJ)/bench/encoding_study.o $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB) \
+	    $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) $(FORMAT_LDLIBS)
+
+ALL_TARGETS += $(ENCODING_STUDY)
+
+.PHONY: encoding-study
+encoding-study: $(ENCODING_STUDY)
+	$(ENCODING_STUDY) --csv $(BUILD)/encoding_study.csv $(ENCODING_STUDY_FLAGS)
+
 # ---- make bench (issue 7): the error-against-run-time report ----------------
 # `vdi bench` drives the libraries in-process (samples/vdi/cmd_bench.c) and
 # writes CSV files, gnuplot PNG plots and summary.md into BENCH_OUT. The full
