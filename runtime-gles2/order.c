@@ -28,7 +28,14 @@
 
 #include <math.h>
 
-const uint8_t vdi__box_strip[14] = { 0, 1, 4, 5, 7, 1, 3, 0, 2, 4, 6, 7, 2, 3 };
+const uint8_t vdi__box_faces[6][4] = {
+    { 0, 2, 6, 4 },   /* x >= x0: the left face, cx = 0 */
+    { 1, 3, 7, 5 },   /* x <= x1: cx = 1 */
+    { 2, 3, 7, 6 },   /* y >= y0: the lower pixel edge, cy = 1 */
+    { 0, 1, 5, 4 },   /* y <= y1: the upper pixel edge, cy = 0 */
+    { 0, 1, 3, 2 },   /* d >= front: cz = 0 */
+    { 4, 5, 7, 6 }    /* d <= back: cz = 1 */
+};
 
 /* floor(v) as a cell index clamped to [-1, n]: beyond the grid on either
  * side every cell is on one side of the eye. */
@@ -73,6 +80,12 @@ void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
     } else {
         key->t = k[2] > 0.0 ? 65535 : -1;
     }
+    key->ce = k[3] > 0.0 ? (k[2] / k[3] - depth_near) / depth_step : 0.0;
+    key->k[0] = k[0];
+    key->k[1] = k[1];
+    key->k[2] = k[2];
+    key->k[3] = k[3];
+    key->gen_ortho = gen_ortho;
 }
 
 void vdi__order_axis(int32_t n, int32_t c0, int reverse, uint32_t *seq)
@@ -106,22 +119,36 @@ uint64_t vdi__order_max_runs(uint64_t boxes, uint64_t lists, uint32_t block_boxe
 typedef struct writer {
     uint16_t *idx16;
     uint32_t *idx32;
-    uint64_t n;                /* indices written */
+    uint64_t n;                /* indices the stream needs so far */
+    uint64_t cap;              /* indices the array holds */
     uint32_t block_boxes;
     vdi__run *runs;
     uint64_t nruns;
 } writer;
 
-static void emit(writer *w, uint64_t box)
+/* The triangles of the faces in mask (bit f: face f) of one box. */
+static void emit(writer *w, uint64_t box, unsigned mask)
 {
-    unsigned j;
+    unsigned f, cnt = 0;
+    for (f = 0; f < 6; f++)
+        cnt += (mask >> f) & 1u;
+    if (!cnt)
+        return;
+    if (w->n + cnt * VDI__INDICES_PER_FACE > w->cap) {
+        w->n += cnt * VDI__INDICES_PER_FACE;   /* counted, not written */
+        return;
+    }
     if (w->idx32) {
         uint32_t base = (uint32_t)(box * VDI__VERTICES_PER_BOX);
         uint32_t *o = w->idx32 + w->n;
-        o[0] = base + vdi__box_strip[0];
-        for (j = 0; j < 14; j++)
-            o[1 + j] = base + vdi__box_strip[j];
-        o[15] = base + vdi__box_strip[13];
+        for (f = 0; f < 6; f++) {
+            const uint8_t *q = vdi__box_faces[f];
+            if (!((mask >> f) & 1u))
+                continue;
+            o[0] = base + q[0]; o[1] = base + q[1]; o[2] = base + q[2];
+            o[3] = base + q[0]; o[4] = base + q[2]; o[5] = base + q[3];
+            o += VDI__INDICES_PER_FACE;
+        }
     } else {
         uint32_t block = (uint32_t)(box / w->block_boxes);
         uint16_t base = (uint16_t)((box - (uint64_t)block * w->block_boxes) * VDI__VERTICES_PER_BOX);
@@ -132,47 +159,80 @@ static void emit(writer *w, uint64_t box)
             r->first = w->n;
             r->count = 0;
         }
-        o[0] = (uint16_t)(base + vdi__box_strip[0]);
-        for (j = 0; j < 14; j++)
-            o[1 + j] = (uint16_t)(base + vdi__box_strip[j]);
-        o[15] = (uint16_t)(base + vdi__box_strip[13]);
-        w->runs[w->nruns - 1].count += VDI__INDICES_PER_BOX;
+        for (f = 0; f < 6; f++) {
+            const uint8_t *q = vdi__box_faces[f];
+            if (!((mask >> f) & 1u))
+                continue;
+            o[0] = (uint16_t)(base + q[0]); o[1] = (uint16_t)(base + q[1]);
+            o[2] = (uint16_t)(base + q[2]); o[3] = (uint16_t)(base + q[0]);
+            o[4] = (uint16_t)(base + q[2]); o[5] = (uint16_t)(base + q[3]);
+            o += VDI__INDICES_PER_FACE;
+        }
+        w->runs[w->nruns - 1].count += cnt * VDI__INDICES_PER_FACE;
     }
-    w->n += VDI__INDICES_PER_BOX;
+    w->n += cnt * VDI__INDICES_PER_FACE;
+}
+
+/* The depth faces of a box that are back faces: front (bit 4) when the eye
+ * is deeper than the front plane, back (bit 5) when it is shallower than
+ * the back plane. A direction eye has one answer for all boxes (front_back
+ * is that mask: g = d of K for the front face, -d for the back one). */
+static unsigned depth_faces(const vdi_qsegment *q, double ce, unsigned front_back)
+{
+    if (front_back == 64u)
+        return ((double)q->front < ce ? 16u : 0u) | ((double)q->back > ce ? 32u : 0u);
+    return front_back;
 }
 
 uint64_t vdi__order_write(uint32_t width, uint32_t height,
                           const uint64_t *offsets, const vdi_qsegment *qs,
                           const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
-                          uint32_t *idx32, uint32_t block_boxes,
+                          uint32_t *idx32, uint64_t cap, uint32_t block_boxes,
                           vdi__run *runs, uint64_t *nruns)
 {
     writer w;
     uint32_t ri, ci;
     int32_t t = key->t;
+    /* Back faces: g_f(K) > 0 (shaders/box.vert's constraints at the eye;
+     * w = the eye's projective weight). Lateral ones per column and row,
+     * depth ones per box from its codes against the eye's depth. */
+    const double *k = key->k;
+    double wk = key->gen_ortho ? k[3] : k[2];
+    /* depth_faces: 64 = decide per box; else the mask for every box */
+    unsigned front_back = k[3] > 0.0 ? 64u : (k[2] > 0.0 ? 16u : (k[2] < 0.0 ? 32u : 0u));
     w.idx16 = idx16;
     w.idx32 = idx32;
+    w.cap = cap;
     w.n = 0;
     w.block_boxes = block_boxes ? block_boxes : 1;
     w.runs = runs;
     w.nruns = 0;
     for (ri = 0; ri < height; ri++) {
-        uint64_t rowbase = (uint64_t)rows[ri] * width;
+        uint32_t row = rows[ri];
+        double y1 = 1.0 - 2.0 * (double)row / height, y0 = 1.0 - 2.0 * (double)(row + 1) / height;
+        unsigned ymask = (k[1] - y0 * wk > 0.0 ? 4u : 0u) | (y1 * wk - k[1] > 0.0 ? 8u : 0u);
+        uint64_t rowbase = (uint64_t)row * width;
         for (ci = 0; ci < width; ci++) {
-            uint64_t p = rowbase + cols[ci];
+            uint32_t col = cols[ci];
+            uint64_t p = rowbase + col;
             uint64_t b = offsets[p], e = offsets[p + 1];
             uint64_t i, j;
+            double x0, x1;
+            unsigned lat;
             if (b == e)
                 continue;
+            x0 = -1.0 + 2.0 * (double)col / width;
+            x1 = -1.0 + 2.0 * (double)(col + 1) / width;
+            lat = ymask | (k[0] - x0 * wk > 0.0 ? 1u : 0u) | (x1 * wk - k[0] > 0.0 ? 2u : 0u);
             /* The depth order within a column does not depend on the
              * side of the generating eye plane the eye is on. */
             for (i = b; i < e && (int32_t)qs[i].back <= t; i++)
-                emit(&w, i);
+                emit(&w, i, lat | depth_faces(&qs[i], key->ce, front_back));
             for (j = e; j > i && (int32_t)qs[j - 1].front > t; j--)
-                emit(&w, j - 1);
+                emit(&w, j - 1, lat | depth_faces(&qs[j - 1], key->ce, front_back));
             for (; i < j; i++)
-                emit(&w, i);
+                emit(&w, i, lat | depth_faces(&qs[i], key->ce, front_back));
         }
     }
     if (nruns)

@@ -7,12 +7,18 @@
 #include "vdi.h"
 
 /* Corners of a box: i = cx + 2 cy + 4 cz (cx: right pixel edge, cy: lower
- * pixel edge, cz: back face). One triangle strip of 14 corners covers the
- * 6 faces with 12 triangles (strip parity as GL applies it). */
-extern const uint8_t vdi__box_strip[14];
-/* Indices per box in the index stream: the strip with its first and last
- * corner repeated, so consecutive boxes join by degenerate triangles. */
-#define VDI__INDICES_PER_BOX 16u
+ * pixel edge, cz: back face). Face f of the 6 (x0, x1, y-lower, y-upper,
+ * front, back: the order of the constraints g_f >= 0 of shaders/box.vert)
+ * is the quad vdi__box_faces[f], drawn as 2 triangles (GL_TRIANGLES). Only
+ * the faces a view sees from behind are emitted (no face culling needed):
+ * face f is a back face exactly when the eye K satisfies g_f(K) > 0. */
+extern const uint8_t vdi__box_faces[6][4];
+#define VDI__INDICES_PER_FACE 6u
+#define VDI__MAX_INDICES_PER_BOX 36u
+/* What the index arrays are first sized for: 3 back faces, the case of an
+ * eye outside the box's three slabs (more only for boxes whose slabs hold
+ * the eye, which grows the arrays once). */
+#define VDI__TYPICAL_INDICES_PER_BOX 18u
 #define VDI__VERTICES_PER_BOX 8u
 
 /* What the order of one view depends on. */
@@ -20,6 +26,9 @@ typedef struct vdi__order_key {
     int32_t r0, c0;   /* the eye's cell; rows/columns beyond the grid allowed */
     int reverse;      /* 1: the eye is behind the generating eye plane */
     int32_t t;        /* depth threshold code: boxes with back <= t are before the eye */
+    double k[4];      /* the eye (below), for the back-face tests */
+    double ce;        /* the eye's depth in code units (h = 1) */
+    int gen_ortho;
 } vdi__order_key;
 
 /* The eye as a homogeneous point of the generating camera's box-column
@@ -46,15 +55,17 @@ typedef struct vdi__run {
 uint64_t vdi__order_max_runs(uint64_t boxes, uint64_t lists, uint32_t block_boxes);
 
 /* Writes the index stream of every box in back-to-front order: lists by
- * rows[] then cols[], within a list by the depth threshold of key. idx16 or
- * idx32 (exactly one non-NULL) receives VDI__INDICES_PER_BOX per box. For
- * idx16, runs[] (vdi__order_max_runs entries) receives the draws and
- * *nruns their count. Returns the number of indices written. */
+ * rows[] then cols[], within a list by the depth threshold of key; per box
+ * the triangles of its back faces. idx16 or idx32 (exactly one non-NULL)
+ * holds cap indices. For idx16, runs[] (vdi__order_max_runs entries)
+ * receives the draws and *nruns their count. Returns the number of indices
+ * the stream needs: when that exceeds cap, only a prefix was written and
+ * the caller grows its arrays and writes again. */
 uint64_t vdi__order_write(uint32_t width, uint32_t height,
                           const uint64_t *offsets, const vdi_qsegment *qs,
                           const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
-                          uint32_t *idx32, uint32_t block_boxes,
+                          uint32_t *idx32, uint64_t cap, uint32_t block_boxes,
                           vdi__run *runs, uint64_t *nruns);
 
 #endif

@@ -68,7 +68,6 @@ struct vdi_gles2 {
     vdi_qsegment *qs;
     uint64_t total;
     int grey, gen_ortho;
-    int sigma_gen;                /* orientation of corner space -> world */
 
     /* Capabilities of the context. */
     int desktop, idx32, half, highp;
@@ -86,7 +85,7 @@ struct vdi_gles2 {
 
     /* Per view. */
     void *indices;
-    uint64_t nindices;
+    uint64_t nindices, index_cap;   /* indices written / the arrays hold */
     vdi__run *runs;
     uint64_t nruns, max_runs;
     uint32_t *rows, *cols;
@@ -96,7 +95,6 @@ struct vdi_gles2 {
     int32_t vx, vy;
     uint32_t vw, vh;
     GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near;
-    GLenum front_face;
 
     vdi_gles2_stats st;
 };
@@ -285,7 +283,7 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
 static vdi_gles2_result upload_geometry(vdi_gles2 *r)
 {
     uint64_t vbytes = r->total * VDI__VERTICES_PER_BOX * r->stride;
-    uint64_t ibytes = r->total * VDI__INDICES_PER_BOX * (r->idx32 ? 4u : 2u);
+    uint64_t ibytes = r->index_cap * (r->idx32 ? 4u : 2u);
     uint64_t cap = VDI__STAGING_BOXES, p = 0, done = 0;
     uint8_t *staging;
     vdi_gles2_result res;
@@ -463,35 +461,6 @@ static void forget_gl(vdi_gles2 *r)
     r->acc_w = r->acc_h = 0;
 }
 
-/* Orientation of the map from corner space (cx, cy, cz) to world space,
- * from the actual corners of the middle cell (robust to any matrices). */
-static int corner_orientation(const vdi_gles2 *r, const double qworld[16])
-{
-    double c[4][3], d = r->h.depth_near + 0.25 * (r->h.depth_far - r->h.depth_near);
-    double dd = 0.5 * (r->h.depth_far - r->h.depth_near);
-    double x0 = 0.0, y1 = 0.0, dx = 2.0 / r->width, dy = 2.0 / r->height;
-    double e1[3], e2[3], e3[3], det;
-    int k, j;
-    for (k = 0; k < 4; k++) {
-        double xc = x0 + ((k == 1) ? dx : 0.0), yc = y1 - ((k == 2) ? dy : 0.0);
-        double dz = d + ((k == 3) ? dd : 0.0);
-        double w = r->gen_ortho ? 1.0 : dz;
-        double q[4], o[4];
-        q[0] = xc * w; q[1] = yc * w; q[2] = dz; q[3] = 1.0;
-        vdi_mat4_transform(qworld, q, o);
-        for (j = 0; j < 3; j++)
-            c[k][j] = o[j] / o[3];
-    }
-    for (j = 0; j < 3; j++) {
-        e1[j] = c[1][j] - c[0][j];
-        e2[j] = c[2][j] - c[0][j];
-        e3[j] = c[3][j] - c[0][j];
-    }
-    det = e1[0] * (e2[1] * e3[2] - e2[2] * e3[1]) - e1[1] * (e2[0] * e3[2] - e2[2] * e3[0]) +
-          e1[2] * (e2[0] * e3[1] - e2[1] * e3[0]);
-    return det < 0.0 ? -1 : 1;
-}
-
 /* A (Q -> generating clip): x_c, y_c pass through; z_c = -P22 d + P23 h;
  * w_c = d (perspective) or h (orthographic). */
 static void q_to_clip(const vdi_header *h, int ortho, double a[16])
@@ -542,13 +511,13 @@ static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt
     if (!q_maps(&r->h, r->gen_ortho, qeye, qworld) ||
         !(r->h.depth_far > r->h.depth_near))
         return VDI_GLES2_ERR_ARG;
-    r->sigma_gen = corner_orientation(r, qworld);
     /* The corner bit is bit 15 of the cell coordinate; 8 corners per box
      * must be addressable by 32-bit indices. */
     if (r->width > 32768u || r->height > 32768u ||
         r->total > (UINT64_C(1) << 29))
         return VDI_GLES2_ERR_LIMIT;
-    nidx = r->total * VDI__INDICES_PER_BOX;
+    nidx = r->total * VDI__TYPICAL_INDICES_PER_BOX;
+    r->index_cap = nidx;
     r->rows = (uint32_t *)malloc(sizeof(uint32_t) * r->height);
     r->cols = (uint32_t *)malloc(sizeof(uint32_t) * r->width);
     if (!r->rows || !r->cols)
@@ -749,21 +718,53 @@ fail:
 
 /* ---- per view ------------------------------------------------------------------- */
 
-static double det3(const double m[16])
+/* Grows the index arrays (CPU and GPU) to hold `need` indices: only when
+ * a view sees more than 3 faces of many boxes (the eye inside their slabs),
+ * never per frame once grown. */
+static vdi_gles2_result grow_indices(vdi_gles2 *r, uint64_t need)
 {
-    return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) +
-           m[8] * (m[1] * m[6] - m[5] * m[2]);
+    uint64_t cap = need + need / 4;
+    size_t bytes;
+    void *p;
+    vdi_gles2_result res;
+    if (cap > r->total * VDI__MAX_INDICES_PER_BOX)
+        cap = r->total * VDI__MAX_INDICES_PER_BOX;
+    bytes = (size_t)(cap * (r->idx32 ? 4u : 2u));
+    if ((uint64_t)bytes != cap * (r->idx32 ? 4u : 2u) || bytes > 0x7fffffffu)
+        return VDI_GLES2_ERR_LIMIT;
+    p = realloc(r->indices, bytes ? bytes : 1);
+    if (!p)
+        return VDI_GLES2_ERR_NOMEM;
+    r->indices = p;
+    r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
+    r->gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)bytes, NULL, GL_DYNAMIC_DRAW);
+    if ((res = gl_result(r)) != VDI_GLES2_OK)
+        return res;
+    r->index_cap = cap;
+    return VDI_GLES2_OK;
 }
 
 static vdi_gles2_result write_order(vdi_gles2 *r)
 {
     double t0 = now_ms(), t1;
+    uint64_t need;
+    vdi_gles2_result res;
     vdi__order_axis((int32_t)r->height, r->key.r0, r->key.reverse, r->rows);
     vdi__order_axis((int32_t)r->width, r->key.c0, r->key.reverse, r->cols);
-    r->nindices = vdi__order_write(r->width, r->height, r->offsets, r->qs, r->rows, r->cols,
-                                   &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
-                                   r->idx32 ? (uint32_t *)r->indices : NULL,
-                                   r->block_boxes, r->runs, &r->nruns);
+    for (;;) {
+        need = vdi__order_write(r->width, r->height, r->offsets, r->qs, r->rows, r->cols,
+                                &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
+                                r->idx32 ? (uint32_t *)r->indices : NULL, r->index_cap,
+                                r->block_boxes, r->runs, &r->nruns);
+        if (need <= r->index_cap)
+            break;
+        if ((res = grow_indices(r, need)) != VDI_GLES2_OK) {
+            r->nindices = 0;
+            r->nruns = 0;
+            return res;
+        }
+    }
+    r->nindices = need;
     t1 = now_ms();
     if (r->nindices) {
         r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
@@ -837,14 +838,6 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     r->u_grid[3] = (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0);
     /* Near plane: NDC z = -1 (the CPU reference starts its rays there). */
     r->u_near = (GLfloat)(ortho ? (proj[14] + 1.0) / proj[10] : proj[14] / (proj[10] - 1.0));
-    {
-        /* Strip parity makes the index-space-outward triangles clockwise
-         * (-1); times the corner-to-world and the world-to-window
-         * orientations. Culling GL_FRONT then keeps the back faces. */
-        double sn = det3(view) * proj[0] * proj[5];
-        int sigma = -1 * r->sigma_gen * (sn < 0.0 ? -1 : 1);
-        r->front_face = sigma > 0 ? GL_CCW : GL_CW;
-    }
     vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
                     (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
     r->have_view = 1;
@@ -901,14 +894,14 @@ static void draw_boxes(vdi_gles2 *r)
         /* nothing */
     } else if (r->idx32) {
         attrib_pointers(r, 0);
-        r->gl.DrawElements(GL_TRIANGLE_STRIP, (GLsizei)r->nindices, GL_UNSIGNED_INT, 0);
+        r->gl.DrawElements(GL_TRIANGLES, (GLsizei)r->nindices, GL_UNSIGNED_INT, 0);
         r->st.draw_calls = 1;
     } else {
         uint64_t i;
         for (i = 0; i < r->nruns; i++) {
             const vdi__run *run = &r->runs[i];
             attrib_pointers(r, (uint64_t)run->block * r->block_boxes);
-            r->gl.DrawElements(GL_TRIANGLE_STRIP, (GLsizei)run->count, GL_UNSIGNED_SHORT,
+            r->gl.DrawElements(GL_TRIANGLES, (GLsizei)run->count, GL_UNSIGNED_SHORT,
                                (const void *)(uintptr_t)(run->first * 2u));
         }
         r->st.draw_calls = (uint32_t)r->nruns;
@@ -920,6 +913,7 @@ static void draw_boxes(vdi_gles2 *r)
 
 static void common_state(vdi_gles2 *r)
 {
+    r->gl.Disable(GL_CULL_FACE);
     r->gl.Disable(GL_DEPTH_TEST);
     r->gl.Disable(GL_STENCIL_TEST);
     r->gl.Disable(GL_DITHER);
@@ -964,10 +958,8 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
         r->gl.Viewport(r->vx, r->vy, (GLsizei)r->vw, (GLsizei)r->vh);
     }
     /* Premultiplied "over", back to front. */
+    /* Only back faces are in the index stream: no face culling. */
     r->gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    r->gl.Enable(GL_CULL_FACE);
-    r->gl.CullFace(GL_FRONT);
-    r->gl.FrontFace(r->front_face);
     bind_box_program(r, &r->box[r->new_ortho]);
     draw_boxes(r);
     if (r->half && r->acc_fbo) {
@@ -977,7 +969,6 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
         fullscreen(r, r->resolve, r->resolve_tex, r->acc_tex);
         r->st.draw_calls = calls + 1;
     }
-    r->gl.Disable(GL_CULL_FACE);
     r->st.draw_ms = now_ms() - t0;
     res = DEBUG_CHECK(r);
     return res;
@@ -1010,9 +1001,6 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     r->gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     r->gl.Clear(GL_COLOR_BUFFER_BIT);
     r->gl.BlendFunc(GL_ONE, GL_ONE);
-    r->gl.Enable(GL_CULL_FACE);
-    r->gl.CullFace(GL_FRONT);
-    r->gl.FrontFace(r->front_face);
     bind_box_program(r, &r->count[r->new_ortho]);
     draw_boxes(r);
     /* Counts (exact up to 2048) into two bytes of an RGBA8 texture. */
@@ -1052,7 +1040,7 @@ vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
         return VDI_GLES2_ERR_ARG;
     *st = r->st;
     vb = r->total * VDI__VERTICES_PER_BOX * r->stride;
-    ib = r->total * VDI__INDICES_PER_BOX * (r->idx32 ? 4u : 2u);
+    ib = r->index_cap * (r->idx32 ? 4u : 2u);
     st->supersegments = r->total;
     st->gpu_bytes = vb + ib + (uint64_t)r->acc_w * r->acc_h * 8u;
     st->gpu_bytes_per_supersegment = r->total ? (double)(vb + ib) / (double)r->total : 0.0;

@@ -15,8 +15,9 @@
  * Checks, per ray: (1) every pair of boxes the ray crosses one after the
  * other is drawn in back-to-front order; (2) compositing "over" in the draw
  * order gives the front-to-back composite of the exact sorted crossings.
- * Also: every box is drawn exactly once, and the 16-bit runs give the same
- * box sequence as the 32-bit stream with every index inside its block. */
+ * Also: every box is drawn exactly once with exactly its back faces
+ * (g_f(K) > 0), and the 16-bit runs give the same stream as the 32-bit
+ * one with every index inside its block. */
 #include "order.h"
 
 #include <math.h>
@@ -228,49 +229,100 @@ static uint32_t *rows_buf, *cols_buf, *idx32;
 static uint16_t *idx16;
 static vdi__run *runs;
 
-/* Builds the order for eye k, checks coverage and the 16-bit runs. */
+/* Boxes of a stream in draw order: each face is 6 indices of one box. */
+static uint64_t stream_boxes(const uint32_t *idx, uint64_t n, uint64_t *seq, unsigned *mask)
+{
+    uint64_t j, m = 0;
+    for (j = 0; j < n; j += VDI__INDICES_PER_FACE) {
+        uint64_t box = idx[j] / VDI__VERTICES_PER_BOX;
+        unsigned f, c;
+        if (m == 0 || seq[m - 1] != box)
+            seq[m++] = box;
+        /* which face: the quad whose corners these are */
+        for (f = 0; f < 6; f++) {
+            int same = 1;
+            for (c = 0; c < 6; c++) {
+                static const int tri[6] = { 0, 1, 2, 0, 2, 3 };
+                if (idx[j + c] != box * VDI__VERTICES_PER_BOX + vdi__box_faces[f][tri[c]])
+                    same = 0;
+            }
+            if (same)
+                mask[box] |= 1u << f;
+        }
+    }
+    return m;
+}
+
+static uint64_t *seq_buf;
+static unsigned *mask_buf;
+
+/* Builds the order for eye k; checks that every box is drawn once, with
+ * exactly its back faces (g_f(K) > 0), and the 16-bit runs. */
 static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
                         const char *what)
 {
     vdi__order_key key;
-    uint64_t n, j, nruns = 0, r, seen = 0;
+    uint64_t n, j, nruns = 0, r, m, cap = s->n * VDI__MAX_INDICES_PER_BOX, p, i;
     vdi__order_plan(k, s->gen_ortho, s->w, s->h, s->dnear, s->step, &key);
     vdi__order_axis((int32_t)s->h, key.r0, key.reverse, rows_buf);
     vdi__order_axis((int32_t)s->w, key.c0, key.reverse, cols_buf);
+    /* a too small array reports the size it needs */
     n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
-                         block_boxes, NULL, NULL);
-    CHECK(n == s->n * VDI__INDICES_PER_BOX, "%s: %llu indices for %llu boxes", what,
-          (unsigned long long)n, (unsigned long long)s->n);
-    for (j = 0; j < s->n; j++)
-        pos[j] = UINT64_MAX;
+                         s->n ? 1 : 0, block_boxes, NULL, NULL);
+    CHECK(n % VDI__INDICES_PER_FACE == 0, "%s: the size needed is not whole faces", what);
+    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+                         cap, block_boxes, NULL, NULL);
     for (j = 0; j < s->n; j++) {
-        uint64_t box = idx32[j * VDI__INDICES_PER_BOX] / VDI__VERTICES_PER_BOX;
-        CHECK(box < s->n && pos[box] == UINT64_MAX, "%s: box %llu drawn twice or out of range",
-              what, (unsigned long long)box);
-        if (box < s->n)
-            pos[box] = j;
+        pos[j] = UINT64_MAX;
+        mask_buf[j] = 0;
     }
-    /* 16-bit: the same sequence, every index inside its 65536-vertex block. */
+    m = stream_boxes(idx32, n, seq_buf, mask_buf);
+    for (j = 0; j < m; j++) {
+        CHECK(seq_buf[j] < s->n && pos[seq_buf[j]] == UINT64_MAX,
+              "%s: box %llu drawn twice or out of range", what, (unsigned long long)seq_buf[j]);
+        if (seq_buf[j] < s->n)
+            pos[seq_buf[j]] = j;
+    }
+    for (p = 0; p < (uint64_t)s->w * s->h; p++)
+        for (i = s->offsets[p]; i < s->offsets[p + 1]; i++) {
+            double g[6];
+            unsigned want = 0, edge = 0, f;
+            constraints(s, p, i, k, g);
+            for (f = 0; f < 6; f++) {
+                want |= (g[f] > 0.0 ? 1u : 0u) << f;
+                /* an eye in a face's plane sees it edge-on: either way */
+                edge |= (fabs(g[f]) <= 1e-9 * (1.0 + fabs(k[0]) + fabs(k[1]) + fabs(k[2]))
+                             ? 1u : 0u) << f;
+            }
+            CHECK((mask_buf[i] & ~edge) == (want & ~edge),
+                  "%s: box %llu has faces 0x%x, its back faces are 0x%x", what,
+                  (unsigned long long)i, mask_buf[i], want);
+            /* a box with no back face is seen edge-on only: not drawn */
+            if (!want)
+                pos[i] = 0;
+        }
+    /* 16-bit: the same stream, every index inside its 65536-vertex block */
     n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
-                         block_boxes, runs, &nruns);
+                         cap, block_boxes, runs, &nruns);
     CHECK(nruns <= vdi__order_max_runs(s->n, (uint64_t)s->w * s->h, block_boxes),
           "%s: %llu runs exceed the bound", what, (unsigned long long)nruns);
-    for (r = 0; r < nruns; r++) {
-        CHECK(runs[r].first == seen * VDI__INDICES_PER_BOX && runs[r].count % 16 == 0,
-              "%s: run %llu is not contiguous", what, (unsigned long long)r);
-        for (j = 0; j < runs[r].count / VDI__INDICES_PER_BOX; j++, seen++) {
-            uint64_t e = runs[r].first + j * VDI__INDICES_PER_BOX, t;
-            uint64_t box = (uint64_t)runs[r].block * block_boxes +
-                           idx16[e] / VDI__VERTICES_PER_BOX;
-            for (t = 0; t < VDI__INDICES_PER_BOX; t++)
-                CHECK(idx16[e + t] < block_boxes * VDI__VERTICES_PER_BOX,
+    {
+        uint64_t seen = 0;
+        for (r = 0; r < nruns; r++) {
+            CHECK(runs[r].first == seen, "%s: run %llu is not contiguous", what,
+                  (unsigned long long)r);
+            for (j = 0; j < runs[r].count; j++, seen++) {
+                uint64_t e = runs[r].first + j;
+                CHECK(idx16[e] < block_boxes * VDI__VERTICES_PER_BOX,
                       "%s: 16-bit index beyond its block", what);
-            CHECK(box < s->n && pos[box] == seen, "%s: 16-bit sequence differs at %llu", what,
-                  (unsigned long long)seen);
+                CHECK((uint64_t)runs[r].block * block_boxes * VDI__VERTICES_PER_BOX + idx16[e] ==
+                          idx32[e], "%s: 16-bit stream differs at %llu", what,
+                      (unsigned long long)e);
+            }
         }
+        CHECK(seen == n, "%s: 16-bit runs cover %llu of %llu indices", what,
+              (unsigned long long)seen, (unsigned long long)n);
     }
-    CHECK(seen == s->n, "%s: 16-bit runs cover %llu of %llu boxes", what,
-          (unsigned long long)seen, (unsigned long long)s->n);
 }
 
 /* A random point inside a random box (h = 1), or of the volume's columns. */
@@ -352,8 +404,10 @@ static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
     list_of = NULL;
     rows_buf = calloc(h, sizeof *rows_buf);
     cols_buf = calloc(w, sizeof *cols_buf);
-    idx32 = calloc((size_t)s.n * VDI__INDICES_PER_BOX + 1, sizeof *idx32);
-    idx16 = calloc((size_t)s.n * VDI__INDICES_PER_BOX + 1, sizeof *idx16);
+    idx32 = calloc((size_t)s.n * VDI__MAX_INDICES_PER_BOX + 1, sizeof *idx32);
+    idx16 = calloc((size_t)s.n * VDI__MAX_INDICES_PER_BOX + 1, sizeof *idx16);
+    seq_buf = calloc((size_t)s.n + 1, sizeof *seq_buf);
+    mask_buf = calloc((size_t)s.n + 1, sizeof *mask_buf);
     runs = calloc((size_t)vdi__order_max_runs(s.n, (uint64_t)w * h, 3) + 1, sizeof *runs);
     for (pose = 0; pose < poses; pose++) {
         int kind = pose % 7, r;
@@ -393,6 +447,8 @@ static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
     free(cols_buf);
     free(idx32);
     free(idx16);
+    free(seq_buf);
+    free(mask_buf);
     free(runs);
     return multi;
 }
