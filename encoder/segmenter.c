@@ -268,23 +268,59 @@ static int buffer_sample(vdi_segmenter *s, double front, double back, double len
     return 1;
 }
 
+/* Runs of at least this many identical samples after the first are merged
+ * in closed form (one expm1 instead of one test and update each). */
+#define RUN_MIN 4
+
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step)
 {
-    size_t j;
+    size_t j = 0, m, i;
     const double gamma = s->opt.gamma;
     if (s->lref == 0.0)
         s->lref = step;
-    for (j = 0; j < n; j++) {
-        const float *e = lut[hits[j].li];
-        const double *bd = bounds[hits[j].li];
-        double front = dnear + (double)hits[j].k * sc, back = dnear + (double)(hits[j].k + 1) * sc;
-        if (j > 0 && hits[j].k != hits[j - 1].k + 1)
+    while (j < n) {
+        const int li = hits[j].li;
+        const int64_t k = hits[j].k;
+        const float *e = lut[li];
+        const double *bd = bounds[li];
+        /* A run of touching samples from one table entry: identical. */
+        for (m = 1; j + m < n && hits[j + m].li == li && hits[j + m].k == k + (int64_t)m; m++)
+            ;
+        if (j > 0 && k != hits[j - 1].k + 1)
             close_open(s);   /* empty space between the two */
-        if (s->buffered && !buffer_sample(s, front, back, step, e[0], e[1], e[2], e[3]))
-            return;
-        feed_known(s, gamma, front, back, step, e[0], e[1], e[2], e[3], bd[0], bd[1], bd[2]);
+        if (s->buffered)
+            for (i = 0; i < m; i++)
+                if (!buffer_sample(s, dnear + (double)(k + (int64_t)i) * sc,
+                                   dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1],
+                                   e[2], e[3]))
+                    return;
+        feed_known(s, gamma, dnear + (double)k * sc, dnear + (double)(k + 1) * sc, step, e[0],
+                   e[1], e[2], e[3], bd[0], bd[1], bd[2]);
+        if (m - 1 >= RUN_MIN && gamma > 0.0) {
+            /* The first sample of the run is now in the open supersegment,
+             * so the rest all join it (Eq. 5): adding a sample moves the
+             * running colour and optical depth per length towards the
+             * sample's own, so its distance only shrinks, and a supersegment
+             * of that sample alone is at distance 0 < gamma. Composite the
+             * m - 1 samples at once: 1 - (1 - alpha)^(m-1) = -expm1(-(m-1) tau). */
+            ss *c = &s->cur;
+            double q = (double)(m - 1), w = (1.0 - c->a) * -expm1(-q * bd[0]);
+            c->cr += w * e[0];
+            c->cg += w * e[1];
+            c->cb += w * e[2];
+            c->a += w;
+            c->tau += q * bd[0];
+            c->len += q * step;
+            c->back = dnear + (double)(k + (int64_t)m) * sc;
+        } else {
+            for (i = 1; i < m; i++)
+                feed_known(s, gamma, dnear + (double)(k + (int64_t)i) * sc,
+                           dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1], e[2],
+                           e[3], bd[0], bd[1], bd[2]);
+        }
+        j += m;
     }
 }
 

@@ -2,6 +2,7 @@
  * answers (issue 3, §4): constant medium, two media, gamma = 0, the cap
  * strategies (never smear), per-ray budget, divisibility under merging. */
 #include "vdi_encoder.h"
+#include "../../encoder/internal.h" /* the raycaster's table path */
 
 #include <math.h>
 #include <stdio.h>
@@ -263,6 +264,69 @@ static void test_alpha_hat(void)
     vdi_segmenter_destroy(s);
 }
 
+/* The raycaster's path (table entries, runs merged in closed form) gives
+ * the lists that pushing the same samples one by one gives. */
+static void test_table_path(void)
+{
+    static float lut[6][4] = { { 0.9f, 0.2f, 0.1f, 0.05f }, { 0.85f, 0.25f, 0.1f, 0.06f },
+                               { 0.1f, 0.2f, 0.9f, 0.3f },  { 0.5f, 0.5f, 0.5f, 0.002f },
+                               { 0.2f, 0.9f, 0.2f, 1.0f },  { 0.3f, 0.3f, 0.3f, 0.5f } };
+    double bounds[6][3];
+    vdi__hit hits[400];
+    const double dnear = 3.0, sc = 0.37, step = 0.4;
+    double gammas[3] = { 0.0, 0.02, 0.3 };
+    size_t n = 0, i;
+    int g;
+    unsigned r = 7;
+    int64_t k = 5;
+    /* Runs of 1..30 identical samples, with gaps, ending in an opaque one. */
+    while (n < 390) {
+        int li, len, j;
+        r = r * 1103515245u + 12345u;
+        li = (int)((r >> 16) % 4);
+        len = 1 + (int)((r >> 8) % 30);
+        for (j = 0; j < len && n < 390; j++, k++) {
+            hits[n].k = k;
+            hits[n].li = li;
+            n++;
+        }
+        if ((r >> 24) % 3 == 0)
+            k += 2;   /* a gap */
+    }
+    hits[n].k = k;
+    hits[n].li = 4;
+    n++;
+    for (g = 0; g < 3; g++) {
+        vdi_segmenter *a = make(gammas[g], 0, VDI_CAP_MERGE, 0);
+        vdi_segmenter *b = make(gammas[g], 0, VDI_CAP_MERGE, 0);
+        const vdi_segment *sa, *sb;
+        uint32_t na = 0, nb = 0, j;
+        for (i = 0; i < 6; i++)
+            vdi__segmenter_bounds(gammas[g], lut[i][3], bounds[i]);
+        vdi_segmenter_begin(a);
+        vdi__segmenter_feed_hits(a, hits, n, (const float (*)[4])lut,
+                                 (const double (*)[3])bounds, dnear, sc, step);
+        CHECK(vdi_segmenter_end(a, &sa, &na) == VDI_ENC_OK, "end a");
+        vdi_segmenter_begin(b);
+        for (i = 0; i < n; i++) {
+            const float *e = lut[hits[i].li];
+            if (i > 0 && hits[i].k != hits[i - 1].k + 1)
+                vdi_segmenter_push(b, 0, 0, 0, 0, 0, 0, 0);
+            vdi_segmenter_push(b, dnear + (double)hits[i].k * sc,
+                               dnear + (double)(hits[i].k + 1) * sc, step, e[0], e[1], e[2], e[3]);
+        }
+        CHECK(vdi_segmenter_end(b, &sb, &nb) == VDI_ENC_OK, "end b");
+        CHECK(na == nb, "gamma %g: table path %u lists, push %u", gammas[g], na, nb);
+        for (j = 0; j < na && j < nb; j++)
+            CHECK(sa[j].front == sb[j].front && sa[j].back == sb[j].back &&
+                      fabsf(sa[j].r - sb[j].r) < 1e-6f && fabsf(sa[j].g - sb[j].g) < 1e-6f &&
+                      fabsf(sa[j].b - sb[j].b) < 1e-6f && fabsf(sa[j].a - sb[j].a) < 1e-6f,
+                  "gamma %g: supersegment %u differs", gammas[g], j);
+        vdi_segmenter_destroy(a);
+        vdi_segmenter_destroy(b);
+    }
+}
+
 static void test_options_and_strings(void)
 {
     vdi_segmenter_options o;
@@ -291,6 +355,7 @@ int main(void)
     test_cap_ramp();
     test_budget_per_ray();
     test_alpha_hat();
+    test_table_path();
     test_options_and_strings();
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
