@@ -40,8 +40,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     vdi_camera_orbit(&orb, bmin, bmax, w, hh, &h);
     h.width = w;
     h.height = hh;
-    h.tile_width = 1 + take(&rc) % 40;
-    h.tile_height = 1 + take(&rc) % 40;
+    /* Tiles of 1..4 pixels now and then, else 8..40: zlib clears a 64 KiB
+     * hash table per tile, so thousands of tiny tiles per input would cost
+     * the fuzzer most of its speed (tiny tiles are in the conformance suite). */
+    {
+        unsigned a = take(&rc), b = take(&rc);
+        h.tile_width = a < 16 ? 1 + a % 4 : 8 + a % 33;
+        h.tile_height = b < 16 ? 1 + b % 4 : 8 + b % 33;
+    }
     if (vdi_image_create(&h, NULL, &img) != VDI_OK)
         return 0;
     pixels = (uint64_t)w * hh;
