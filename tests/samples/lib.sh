@@ -3,6 +3,16 @@
 VDI=$BUILD/bin/vdi
 PROBE=$BUILD/tests/png_probe
 
+# Mesa's eglTerminate (also called by glfwTerminate) dlclose()s its driver,
+# and two 56-byte blocks the driver still pointed to are then reported by
+# LeakSanitizer from an "<unknown module>" that no suppression can name
+# (a process that skips eglTerminate reports no leak at all). So the GL
+# programs of these tests run without leak detection; every other ASan
+# and UBSan check stays on, and the samples' own code is leak-checked by
+# test_orbit and test_kiosk_state.
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+export ASAN_OPTIONS
+
 fail() { echo "FAIL: $*"; exit 1; }
 skip() { echo "$*"; exit 77; }
 

@@ -16,13 +16,13 @@
 set -eu
 BUILD=${BUILD:-build}
 . "$BUILD/tests/install.env"
+. tests/samples/lib.sh
 LIBS="format encoder cpu gles2"
 CC=${CC:-cc}
 CXX=${CXX:-c++}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 export PKG_CONFIG_PATH="$STAGE/lib/pkgconfig"
-fail() { echo "FAIL: $*"; exit 1; }
 
 # ---- the files ----------------------------------------------------------
 for n in $LIBS; do
