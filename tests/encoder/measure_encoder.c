@@ -188,7 +188,7 @@ int main(int argc, char **argv)
     }
     if (strchr(sections, 'c')) {
         static const uint32_t ks[] = { 2, 4, 8 };
-        static const char *names[] = { "merge", "resegment", "smear" };
+        static const char *names[] = { "resegment", "merge", "smear" };  /* enum order */
         size_t i;
         int c;
         o.seg.gamma = 0.02;
@@ -208,7 +208,7 @@ int main(int argc, char **argv)
     }
     if (strchr(sections, 'b')) {
         static const double bs[] = { 2, 4, 8 };
-        static const char *names[] = { "global", "per-ray" };
+        static const char *names[] = { "global", "per-ray" };  /* enum order */
         size_t i;
         int m;
         for (i = 0; i < 3; i++)
