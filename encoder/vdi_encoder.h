@@ -230,7 +230,8 @@ typedef enum vdi_cap_strategy {
 } vdi_cap_strategy;
 
 typedef struct vdi_segmenter_options {
-    double gamma;               /* Eq. 5 threshold; 0 never merges */
+    double gamma;               /* Eq. 5 threshold; default 0: never merges
+                                   (`vdi encode` uses 0.05, see cmd_encode.c) */
     uint32_t max_per_list;      /* K; default 0: unlimited (the format's 65535) */
     vdi_cap_strategy cap;       /* default VDI_CAP_RESEGMENT */
     uint32_t per_ray_budget;    /* > 0: per-ray bisection of gamma so that a
