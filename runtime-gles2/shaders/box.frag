@@ -38,16 +38,18 @@ void main()
     float umax = 1.0 - v_aux.z / max(-v_pe.z, VDI_EPS);
 #endif
     // Slab test of the exact box: g(u) = g(P) + u g(V) >= 0 holds for
-    // u <= g(P) / -g(V) when g(V) < 0 and for u >= -g(P) / g(V) when
-    // g(V) > 0; when g(V) = 0, always or never (sign of g(P)).
+    // u <= r = g(P) / -g(V) when g(V) < 0 (an upper bound) and for
+    // u >= -r = -g(P) / g(V) when g(V) >= 0 (a lower bound; g(V) = 0 gives
+    // -g(P) / eps: no bound when g(P) >= 0, an empty piece otherwise).
+    // The bound that does not apply is pushed to -+VDI_BIG by adding
+    // 0 or VDI_BIG (exact: never mix() with VDI_BIG, whose x + (y - x) a
+    // form cancels to 0).
     vec3 rlo = v_plo / max(abs(vlo), VDI_EPS);
     vec3 rhi = v_phi / max(abs(vhi), VDI_EPS);
-    vec3 neverlo = mix(vec3(-VDI_BIG), vec3(VDI_BIG), vec3(lessThan(v_plo, vec3(0.0))));
-    vec3 neverhi = mix(vec3(-VDI_BIG), vec3(VDI_BIG), vec3(lessThan(v_phi, vec3(0.0))));
-    vec3 hi3 = min(mix(vec3(VDI_BIG), rlo, vec3(lessThan(vlo, vec3(0.0)))),
-                   mix(vec3(VDI_BIG), rhi, vec3(lessThan(vhi, vec3(0.0)))));
-    vec3 lo3 = max(mix(neverlo, -rlo, vec3(greaterThan(vlo, vec3(0.0)))),
-                   mix(neverhi, -rhi, vec3(greaterThan(vhi, vec3(0.0)))));
+    vec3 nlo = 1.0 - step(0.0, vlo);   // 1 where g(V) < 0
+    vec3 nhi = 1.0 - step(0.0, vhi);
+    vec3 hi3 = min(rlo + VDI_BIG * (1.0 - nlo), rhi + VDI_BIG * (1.0 - nhi));
+    vec3 lo3 = max(-rlo - VDI_BIG * nlo, -rhi - VDI_BIG * nhi);
     float uhi = min(min(min(hi3.x, hi3.y), hi3.z), umax);
     float ulo = max(max(max(lo3.x, lo3.y), lo3.z), 0.0);
     // l / mu, capped at 2048: with alpha >= 1/255 the exponent is then

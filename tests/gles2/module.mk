@@ -22,3 +22,23 @@ $(TBIN)/test_gles2_render: $(OBJ)/tests/gles2/test_gles2_render.o $(GLES2_TEST_G
 	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_TEST_GL_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_gles2_render
+
+# Every shader variant through glslangValidator (GLSL ES 1.00).
+$(OBJ)/tests/gles2/dump_shaders.o: CPPFLAGS += -Iruntime-gles2
+$(TBIN)/dump_shaders: $(OBJ)/tests/gles2/dump_shaders.o $(GLES2_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS)
+
+test-unit: $(TBIN)/dump_shaders
+UNIT_TESTS += tests/gles2/test_gles2_shaders.sh
+
+# The API on EGL: create paths, 16-bit batches, context loss, errors.
+$(TBIN)/test_gles2_api: $(OBJ)/tests/gles2/test_gles2_api.o $(GLES2_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS) -lEGL $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_gles2_api
+
+# A small case on softpipe (uses test_gles2_render).
+test-unit: $(TBIN)/test_gles2_render
+UNIT_TESTS += tests/gles2/test_gles2_softpipe.sh

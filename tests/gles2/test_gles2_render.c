@@ -257,7 +257,10 @@ int main(int argc, char **argv)
             fprintf(stderr, "cannot write or reference-render the %s VDI\n", name);
             return 1;
         }
-        for (c = 0; c < (softpipe ? 2u : sizeof all / sizeof all[0]); c++) {
+        for (c = 0; c < sizeof all / sizeof all[0]; c++) {
+            /* softpipe: the EGL backend on both index paths */
+            if (softpipe && (all[c].be != &render_backend_gles2 || all[c].rgba8))
+                continue;
             /* every configuration on the phantom and the RGBA one; the grey
              * one on the EGL paths (time goes to the 2 shared cores) */
             if (v == 1 && !softpipe && all[c].be == &render_backend_osmesa)

@@ -1,0 +1,40 @@
+/* dump_shaders.c — writes every shader variant of runtime-gles2, exactly
+ * the strings glShaderSource receives (shaders.c), as OUTDIR/NAME.VARIANT
+ * .vert|.frag, for glslangValidator (test_gles2_shaders.sh). */
+#include "shaders.h"
+
+#include <stdio.h>
+#include <string.h>
+
+int main(int argc, char **argv)
+{
+    unsigned v;
+    int id, files = 0;
+    if (argc != 2) {
+        fprintf(stderr, "usage: dump_shaders OUTDIR\n");
+        return 2;
+    }
+    for (id = 0; id < VDI__SH_COUNT; id++) {
+        /* every combination of the variant defines (8) for every shader */
+        for (v = 0; v < 8u; v++) {
+            const char *strs[VDI__SH_MAX_STRINGS];
+            const char *name = vdi__shader_name((vdi__shader_id)id);
+            size_t n = vdi__shader_strings((vdi__shader_id)id, v, strs), i;
+            char path[512], base[64];
+            const char *dot = strrchr(name, '.');
+            FILE *f;
+            snprintf(base, sizeof base, "%.*s", (int)(dot - name), name);
+            snprintf(path, sizeof path, "%s/%s.%u%s", argv[1], base, v, dot);
+            if (!(f = fopen(path, "w"))) {
+                fprintf(stderr, "cannot write %s\n", path);
+                return 1;
+            }
+            for (i = 0; i < n; i++)
+                fputs(strs[i], f);
+            fclose(f);
+            files++;
+        }
+    }
+    printf("%d shader files\n", files);
+    return 0;
+}

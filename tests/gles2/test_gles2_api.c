@@ -1,0 +1,239 @@
+/* test_gles2_api.c — the runtime's API on an EGL surfaceless context:
+ *   - create from a decoded image == create from the file bytes (tile by
+ *     tile), bit for bit;
+ *   - 16-bit batches (GL_OES_element_index_uint ignored, 7 boxes per
+ *     batch: hundreds of draws) == one 32-bit draw, bit for bit;
+ *   - context loss in the middle of a run: release(r, 1), destroy the EGL
+ *     context, create a new one, restore(r): the same image, bit for bit;
+ *     draw between the two says VDI_GLES2_ERR_RELEASED; release(r, 0) and
+ *     restore on a live context likewise;
+ *   - fragment count at the generating view: one per box, covering exactly
+ *     the non-empty lists (the back depth face only; side faces edge-on);
+ *   - errors: bad arguments, hostile bytes, every result string. */
+#include "scenes.h"
+#include "vdi_gles2.h"
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GLES2/gl2.h>
+
+static int failures;
+#define CHECK(cond, ...)                                                        \
+    do {                                                                        \
+        if (!(cond)) {                                                          \
+            failures++;                                                         \
+            fprintf(stderr, "%s:%d: ", __FILE__, __LINE__);                     \
+            fprintf(stderr, __VA_ARGS__);                                       \
+            fprintf(stderr, "\n");                                              \
+        }                                                                       \
+    } while (0)
+
+static EGLDisplay dpy = EGL_NO_DISPLAY;
+static EGLContext ctx = EGL_NO_CONTEXT;
+static GLuint fbo, tex;
+static uint32_t W = 40, H = 32;
+
+static vdi_gles2_proc get_proc(void *user, const char *name)
+{
+    (void)user;
+    return (vdi_gles2_proc)eglGetProcAddress(name);
+}
+
+static int context_up(void)
+{
+    static const EGLint cfg_attr[] = { EGL_RENDERABLE_TYPE, EGL_OPENGL_ES2_BIT, EGL_NONE };
+    static const EGLint ctx_attr[] = { EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE };
+    EGLConfig cfg = NULL;
+    EGLint n = 0, major, minor;
+    if (dpy == EGL_NO_DISPLAY) {
+        PFNEGLGETPLATFORMDISPLAYEXTPROC gd =
+            (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");
+        if (!gd)
+            return 0;
+        dpy = gd(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
+        if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor))
+            return 0;
+    }
+    if (!eglBindAPI(EGL_OPENGL_ES_API) || !eglChooseConfig(dpy, cfg_attr, &cfg, 1, &n))
+        return 0;
+    ctx = eglCreateContext(dpy, n > 0 ? cfg : (EGLConfig)0, EGL_NO_CONTEXT, ctx_attr);
+    if (ctx == EGL_NO_CONTEXT || !eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
+        return 0;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_2D, tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)W, (GLsizei)H, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, NULL);
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+    return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+}
+
+/* The context is lost: nothing of it is deleted by hand. */
+static void context_lost(void)
+{
+    eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(dpy, ctx);
+    ctx = EGL_NO_CONTEXT;
+}
+
+static vdi_gles2_result draw(vdi_gles2 *r, const vdi_header *g, int pose, unsigned char *px)
+{
+    double view[16], proj[16];
+    vdi_gles2_result res;
+    scene_pose(g, pose, W, H, view, proj);
+    if ((res = vdi_gles2_set_view(r, view, proj, 0, 0, W, H)) != VDI_GLES2_OK)
+        return res;
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, (GLsizei)W, (GLsizei)H);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    if ((res = vdi_gles2_draw(r)) != VDI_GLES2_OK)
+        return res;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, (GLsizei)W, (GLsizei)H, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    return VDI_GLES2_OK;
+}
+
+static size_t nonzero(const unsigned char *px)
+{
+    size_t i, n = 0;
+    for (i = 0; i < (size_t)W * H * 4; i++)
+        n += px[i] != 0;
+    return n;
+}
+
+int main(void)
+{
+    vdi_image *img = scene_synthetic(W, H, 0, 0);
+    vdi_gles2_options opt, o16;
+    vdi_gles2 *a = NULL, *b = NULL, *c = NULL;
+    vdi_gles2_stats st;
+    vdi_gles2_result res;
+    unsigned char *bytes, *pa, *pb, *pc;
+    size_t size = 0;
+    uint64_t frags = 0, covered = 0, nonempty = 0, p;
+    int pose, i;
+
+    if (!img || !(bytes = scene_bytes(img, &size)))
+        return 1;
+    if (!context_up()) {
+        printf("no EGL surfaceless OpenGL ES 2 context here (Mesa needed)\n");
+        return 77;
+    }
+    pa = malloc((size_t)W * H * 4);
+    pb = malloc((size_t)W * H * 4);
+    pc = malloc((size_t)W * H * 4);
+    memset(&opt, 0, sizeof opt);
+    opt.get_proc_address = get_proc;
+    o16 = opt;
+    o16.ignore_extensions = "GL_OES_element_index_uint";
+    o16.batch_boxes = 7;
+
+    CHECK(vdi_gles2_create(img, &opt, &a) == VDI_GLES2_OK, "create from the image");
+    CHECK(vdi_gles2_create_from_memory(bytes, size, NULL, &opt, &b, NULL) == VDI_GLES2_OK,
+          "create from the bytes");
+    CHECK(vdi_gles2_create(img, &o16, &c) == VDI_GLES2_OK, "create, 16-bit batches");
+    if (!a || !b || !c)
+        return 1;
+
+    /* statistics and the paths taken */
+    vdi_gles2_get_stats(a, &st);
+    CHECK(st.index_bits == 32 && st.supersegments == img->count && st.vertex_bytes == 12,
+          "32-bit path: %d bits, %llu boxes, %u B/vertex", st.index_bits,
+          (unsigned long long)st.supersegments, st.vertex_bytes);
+    vdi_gles2_get_stats(c, &st);
+    CHECK(st.index_bits == 16, "ignoring GL_OES_element_index_uint: %d-bit", st.index_bits);
+
+    /* the draw needs a view first */
+    CHECK(vdi_gles2_draw(a) == VDI_GLES2_ERR_ARG, "draw before set_view");
+    for (pose = 0; pose < SCENE_POSES; pose += 3) {
+        CHECK(draw(a, &img->h, pose, pa) == VDI_GLES2_OK, "draw a, pose %d", pose);
+        CHECK(draw(b, &img->h, pose, pb) == VDI_GLES2_OK, "draw b, pose %d", pose);
+        CHECK(draw(c, &img->h, pose, pc) == VDI_GLES2_OK, "draw c, pose %d", pose);
+        CHECK(memcmp(pa, pb, (size_t)W * H * 4) == 0, "pose %d: image != bytes", pose);
+        CHECK(memcmp(pa, pc, (size_t)W * H * 4) == 0, "pose %d: 16-bit batches differ", pose);
+        CHECK(nonzero(pa) > 0, "pose %d: empty image", pose);
+    }
+    vdi_gles2_get_stats(c, &st);
+    CHECK(st.draw_calls > 20, "16-bit batches of 7 boxes: only %u draws", st.draw_calls);
+    printf("16-bit path: %u draw calls for %llu boxes, same image as one 32-bit draw\n",
+           st.draw_calls, (unsigned long long)img->count);
+
+    /* one fragment per box at the generating view */
+    CHECK(draw(a, &img->h, 0, pa) == VDI_GLES2_OK, "generating view");
+    res = vdi_gles2_count_fragments(a, &frags, &covered);
+    for (p = 0; p < (uint64_t)W * H; p++)
+        nonempty += img->offsets[p + 1] > img->offsets[p];
+    CHECK(res == VDI_GLES2_OK && frags == img->count && covered == nonempty,
+          "generating view: %llu fragments for %llu boxes, %llu of %llu lists covered (%s)",
+          (unsigned long long)frags, (unsigned long long)img->count,
+          (unsigned long long)covered, (unsigned long long)nonempty,
+          vdi_gles2_result_string(res));
+
+    /* context loss in the middle of a run */
+    CHECK(draw(a, &img->h, 4, pa) == VDI_GLES2_OK, "before the loss");
+    vdi_gles2_release(a, 1);
+    vdi_gles2_release(b, 1);
+    vdi_gles2_release(c, 1);
+    context_lost();
+    CHECK(context_up(), "a new context");
+    CHECK(vdi_gles2_draw(a) == VDI_GLES2_ERR_RELEASED, "draw after release");
+    CHECK(vdi_gles2_restore(a) == VDI_GLES2_OK, "restore");
+    CHECK(vdi_gles2_restore(c) == VDI_GLES2_OK, "restore c");
+    CHECK(draw(a, &img->h, 4, pb) == VDI_GLES2_OK, "after the loss");
+    CHECK(memcmp(pa, pb, (size_t)W * H * 4) == 0, "the restored renderer draws differently");
+    CHECK(draw(c, &img->h, 4, pc) == VDI_GLES2_OK && memcmp(pa, pc, (size_t)W * H * 4) == 0,
+          "the restored 16-bit renderer draws differently");
+    /* a voluntary release on a live context */
+    vdi_gles2_release(a, 0);
+    CHECK(vdi_gles2_restore(a) == VDI_GLES2_OK, "restore after release(0)");
+    CHECK(draw(a, &img->h, 4, pb) == VDI_GLES2_OK && memcmp(pa, pb, (size_t)W * H * 4) == 0,
+          "release(0) + restore draws differently");
+    printf("context loss: release, new EGL context, restore: same image\n");
+    vdi_gles2_destroy(b);   /* released and never restored: frees CPU memory only */
+
+    /* errors */
+    {
+        double view[16], proj[16];
+        unsigned char junk[64];
+        vdi_gles2 *x = NULL;
+        scene_pose(&img->h, 0, W, H, view, proj);
+        view[5] = NAN;
+        CHECK(vdi_gles2_set_view(a, view, proj, 0, 0, W, H) == VDI_GLES2_ERR_ARG, "NaN view");
+        CHECK(vdi_gles2_set_view(a, proj, proj, 0, 0, 0, H) == VDI_GLES2_ERR_ARG, "0 width");
+        CHECK(vdi_gles2_create(NULL, &opt, &x) == VDI_GLES2_ERR_ARG && !x, "NULL image");
+        memset(junk, 0x5a, sizeof junk);
+        CHECK(vdi_gles2_create_from_memory(junk, sizeof junk, NULL, &opt, &x, NULL) ==
+                  VDI_GLES2_ERR_FORMAT && !x, "junk bytes");
+        CHECK(vdi_gles2_create_from_memory(bytes, size / 2, NULL, &opt, &x, NULL) ==
+                  VDI_GLES2_ERR_FORMAT && !x, "truncated bytes");
+        for (i = 0; i < VDI_GLES2_RESULT_COUNT; i++) {
+            int j;
+            CHECK(strcmp(vdi_gles2_result_string((vdi_gles2_result)i), "unknown result code"),
+                  "code %d has no string", i);
+            for (j = 0; j < i; j++)
+                CHECK(strcmp(vdi_gles2_result_string((vdi_gles2_result)i),
+                             vdi_gles2_result_string((vdi_gles2_result)j)),
+                      "codes %d and %d share a string", i, j);
+        }
+        CHECK(!strcmp(vdi_gles2_result_string(VDI_GLES2_RESULT_COUNT), "unknown result code") &&
+                  !strcmp(vdi_gles2_result_string((vdi_gles2_result)-1), "unknown result code"),
+              "unknown codes");
+    }
+    vdi_gles2_destroy(a);
+    vdi_gles2_destroy(c);
+    context_lost();
+    eglTerminate(dpy);
+    vdi_image_destroy(img);
+    free(bytes);
+    free(pa);
+    free(pb);
+    free(pc);
+    if (failures) {
+        fprintf(stderr, "%d checks failed\n", failures);
+        return 1;
+    }
+    printf("gles2 api: all checks passed\n");
+    return 0;
+}

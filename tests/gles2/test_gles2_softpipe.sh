@@ -1,0 +1,7 @@
+#!/bin/sh
+# test_gles2_softpipe.sh — one small golden-image case (a 24x20 synthetic
+# VDI, 6 poses, both index paths) on Mesa's softpipe, a rasterizer
+# independent of llvmpipe, against the CPU reference.
+set -eu
+: "${BUILD:=build}"
+GALLIUM_DRIVER=softpipe "$BUILD/tests/test_gles2_render" softpipe
