@@ -87,6 +87,7 @@ int main(int argc, char **argv)
                                                         : vdi_gles2_result_string(gr));
     vdi_camera_rotate(h.view, h.up, h.bounds_min, h.bounds_max,
                       argc > 3 ? atof(argv[3]) : 0.0, view);
+
     /* 4. an RGBA8 framebuffer of the file's size; draw over transparent black */
     glGenFramebuffers(1, &fbo);
     glGenRenderbuffers(1, &rb);
