@@ -6,3 +6,11 @@ $(TBIN)/test_damage: $(OBJ)/tests/damage/test_damage.o $(ENCODER_LIB) $(FORMAT_L
 	$(CC) $(LDFLAGS) -o $@ $^ $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_damage
+
+# The ASan+UBSan pass's dlclose shim (tests/reliability/keep_dso.c, run by
+# the `test` recipe of tests/module.mk): built without the sanitizer
+# flags, because it is preloaded into every program of that pass.
+KEEPDSO := $(LIB)/libvdi_keepdso.so
+$(KEEPDSO): tests/reliability/keep_dso.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) -O2 -shared -fPIC -o $@ $<
