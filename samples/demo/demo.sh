@@ -12,7 +12,9 @@
 #      and SSIM (from `vdi diff --json`).
 # Environment: MAKE (default make), BUILD (default build), DEMO_N (phantom
 # voxels per side, default 128), DEMO_SIZE (default 256x256: with the build
-# from a fresh clone the demo stays under a minute on 2 cores).
+# from a fresh clone the demo stays under a minute on 2 cores), DEMO_OUT
+# (default out). For tests/samples/test_demo.sh: DEMO_PACKAGES (the package
+# list file, default .ci/packages) and DEMO_SKIP_BUILD=1 (BUILD is built).
 set -eu
 cd "$(dirname "$0")/../.."
 
@@ -21,10 +23,10 @@ BUILD=${BUILD:-build}
 N=${DEMO_N:-128}
 SIZE=${DEMO_SIZE:-256x256}
 VIEWS="0 10 45 90"
-OUT=out
+OUT=${DEMO_OUT:-out}
 
 # ---- 1. packages ------------------------------------------------------------
-PKGS=$(cat .ci/packages)
+PKGS=$(cat "${DEMO_PACKAGES:-.ci/packages}")
 if command -v dpkg-query >/dev/null 2>&1; then
     missing=""
     for p in $PKGS; do
@@ -47,7 +49,9 @@ else
 fi
 
 # ---- 2. build ---------------------------------------------------------------
-"$MAKE" --no-print-directory -j2 BUILD="$BUILD" all >/dev/null
+if [ "${DEMO_SKIP_BUILD:-0}" != 1 ]; then
+    "$MAKE" --no-print-directory -j2 BUILD="$BUILD" all >/dev/null
+fi
 VDI=$BUILD/bin/vdi
 mkdir -p "$OUT"
 

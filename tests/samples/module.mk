@@ -43,5 +43,7 @@ $(TBIN)/png_probe: $(OBJ)/tests/samples/png_probe.o $(IMAGE_LIB)
 # scripts, so `make test-unit UNIT_TESTS=tests/samples/test_kiosk.sh` builds them.
 tests/samples/test_viewer.sh: $(TBIN)/png_probe $(BIN)/vdi-viewer $(BIN)/vdi
 tests/samples/test_kiosk.sh: $(TBIN)/png_probe $(BIN)/vdi-kiosk $(BIN)/vdi
+tests/samples/test_demo.sh: $(TBIN)/png_probe $(BIN)/vdi-contact $(BIN)/vdi
 
-UNIT_TESTS += tests/samples/test_viewer.sh tests/samples/test_kiosk.sh
+UNIT_TESTS += tests/samples/test_viewer.sh tests/samples/test_kiosk.sh \
+              tests/samples/test_demo.sh

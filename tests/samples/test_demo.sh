@@ -1,0 +1,48 @@
+#!/bin/sh
+# test_demo.sh — samples/demo/demo.sh (`make demo`):
+#   - not root and a package missing: it prints the exact apt-get line for
+#     the missing packages only, exits 1 and builds nothing;
+#   - a small run (32^3 phantom, 64x64, the build already done, output in a
+#     temporary folder): exit 0, a table of the four views whose fields are
+#     numbers, at the generating view PSNR >= 40 dB between the GLES2 render
+#     and the raycast, and a contact sheet of 4 x 2 cells.
+set -eu
+BUILD=${BUILD:-build}
+. tests/samples/lib.sh
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+if command -v dpkg-query >/dev/null 2>&1; then
+    mkdir "$tmp/bin"
+    printf '#!/bin/sh\necho 1000\n' > "$tmp/bin/id"
+    chmod +x "$tmp/bin/id"
+    echo "zlib1g-dev vdi-no-such-package" > "$tmp/packages"
+    rc=0
+    PATH="$tmp/bin:$PATH" DEMO_PACKAGES="$tmp/packages" DEMO_OUT="$tmp/never" \
+        sh samples/demo/demo.sh > "$tmp/pk.out" 2>&1 || rc=$?
+    cat "$tmp/pk.out"
+    [ "$rc" = 1 ] || fail "missing package as non-root: exit $rc, want 1"
+    grep -qx 'apt-get install -y --no-install-recommends vdi-no-such-package' "$tmp/pk.out" ||
+        fail "no exact apt-get line for the missing package"
+    [ ! -e "$tmp/never" ] || fail "it went on after the missing package"
+else
+    echo "no dpkg-query: the package check is not tested here"
+fi
+
+: > "$tmp/none"
+rc=0
+DEMO_PACKAGES="$tmp/none" DEMO_SKIP_BUILD=1 DEMO_N=32 DEMO_SIZE=64x64 \
+    DEMO_OUT="$tmp/out" BUILD="$BUILD" sh samples/demo/demo.sh > "$tmp/demo.out" 2>&1 || rc=$?
+cat "$tmp/demo.out"
+[ "$rc" = 0 ] || fail "demo exited $rc"
+rows=$(awk '/^[0-9]+deg / && NF == 7 && $2 ~ /^[0-9]+$/ && $3 ~ /^[0-9]+$/ &&
+            $4 ~ /^[0-9.]+$/ && $5 ~ /^[0-9.]+$/ && $6 ~ /^[0-9.]+$/ && $7 ~ /^[0-9.]+$/' \
+       "$tmp/demo.out" | wc -l)
+[ "$rows" -eq 4 ] || fail "$rows complete table rows, want 4"
+p0=$(awk '$1 == "0deg" { print $6 }' "$tmp/demo.out")
+at_least "$p0" 40 || fail "generating view: PSNR $p0 dB between render and raycast"
+[ "$("$PROBE" "$tmp/out/contact.png")" = "276 140" ] || fail "contact sheet is not 4x2 cells of 64x64"
+for d in 0 10 45 90; do
+    [ -f "$tmp/out/vdi_$d.png" ] && [ -f "$tmp/out/raycast_$d.png" ] || fail "images of view $d"
+done
+echo "demo: package line, table, contact sheet"
