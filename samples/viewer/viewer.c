@@ -29,7 +29,7 @@ typedef struct viewer {
     GLFWwindow *win;
     scene sc;
     orbit_view view;
-    double start_yaw;          /* --orbit: R returns here plus the generating view */
+    double start_yaw;          /* --orbit: the first view of a file */
     char name[256];            /* file shown, for the title */
     char err[512];
     int dirty;
@@ -56,10 +56,11 @@ static void set_title(viewer *v)
     glfwSetWindowTitle(v->win, t);
 }
 
-static void reset_view(viewer *v)
+/* The generating view turned by yaw_deg about the file's up axis. */
+static void reset_view(viewer *v, double yaw_deg)
 {
     orbit_reset(&v->view);
-    v->view.yaw_deg = v->start_yaw;
+    v->view.yaw_deg = yaw_deg;
     v->dirty = 1;
 }
 
@@ -71,7 +72,7 @@ static int load(viewer *v, const char *path)
     snprintf(v->name, sizeof v->name, "%s", base ? base + 1 : path);
     if (scene_load(&v->sc, path, get_proc, NULL, v->err, sizeof v->err) != 0)
         fprintf(stderr, "vdi-viewer: %s\n", v->err);
-    reset_view(v);
+    reset_view(v, v->start_yaw);
     set_title(v);
     return v->sc.r ? 0 : -1;
 }
@@ -92,7 +93,7 @@ static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
     if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) {
         glfwSetWindowShouldClose(w, 1);
     } else if (key == GLFW_KEY_R) {
-        reset_view(v);
+        reset_view(v, 0.0);
     } else if (key == GLFW_KEY_F) {
         GLFWmonitor *m = glfwGetWindowMonitor(w);
         if (m) {
