@@ -276,9 +276,15 @@ static long owner(ld c, ld w, uint32_t size, int flip)
 void stab_model_ray(const vdi_image *img, int quantized, const stab_ray *ray,
                     ld rgba[4], double *bound)
 {
+    stab_model_ray_n(img, quantized, ray, rgba, bound, NULL);
+}
+
+void stab_model_ray_n(const vdi_image *img, int quantized, const stab_ray *ray,
+                      ld rgba[4], double *bound, double *sum_t)
+{
     const vdi_header *h = &img->h;
     ld M[16], V[16], d0 = 0.0L, dd = 0.0L, sd0 = 0.0L, sdd = 0.0L, T = 1.0L, err = 0.0L;
-    ld C[3] = { 0.0L, 0.0L, 0.0L };
+    ld C[3] = { 0.0L, 0.0L, 0.0L }, st = 0.0L;
     uint64_t npix = (uint64_t)h->width * h->height, p, i, n = 0, cap = 64;
     piece *pc = malloc(cap * sizeof *pc);
     int k;
@@ -426,6 +432,7 @@ void stab_model_ray(const vdi_image *img, int quantized, const stab_ray *ray,
         /* first order: an error dk of one kappa moves the output by at most
          * T dk (the rest of the ray is weighted by T(1 - kappa)). */
         err += T * (pc[i].dkdl + pc[i].sens_mu);
+        st += T;
         T *= 1.0L - kp;
     }
     rgba[0] = C[0];
@@ -435,6 +442,8 @@ void stab_model_ray(const vdi_image *img, int quantized, const stab_ray *ray,
     /* The CPU reference composites n pieces in double (about 3 roundings
      * each, relative to values <= 1) and rounds to float once. */
     *bound = (double)(err + 4.0L * n * STAB_U) + 2.0 * STAB_UF;
+    if (sum_t)
+        *sum_t = (double)st;
     free(pc);
 }
 
@@ -573,4 +582,31 @@ vdi_image *stab_block(const vdi_header *h, uint32_t x0, uint32_t x1, uint32_t y0
     }
     img->offsets[npix] = k;
     return img;
+}
+
+vdi_image *stab_one_pixel(const vdi_segment *l, uint32_t n, double znear, double zfar)
+{
+    static const double origin[3] = { 0.0, 0.0, 0.0 }, ahead[3] = { 0.0, 0.0, -1.0 };
+    vdi_header h;
+    vdi_image *img = NULL;
+    stab_header(&h, 1, 1, 1, origin, ahead, 0.0, 0.5, znear, zfar);
+    if (vdi_image_create(&h, NULL, &img) != VDI_OK || vdi_image_alloc(img, n, 1, 0) != VDI_OK) {
+        fprintf(stderr, "stab_one_pixel: out of memory\n");
+        exit(1);
+    }
+    memcpy(img->seg, l, (size_t)n * sizeof *l);
+    img->offsets[0] = 0;
+    img->offsets[1] = n;
+    return img;
+}
+
+void stab_oblique(const double c[3], double th_deg, double half, uint32_t w, uint32_t h,
+                  double view[16], double proj[16])
+{
+    static const double up[3] = { 0.0, 1.0, 0.0 };
+    double th = th_deg * 3.14159265358979323846 / 180.0, eye[3];
+    eye[0] = c[0] + 10.0 * sin(th);
+    eye[1] = c[1];
+    eye[2] = c[2] + 10.0 * cos(th);
+    stab_camera(eye, c, up, 1, 0.0, half, (double)w / h, 0.01, 40.0, view, proj);
 }

@@ -15,3 +15,15 @@ $(TBIN)/test_stability: $(STAB_OBJ) $(CPU_LIB) $(ENCODER_LIB) $(FORMAT_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_stability
+
+# The GLES2 stage: the gles2 backend of `vdi render` (samples/vdi/
+# render_gl.c, EGL surfaceless) against the same long-double model.
+$(OBJ)/tests/stability/test_stability_gl.o: CPPFLAGS += -Isamples/vdi
+$(TBIN)/test_stability_gl: $(OBJ)/tests/stability/test_stability_gl.o \
+        $(OBJ)/tests/stability/model.o $(OBJ)/samples/vdi/render_gl.o \
+        $(OBJ)/samples/vdi/cli.o $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) \
+	    $(FORMAT_LDLIBS) -lm
+
+UNIT_TESTS += $(TBIN)/test_stability_gl

@@ -57,6 +57,11 @@ int stab_pixel_ray(const double view[16], const double proj[16], uint32_t w,
  * evaluation of the same function (README, "the CPU bound"). */
 void stab_model_ray(const vdi_image *img, int quantized, const stab_ray *ray,
                     ld rgba[4], double *bound);
+/* The same, also giving the sum over the pieces (fragments) of the
+ * transmittance in front of each, sum_k T_k: a rounding error of 1 in
+ * blending piece k reaches the pixel scaled by T_k, in any blend order. */
+void stab_model_ray_n(const vdi_image *img, int quantized, const stab_ray *ray,
+                      ld rgba[4], double *bound, double *sum_t);
 
 /* Renders img with the CPU reference at (view, proj, w, h), compares every
  * pixel with stab_model_ray and emits one row. threads as vdi_cpu_options. */
@@ -92,6 +97,14 @@ ld stab_cos_theta(const vdi_header *h, uint32_t x, uint32_t y);
 vdi_image *stab_block(const vdi_header *h, uint32_t x0, uint32_t x1, uint32_t y0,
                       uint32_t y1, double front, double back, double sigma,
                       const float rgb[3]);
+
+/* A 1 x 1 orthographic VDI (the pixel is the unit square about the -z
+ * axis, the eye at the origin) holding the list l of n supersegments. */
+vdi_image *stab_one_pixel(const vdi_segment *l, uint32_t n, double znear, double zfar);
+/* An orthographic w x h view of the point c from the direction
+ * (sin th, 0, cos th), th in degrees from the generating axis +z. */
+void stab_oblique(const double c[3], double th_deg, double half, uint32_t w, uint32_t h,
+                  double view[16], double proj[16]);
 
 /* ---- the _Float16 (mediump) model of the fragment math (half.c) --------- */
 void stab_half_cases(void);

@@ -188,32 +188,6 @@ static const double ORIGIN[3] = { 0.0, 0.0, 0.0 };
 static const double AHEAD[3] = { 0.0, 0.0, -1.0 };
 static const double UPY[3] = { 0.0, 1.0, 0.0 };
 
-/* A 1 x 1 orthographic VDI (pixel = the unit square about the -z axis)
- * holding the list l. */
-static vdi_image *one_pixel(const vdi_segment *l, uint32_t n, double znear, double zfar)
-{
-    vdi_header h;
-    vdi_image *img = NULL;
-    stab_header(&h, 1, 1, 1, ORIGIN, AHEAD, 0.0, 0.5, znear, zfar);
-    if (vdi_image_create(&h, NULL, &img) != VDI_OK || vdi_image_alloc(img, n, 1, 0) != VDI_OK)
-        die("one_pixel");
-    memcpy(img->seg, l, (size_t)n * sizeof *l);
-    img->offsets[0] = 0;
-    img->offsets[1] = n;
-    return img;
-}
-
-/* An orthographic view of the point c from direction (sin th, 0, cos th)
- * (th in degrees from the generating axis +z), half-height half. */
-static void oblique(const double c[3], double th_deg, double half, uint32_t w, uint32_t h,
-                    double view[16], double proj[16])
-{
-    double th = th_deg * 3.14159265358979323846 / 180.0, eye[3];
-    eye[0] = c[0] + 10.0 * sin(th);
-    eye[1] = c[1];
-    eye[2] = c[2] + 10.0 * cos(th);
-    stab_camera(eye, c, UPY, 1, 0.0, half, (double)w / h, 0.01, 40.0, view, proj);
-}
 
 static void gen_view(const vdi_image *img, const char *name, int quantized, uint32_t threads)
 {
@@ -238,9 +212,9 @@ static void case_alpha_tiny(void)
     free(run_segmenter(name, &s, 0.0, &n));   /* 65535 max: folded */
     l = run_segmenter(name, &s, 0.01, &n);
     stab_check(name, "segmenter merges all", n == 1, "1 supersegment");
-    img = one_pixel(l, n, 0.5, 2.5);
+    img = stab_one_pixel(l, n, 0.5, 2.5);
     gen_view(img, name, 0, 1);
-    oblique(c, 30.0, 1.0, 8, 8, v, p);
+    stab_oblique(c, 30.0, 1.0, 8, 8, v, p);
     stab_cpu_vs_model(name, img, 0, v, p, 8, 8, 1);
     quantizer_rows(name, img);
     vdi_image_destroy(img);
@@ -264,9 +238,9 @@ static void case_alpha_one(void)
     l = run_segmenter(name, &s, 0.1, &n);
     composite_list(l, n, m);
     stab_check(name, "segmenter", m[3] == 1.0L, "composite opacity == 1");
-    img = one_pixel(l, n, 0.5, 2.5);
+    img = stab_one_pixel(l, n, 0.5, 2.5);
     gen_view(img, name, 0, 1);
-    oblique(c, 45.0, 1.0, 8, 8, v, p);
+    stab_oblique(c, 45.0, 1.0, 8, 8, v, p);
     stab_cpu_vs_model(name, img, 0, v, p, 8, 8, 1);
     quantizer_rows(name, img);
     vdi_image_destroy(img);
@@ -280,11 +254,11 @@ static void case_alpha_one(void)
     seg.g = RGB[1];
     seg.b = RGB[2];
     seg.a = 1.0f - 1e-7f;
-    img = one_pixel(&seg, 1, 0.5, 2.5);
+    img = stab_one_pixel(&seg, 1, 0.5, 2.5);
     gen_view(img, name, 0, 1);
-    oblique(c, 30.0, 1.0, 16, 16, v, p);   /* l / mu from 0 to 1.15 */
+    stab_oblique(c, 30.0, 1.0, 16, 16, v, p);   /* l / mu from 0 to 1.15 */
     stab_cpu_vs_model(name, img, 0, v, p, 16, 16, 1);
-    oblique(c, 80.0, 1.0, 16, 16, v, p);   /* l / mu up to 5.8 */
+    stab_oblique(c, 80.0, 1.0, 16, 16, v, p);   /* l / mu up to 5.8 */
     stab_cpu_vs_model(name, img, 0, v, p, 16, 16, 1);
     quantizer_rows(name, img);
     vdi_image_destroy(img);
@@ -516,12 +490,12 @@ static void case_grazing(void)
         seg.g = RGB[1];
         seg.b = RGB[2];
         seg.a = al[j];
-        img = one_pixel(&seg, 1, 0.5, 2.5);
+        img = stab_one_pixel(&seg, 1, 0.5, 2.5);
         for (i = 0; i < 3; i++) {
             snprintf(buf, sizeof buf, "grazing l/mu->inf a=%g th=%g", al[j], th[i]);
             name = buf;
             /* one column through the slab's centre line, rows across it */
-            oblique(c, th[i], 0.6, 1, 8, v, p);
+            stab_oblique(c, th[i], 0.6, 1, 8, v, p);
             stab_cpu_vs_model(name, img, 0, v, p, 1, 8, 1);
         }
         vdi_image_destroy(img);
@@ -532,13 +506,13 @@ static void case_l_zero(void)
 {
     const char *name = "l -> 0 (corner clips)";
     vdi_segment seg = { 1.0f, 2.0f, 0.8f, 0.5f, 0.2f, 0.6f };
-    vdi_image *img = one_pixel(&seg, 1, 0.5, 2.5);
+    vdi_image *img = stab_one_pixel(&seg, 1, 0.5, 2.5);
     double v[16], p[16], edge[3] = { 0.5, 0.0, -1.0 };
     static const double half[3] = { 1e-3, 1e-9, 1e-14 };
     int i;
     /* 45 degree rays near the edge x = 0.5, d = 1: l from 0 to ~half. */
     for (i = 0; i < 3; i++) {
-        oblique(edge, 45.0, half[i], 8, 1, v, p);
+        stab_oblique(edge, 45.0, half[i], 8, 1, v, p);
         stab_cpu_vs_model(name, img, 0, v, p, 8, 1, 1);
     }
     vdi_image_destroy(img);
@@ -783,7 +757,7 @@ static void case_longest_list(void)
         l[k].b = (float)(k % 3) / 2.0f;
         l[k].a = 0.02f;
     }
-    img = one_pixel(l, n, 1.0, 2.0);
+    img = stab_one_pixel(l, n, 1.0, 2.0);
     r = vdi_write_size(img, NULL, &size, &err);
     if (r == VDI_OK && (buf = malloc(size)) != NULL)
         r = vdi_write_memory(img, NULL, buf, size, &size, &err);
@@ -828,7 +802,7 @@ static void case_longest_list(void)
     }
     vdi_image_destroy(img);
     /* One more than the format holds: refused, not truncated. */
-    img = one_pixel(l, n + 1, 1.0, 2.0);
+    img = stab_one_pixel(l, n + 1, 1.0, 2.0);
     r = vdi_write_size(img, NULL, &size, &err);
     stab_check("list of 65536", "writer", r != VDI_OK, vdi_result_string(r));
     vdi_image_destroy(img);
@@ -1010,9 +984,9 @@ static void case_alternating(void)
     }
     l = run_segmenter("alternating empty/full", &s, 0.5, &n);
     stab_check("alternating empty/full", "segmenter", n == 500, "empty closes");
-    img = one_pixel(l, n, 0.5, 2.5);
+    img = stab_one_pixel(l, n, 0.5, 2.5);
     gen_view(img, "alternating empty/full", 0, 1);
-    oblique(c, 20.0, 1.0, 8, 8, v, p);
+    stab_oblique(c, 20.0, 1.0, 8, 8, v, p);
     stab_cpu_vs_model("alternating empty/full", img, 0, v, p, 8, 8, 1);
     vdi_image_destroy(img);
     free(l);
