@@ -7,7 +7,8 @@
 // unit direction towards the viewer for an orthographic one), each exact
 // constraint g(X(u)) = g(P) + u g(V) (linear, so interpolated exactly) is
 // >= 0 on an interval of u; their intersection with [0, near plane] is the
-// piece [ulo, uhi] of the ray inside the box. Then l = (uhi - ulo) |V| and
+// piece [ulo, uhi] of the ray inside the box, in units of mu / |V| so that
+// it is O(1) (see box.vert). Then l / mu = (uhi - ulo) |V| / L and
 // kappa = 1 - (1 - alpha)^(l / mu) = 1 - exp2(log2(1 - alpha) l / mu)
 // (never pow()); a thin box (mu = 0) composites kappa = alpha.
 #ifdef GL_FRAGMENT_PRECISION_HIGH
@@ -23,19 +24,21 @@ precision mediump float;
 varying vec3 v_plo, v_phi;
 varying vec3 v_klo, v_khi;
 varying vec4 v_col;
-varying vec3 v_aux;
+varying vec4 v_aux;
 varying vec3 v_pe;
 
 void main()
 {
+    // In u' = u lv (box.vert): g(V) / lv is v_k - v_p / lv (perspective)
+    // or v_k (orthographic: V is a direction).
 #ifdef NEW_ORTHO
     vec3 vlo = v_klo;
     vec3 vhi = v_khi;
-    float umax = v_aux.z;
+    float umax = min(v_aux.z * v_aux.w, VDI_BIG);
 #else
-    vec3 vlo = v_klo - v_plo;
-    vec3 vhi = v_khi - v_phi;
-    float umax = 1.0 - v_aux.z / max(-v_pe.z, VDI_EPS);
+    vec3 vlo = v_klo - v_plo * v_aux.y;
+    vec3 vhi = v_khi - v_phi * v_aux.y;
+    float umax = min((1.0 - v_aux.z / max(-v_pe.z, VDI_EPS)) * v_aux.w, VDI_BIG);
 #endif
     // Slab test of the exact box: g(u) = g(P) + u g(V) >= 0 holds for
     // u <= r = g(P) / -g(V) when g(V) < 0 (an upper bound) and for
@@ -56,9 +59,9 @@ void main()
     // below -11.6 (kappa within 3.2e-4 of its true value) and stays in
     // the fp16 range.
 #ifdef NEW_ORTHO
-    float lmu = min(max(uhi - ulo, 0.0) * v_aux.y, 2048.0);
+    float lmu = min(max(uhi - ulo, 0.0), 2048.0);
 #else
-    float lmu = min(max(uhi - ulo, 0.0) * length(v_pe) * v_aux.y, 2048.0);
+    float lmu = min(max(uhi - ulo, 0.0) * length(v_pe), 2048.0);
 #endif
     // A thin or opaque box composites alpha wherever the ray crosses it
     // (a step in l, decided by the exact slab test above, not by the

@@ -25,10 +25,11 @@ uniform float u_near;    // near-plane depth of the new camera
 // that they lie in [0, 1] at the fragment (P) and are O(distance in box
 // sizes) at the eye (K): bounded magnitudes for mediump.
 varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
-varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction
+varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction, / lv
 varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0)
-varying vec3 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0),
-                             // L / mu (ortho: 1 / mu), near / L (ortho: depth - near)
+varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0),
+                             // 1 / lv, near / L (ortho: depth - near), lv;
+                             // lv = L / mu (ortho: 1 / mu)
 varying vec3 v_pe;           // eye-space position / L (perspective new camera)
 
 #define VDI_MARGIN (1.0 / 64.0)
@@ -72,23 +73,20 @@ void main()
     vec3 kinv = 1.0 / vec3(kxy, max(db - df, u_grid.w));
     v_plo = vec3(q.x - x0 * wq, q.y - y0 * wq, q.z - df * q.w) * kinv;
     v_phi = vec3(x1 * wq - q.x, y1 * wq - q.y, db * q.w - q.z) * kinv;
-    v_klo = vec3(u_k.x - x0 * wk, u_k.y - y0 * wk, u_k.z - df * u_k.w) * kinv;
-    v_khi = vec3(x1 * wk - u_k.x, y1 * wk - u_k.y, db * u_k.w - u_k.z) * kinv;
-#ifndef GL_FRAGMENT_PRECISION_HIGH
-    // mediump fragments: keep the eye's constraint values inside the fp16
-    // range (beyond 2^14 box sizes the slab bound they give is < 2^-14).
-    v_klo = clamp(v_klo, -16384.0, 16384.0);
-    v_khi = clamp(v_khi, -16384.0, 16384.0);
-#endif
+    vec3 klo = vec3(u_k.x - x0 * wk, u_k.y - y0 * wk, u_k.z - df * u_k.w) * kinv;
+    vec3 khi = vec3(x1 * wk - u_k.x, y1 * wk - u_k.y, db * u_k.w - u_k.z) * kinv;
     gl_Position = u_clip * q;
     vec3 pe = (u_eye * q).xyz;
     // Eq. 6: mu = length of the generating pixel-centre ray between the
     // front and back planes = (back - front) / cos(theta).
-    float mu = (cb - cf) * u_grid.w * length((u_geye * dq).xyz);
+    // (one code at least: the scale below stays finite for thin boxes,
+    // whose kappa does not depend on l)
+    float icos = length((u_geye * dq).xyz);
+    float mu = max(cb - cf, 1.0) * u_grid.w * icos;
 #ifdef NEW_ORTHO
-    // V is the unit direction towards the viewer: l = (uhi - ulo).
+    // V is the unit direction towards the viewer: l = u (world units).
     v_pe = vec3(0.0);
-    float lv = 1.0 / max(mu, 1.0e-30);
+    float lv = 1.0 / mu;
     float az = -pe.z - u_near;   // distance to the near plane (linear in world)
 #else
     // V = E - P: |V| per fragment from the eye-space position, which is
@@ -103,8 +101,19 @@ void main()
   #endif
     float lbox = max(length((u_eye * qc).xyz), 1.0e-30);
     v_pe = pe / lbox;
-    float lv = lbox / max(mu, 1.0e-30);
+    float lv = lbox / mu;
     float az = u_near / lbox;
+#endif
+    // The ray parameter is measured in units of mu / |V| (u' = u lv): the
+    // piece of the ray inside this box is then O(1) long, l / mu = u' |V|/L
+    // (ortho: u'), and the eye's constraint values are divided by the same
+    // lv, so that no fragment quantity depends on the box's distance: a
+    // mediump fragment loses only relative precision (test_gles2_f16).
+    v_klo = klo / lv;
+    v_khi = khi / lv;
+#ifndef GL_FRAGMENT_PRECISION_HIGH
+    v_klo = clamp(v_klo, -16384.0, 16384.0);
+    v_khi = clamp(v_khi, -16384.0, 16384.0);
 #endif
 #ifdef GREY
     vec3 rgb = vec3(a_col.x);
@@ -113,17 +122,20 @@ void main()
     vec3 rgb = a_col.xyz;
     float alpha = a_col.w;
 #endif
-    // log2(1 - alpha), clamped at -24 for alpha = 1 (exp2(-24) < 2^-9 of
-    // one 8-bit step: an opaque box stays opaque), never log2(0).
-    float l2 = max(log2(max(1.0 - alpha, 5.9604645e-8)), -24.0);
+    // log2(1 - alpha) = -lambda of the opacity code c (spec 7.2): 0 for
+    // c = 0, -2^(-12 + (c - 1) s) for c = 1..254 (s = (12 + log2 12) / 253),
+    // and -24 for c = 255, alpha = 1 (exp2(-24) < 2^-9 of one 8-bit step:
+    // an opaque box stays opaque).
+    float ca = floor(alpha * 255.0 + 0.5);
+    float l2 = ca < 0.5 ? 0.0
+             : (ca > 254.5 ? -24.0 : -exp2(-12.0 + (ca - 1.0) * 0.06160064));
     // kappa = alpha wherever the ray crosses the box for a thin box (mu = 0,
     // the stable limit) and for an opaque one (alpha = 1: kappa = 1 for any
     // l > 0, which no finite exponent would give at a grazing corner).
     float thin = max(step(cb, cf), step(1.0, alpha));
-    lv *= 1.0 - thin;
-#ifndef GL_FRAGMENT_PRECISION_HIGH
-    lv = min(lv, 16384.0);
-#endif
     v_col = vec4(rgb, (1.0 - thin) * l2);
-    v_aux = vec3(thin * l2, lv, az);
+    // 1 / lv scales the fragment's own constraint values into u' units;
+    // lv (capped: only boxes cut by the near plane use it, and those are
+    // close to the eye) scales the near-plane bound.
+    v_aux = vec4(thin * l2, 1.0 / lv, az, min(lv, 60000.0));
 }

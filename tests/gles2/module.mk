@@ -42,3 +42,11 @@ UNIT_TESTS += $(TBIN)/test_gles2_api
 # A small case on softpipe (uses test_gles2_render).
 test-unit: $(TBIN)/test_gles2_render
 UNIT_TESTS += tests/gles2/test_gles2_softpipe.sh
+
+# The fragment math in float and _Float16 (a GCC extension: no -pedantic).
+$(OBJ)/tests/gles2/test_gles2_f16.o: CFLAGS := $(filter-out -pedantic,$(CFLAGS))
+$(TBIN)/test_gles2_f16: $(OBJ)/tests/gles2/test_gles2_f16.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_gles2_f16

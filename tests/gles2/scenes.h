@@ -11,7 +11,7 @@
 #include <string.h>
 
 static uint64_t scene_rng = 0x9E3779B97F4A7C15ull;
-static double scene_rnd(void)
+static inline double scene_rnd(void)
 {
     scene_rng ^= scene_rng << 13;
     scene_rng ^= scene_rng >> 7;
@@ -25,7 +25,7 @@ static const double scene_bmax[3] = { 1.0, 0.8, 0.9 };
 /* A synthetic VDI of w x h lists over a disc of the image: 0..5 boxes per
  * list with gaps, contiguous neighbours, thin boxes (front == back) and
  * opacities from 1/255 to 1; grey: r == g == b (the L+A layout). */
-static vdi_image *scene_synthetic(uint32_t w, uint32_t h, int ortho, int grey)
+static inline vdi_image *scene_synthetic(uint32_t w, uint32_t h, int ortho, int grey)
 {
     vdi_header hd;
     vdi_orbit o;
@@ -56,7 +56,10 @@ static vdi_image *scene_synthetic(uint32_t w, uint32_t h, int ortho, int grey)
             q->r = (uint8_t)(scene_rnd() * 256);
             q->g = grey ? q->r : (uint8_t)(scene_rnd() * 256);
             q->b = grey ? q->r : (uint8_t)(scene_rnd() * 256);
-            q->a = scene_rnd() < 0.1 ? 255 : (uint8_t)(1 + scene_rnd() * 200);
+            /* opacity 1/255 .. 200/255 as a value, whatever the code (spec §7.2) */
+            q->a = scene_rnd() < 0.1
+                       ? 255
+                       : vdi_alpha_encode((double)(1 + (int)(scene_rnd() * 200)) / 255.0);
         }
     }
     img->offsets[(uint64_t)w * h] = n;
@@ -65,7 +68,7 @@ static vdi_image *scene_synthetic(uint32_t w, uint32_t h, int ortho, int grey)
 }
 
 /* The .vdi bytes of an image (the writer picks the layout). */
-static unsigned char *scene_bytes(const vdi_image *img, size_t *size)
+static inline unsigned char *scene_bytes(const vdi_image *img, size_t *size)
 {
     unsigned char *buf;
     size_t n = 0, written = 0;
@@ -87,7 +90,7 @@ static unsigned char *scene_bytes(const vdi_image *img, size_t *size)
  * eye (w < 0), 15 beside it in its eye plane (w = 0), 16-17 inside the
  * volume, 18-19 orthographic new cameras, 20 grazing (90 degrees, close),
  * 21 far and narrow. */
-static const char *scene_pose(const vdi_header *g, int i, uint32_t w, uint32_t h,
+static inline const char *scene_pose(const vdi_header *g, int i, uint32_t w, uint32_t h,
                               double view[16], double proj[16])
 {
     /* 181, not 180: the CLI's default elevation equals half its field of

@@ -161,17 +161,27 @@ static void check_generating_view(const config *c, const vdi_image *vdi, const f
         return;
     }
     for (p = 0; p < w * h; p++) {
-        double T = 1.0, sumT = 0.0, A, bc, ba, layer;
+        /* The code errors da, dc of each supersegment (decoded minus float),
+         * as in tests/cpu/test_cpu_encoder.c: the bound follows the codec. */
+        double T = 1.0, sda = 0.0, mdc = 0.0, bc = 0.0, ba = 0.0, layer;
         uint64_t i, n = vdi->offsets[p + 1] - vdi->offsets[p];
         int k;
         for (i = vdi->offsets[p]; i < vdi->offsets[p + 1]; i++) {
-            sumT += T;
-            T *= 1.0 - vdi->seg[i].a;
+            const vdi_segment *s = &vdi->seg[i];
+            const vdi_qsegment *q = &vdi->qseg[i];
+            double da = fabs((double)vdi_alpha_decode(q->a) - s->a);
+            double dc = fmax(fabs((double)vdi_colour_decode(q->r) - s->r),
+                             fmax(fabs((double)vdi_colour_decode(q->g) - s->g),
+                                  fabs((double)vdi_colour_decode(q->b) - s->b)));
+            ba += T * da;
+            bc += T * (da + s->a * dc);
+            sda += da;
+            mdc = fmax(mdc, dc);
+            T *= 1.0 - s->a;
         }
-        A = 1.0 - T;
         layer = (half ? 1.0 / 2048.0 : 1.0 / 510.0) * (double)n + 1.0 / 510.0 + 1e-5;
-        ba = sumT / 510.0 + (n / 510.0) * (n / 510.0) + layer;
-        bc = (sumT + A) / 510.0 + (n / 510.0) * (n / 510.0) + layer;
+        ba += sda * sda + layer;
+        bc += (sda + mdc) * (sda + mdc) + layer;
         for (k = 0; k < 4; k++) {
             double d = fabs((double)img[4 * p + k] - raycast[4 * p + k]);
             double b = k == 3 ? ba : bc;
