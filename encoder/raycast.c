@@ -74,30 +74,15 @@ typedef struct rc {
     void *progress_user;
 } rc;
 
-/* The pixel-centre ray through inv = inverse(proj view). */
+/* The pixel-centre ray through inv = inverse(proj view) (vdi_pixel_ray),
+ * with the cosine between it and the view axis that turns step lengths
+ * into planar depths (1 for ortho). */
 static int pixel_ray(const vdi_header *cam, const double inv[16], uint32_t x,
                      uint32_t y, double origin[3], double dir[3], double *cos_theta)
 {
-    double a[4], b[4], pa[4], pb[4], len, fwd[3];
-    int i;
-    a[0] = b[0] = -1.0 + (2.0 * x + 1.0) / (double)cam->width;
-    a[1] = b[1] = 1.0 - (2.0 * y + 1.0) / (double)cam->height;
-    a[2] = -1.0;
-    b[2] = 1.0;
-    a[3] = b[3] = 1.0;
-    vdi_mat4_transform(inv, a, pa);
-    vdi_mat4_transform(inv, b, pb);
-    if (pa[3] == 0.0 || pb[3] == 0.0)
+    double len, fwd[3];
+    if (!vdi_pixel_ray(inv, cam->width, cam->height, x, y, origin, dir, &len))
         return 0;
-    for (i = 0; i < 3; i++) {
-        origin[i] = pa[i] / pa[3];
-        dir[i] = pb[i] / pb[3] - origin[i];
-    }
-    len = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-    if (!(len > 0.0) || !isfinite(len))
-        return 0;
-    for (i = 0; i < 3; i++)
-        dir[i] /= len;
     /* The view axis in world space is minus the third row of the view. */
     fwd[0] = -cam->view[2];
     fwd[1] = -cam->view[6];
@@ -106,18 +91,6 @@ static int pixel_ray(const vdi_header *cam, const double inv[16], uint32_t x,
                      ? 1.0
                      : dir[0] * fwd[0] + dir[1] * fwd[1] + dir[2] * fwd[2];
     return 1;
-}
-
-int vdi_enc_pixel_ray(const vdi_header *cam, uint32_t x, uint32_t y,
-                      double origin[3], double dir[3], double *cos_theta)
-{
-    double pv[16], inv[16];
-    if (!cam || !origin || !dir || !cos_theta || !cam->width || !cam->height)
-        return 0;
-    vdi_mat4_mul(cam->proj, cam->view, pv);
-    if (!vdi_mat4_invert(pv, inv))
-        return 0;
-    return pixel_ray(cam, inv, x, y, origin, dir, cos_theta);
 }
 
 /* Table of the transfer function over the volume's range, with each

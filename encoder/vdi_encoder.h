@@ -18,8 +18,9 @@
  *     of voxel centres, so the volume spans [-(n-1)s/2, +(n-1)s/2] per axis.
  *   - The ray of pixel (x, y), y = 0 at the top: NDC (-1 + (2x+1)/W,
  *     1 - (2y+1)/H) unprojected through inverse(proj view) at NDC z = -1 and
- *     +1 (vdi_enc_pixel_ray). Samples sit at t = k * step from the near-plane
- *     point, k integer, so skipping empty space never moves a sample.
+ *     +1 (vdi_pixel_ray() of vdi.h). Samples sit at t = k * step from the
+ *     near-plane point, k integer, so skipping empty space never moves a
+ *     sample.
  *   - Depths in the VDI are planar eye depths d = -z_eye of the generating
  *     camera, in world units (spec §6). A sample at t covers [t, t + step];
  *     a supersegment spans d(t_first) .. d(t_last + step). Its length mu
@@ -300,12 +301,6 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
                            const vdi_header *cam, const vdi_raycast_options *opt,
                            vdi_raycast_output *out, vdi_enc_error *err);
 void vdi_raycast_output_free(vdi_raycast_output *out);
-
-/* The pixel-centre ray of (x, y) (see Conventions): origin on the near
- * plane, unit direction, and cos_theta to the view axis. 0 if the camera
- * matrices are singular. */
-int vdi_enc_pixel_ray(const vdi_header *cam, uint32_t x, uint32_t y,
-                      double origin[3], double dir[3], double *cos_theta);
 
 /* Composites lists of float supersegments front to back at the generating
  * view into premultiplied RGBA (W*H*4), the check of Eq. 4. */

@@ -83,6 +83,40 @@ int vdi_mat4_invert(const double m[16], double out[16])
     return 1;
 }
 
+/* Unprojects NDC (nx, ny) at z = -1 (near) and +1 (far) through inv, the
+ * way vdi_mat4_transform() does, so that every caller gets the same bits. */
+int vdi_pixel_ray(const double inv[16], uint32_t width, uint32_t height,
+                  uint32_t x, uint32_t y, double origin[3], double dir[3],
+                  double *length)
+{
+    double a[4], b[4], pa[4], pb[4], n;
+    int i;
+    if (!inv || !origin || !dir || !length || width == 0 || height == 0)
+        return 0;
+    a[0] = b[0] = -1.0 + (2.0 * x + 1.0) / (double)width;
+    a[1] = b[1] = 1.0 - (2.0 * y + 1.0) / (double)height;
+    a[2] = -1.0;
+    b[2] = 1.0;
+    a[3] = b[3] = 1.0;
+    vdi_mat4_transform(inv, a, pa);
+    vdi_mat4_transform(inv, b, pb);
+    if (pa[3] == 0.0 || pb[3] == 0.0)
+        return 0;
+    for (i = 0; i < 3; i++) {
+        origin[i] = pa[i] / pa[3];
+        dir[i] = pb[i] / pb[3] - origin[i];
+    }
+    n = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    /* A finite length with an infinite origin is inf - inf = NaN in the
+     * callers' depth and slab arithmetic: refuse it here. */
+    if (!(n > 0.0) || !isfinite(n) || !isfinite(origin[0] + origin[1] + origin[2]))
+        return 0;
+    for (i = 0; i < 3; i++)
+        dir[i] /= n;
+    *length = n;
+    return 1;
+}
+
 static void sub3(const double a[3], const double b[3], double o[3])
 {
     o[0] = a[0] - b[0]; o[1] = a[1] - b[1]; o[2] = a[2] - b[2];

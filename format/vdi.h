@@ -343,6 +343,19 @@ void vdi_camera_rotate(const double view[16], const double up[3],
 void vdi_camera_reaspect(const double proj[16], vdi_projection p,
                          uint32_t width, uint32_t height, double proj_out[16]);
 
+/* The pixel-centre ray of pixel (x, y), y = 0 at the top, of a width x
+ * height camera whose inverse(proj view) is inv: NDC
+ * (-1 + (2x+1)/width, 1 - (2y+1)/height) unprojected at NDC z = -1 and +1.
+ * origin is the point on the near plane, dir the unit direction towards
+ * the far plane, *length the distance between the two. The encoder casts
+ * these rays and the runtimes draw with them, which is why the reference
+ * renderer at the generating view equals the raycast: keep one copy.
+ * Returns 0 (outputs unspecified) when a point is at infinity or the ray
+ * is not finite; inv is usually from vdi_mat4_invert(proj * view). */
+int vdi_pixel_ray(const double inv[16], uint32_t width, uint32_t height,
+                  uint32_t x, uint32_t y, double origin[3], double dir[3],
+                  double *length);
+
 /* 4x4 helpers (column-major). */
 void vdi_mat4_identity(double m[16]);
 void vdi_mat4_mul(const double a[16], const double b[16], double out[16]);

@@ -49,8 +49,9 @@
  *
  * Rays: pixel-centre rays of the new camera, NDC (-1 + (2x+1)/W,
  * 1 - (2y+1)/H) unprojected at NDC z = -1 and +1, running from the near to
- * the far plane, the same rays as the encoder's, so that at the generating
- * view the result is the raycast the VDI was made from. */
+ * the far plane: vdi_pixel_ray() of vdi.h, the same rays as the encoder's,
+ * so that at the generating view the result is the raycast the VDI was made
+ * from. */
 #include "vdi_cpu.h"
 
 #include <math.h>
@@ -157,33 +158,6 @@ static void clip_lin(double a, double b, int open, double *lo, double *hi)
     }
 }
 
-/* Pixel-centre ray of pixel (x, y) of a width x height camera whose inverse
- * (proj view) is inv: origin on the near plane, unit direction, length to
- * the far plane. 0 when the camera does not give a finite ray there. */
-static int pixel_ray(const double inv[16], uint32_t x, uint32_t y, uint32_t width,
-                     uint32_t height, double A[3], double u[3], double *len)
-{
-    double nx = -1.0 + (2.0 * x + 1.0) / width;
-    double ny = 1.0 - (2.0 * y + 1.0) / height;
-    double pa[4], pb[4], n;
-    int i;
-    xform(inv, nx, ny, -1.0, 1.0, pa);
-    xform(inv, nx, ny, 1.0, 1.0, pb);
-    if (pa[3] == 0.0 || pb[3] == 0.0)
-        return 0;
-    for (i = 0; i < 3; i++) {
-        A[i] = pa[i] / pa[3];
-        u[i] = pb[i] / pb[3] - A[i];
-    }
-    n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    if (!(n > 0.0) || !isfinite(n) || !isfinite(A[0] + A[1] + A[2]))
-        return 0;
-    for (i = 0; i < 3; i++)
-        u[i] /= n;
-    *len = n;
-    return 1;
-}
-
 /* Eq. 6 with its limits (see the top comment); lg = log1p(-alpha). */
 static double kappa(double alpha, double lg, double l, double mu)
 {
@@ -207,8 +181,8 @@ static double kappa(double alpha, double lg, double l, double mu)
 static double inv_cos(const vdi_cpu_renderer *r, uint64_t p)
 {
     double A[3], u[3], len, e[4], c;
-    if (!pixel_ray(r->invM, (uint32_t)(p % r->gw), (uint32_t)(p / r->gw), r->gw, r->gh,
-                   A, u, &len))
+    if (!vdi_pixel_ray(r->invM, r->gw, r->gh, (uint32_t)(p % r->gw), (uint32_t)(p / r->gw),
+                       A, u, &len))
         return 0.0;
     xform(r->view, u[0], u[1], u[2], 0.0, e);
     c = fabs(e[2]);
@@ -721,7 +695,7 @@ static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
     ray ry;
 
     outp[0] = outp[1] = outp[2] = outp[3] = 0.0f;
-    if (!r->any || !pixel_ray(r->inv, x, y, r->w, r->h, A, u, &len))
+    if (!r->any || !vdi_pixel_ray(r->inv, r->w, r->h, x, y, A, u, &len))
         return;
     xform(r->M, A[0], A[1], A[2], 1.0, ry.c0);
     xform(r->M, u[0], u[1], u[2], 0.0, ry.cu);

@@ -268,26 +268,12 @@ static void test_opacity_correction(void)
     vdi_volume_destroy(v);
 }
 
-static void test_pixel_ray(void)
-{
-    vdi_volume *v = load("phantom:marschner-lobb:8");
-    vdi_header cam;
-    double o[3], d[3], c;
-    camera(v, 5, 5, 0, 0.0, &cam);
-    CHECK(vdi_enc_pixel_ray(&cam, 2, 2, o, d, &c), "pixel ray");
-    /* The centre pixel of an odd image looks along the view axis. */
-    CHECK(fabs(c - 1.0) < 1e-12, "centre cos %g", c);
-    CHECK(vdi_enc_pixel_ray(&cam, 0, 0, o, d, &c) && c < 1.0 && c > 0.9, "corner cos %g", c);
-    vdi_volume_destroy(v);
-}
-
 int main(void)
 {
     test_phantom("phantom:shepp-logan:40", "phantom", 0, 1);
     /* Marschner-Lobb at 24^3: every 8^3 block reaches the 0.4..0.6 band. */
     test_phantom("phantom:marschner-lobb:24", "ml", 1, 0);
     test_opacity_correction();
-    test_pixel_ray();
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
         return 1;

@@ -1,8 +1,8 @@
 /* test_api.c — the format library's API contracts beyond the round trip:
  * result strings, the error callback, caller-set limits (R-0705, R-0706,
  * R-0701, R-0703), the writer's refusal of invalid images, float-form
- * validation, write_path never leaving a half-written file, and the tile
- * reader's bounds. */
+ * validation, write_path never leaving a half-written file, the tile
+ * reader's bounds, and the pixel-centre ray of the camera model. */
 #include "testutil.h"
 
 #include <math.h>
@@ -214,6 +214,60 @@ static void reader_bounds(void)
     vdi_image_destroy(img);
 }
 
+/* vdi_pixel_ray(): through the pixel centre, near plane to far plane. */
+static void pixel_ray(void)
+{
+    const double bmin[3] = { -1, -2, -0.5 }, bmax[3] = { 1, 2, 0.5 };
+    vdi_orbit o;
+    vdi_header cam;
+    double pv[16], inv[16], A[3], u[3], len, zero[16] = { 0 };
+    int ortho;
+    uint32_t x, y;
+    for (ortho = 0; ortho < 2; ortho++) {
+        vdi_orbit_defaults(&o);
+        o.ortho = ortho;
+        memset(&cam, 0, sizeof cam);
+        TU_CHECK(vdi_camera_orbit(&o, bmin, bmax, 5, 3, &cam) == VDI_OK);
+        vdi_mat4_mul(cam.proj, cam.view, pv);
+        TU_CHECK(vdi_mat4_invert(pv, inv));
+        for (y = 0; y < 3; y++)
+            for (x = 0; x < 5; x++) {
+                double ndc[2], e[4], p[4], c[4], axis;
+                int i, k;
+                ndc[0] = -1.0 + (2.0 * x + 1.0) / 5.0;
+                ndc[1] = 1.0 - (2.0 * y + 1.0) / 3.0;
+                TU_CHECK(vdi_pixel_ray(inv, 5, 3, x, y, A, u, &len));
+                TU_CHECK(fabs(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0) < 1e-12);
+                /* Every point of the ray projects to the pixel centre. */
+                for (k = 0; k <= 4; k++) {
+                    for (i = 0; i < 3; i++)
+                        p[i] = A[i] + 0.25 * k * len * u[i];
+                    p[3] = 1.0;
+                    vdi_mat4_transform(pv, p, c);
+                    TU_CHECK(fabs(c[0] / c[3] - ndc[0]) < 1e-9 &&
+                             fabs(c[1] / c[3] - ndc[1]) < 1e-9);
+                    /* From NDC z = -1 at the origin to +1 at length. */
+                    if (k == 0)
+                        TU_CHECK(fabs(c[2] / c[3] + 1.0) < 1e-9);
+                    if (k == 4)
+                        TU_CHECK(fabs(c[2] / c[3] - 1.0) < 1e-9);
+                }
+                /* The centre pixel of an odd image, and every pixel of an
+                 * orthographic camera, looks along the view axis. */
+                p[0] = u[0]; p[1] = u[1]; p[2] = u[2]; p[3] = 0.0;
+                vdi_mat4_transform(cam.view, p, e);
+                axis = -e[2];
+                if (ortho || (x == 2 && y == 1))
+                    TU_CHECK(fabs(axis - 1.0) < 1e-12);
+                else
+                    TU_CHECK(axis < 1.0 - 1e-6 && axis > 0.8);
+            }
+    }
+    TU_CHECK(!vdi_pixel_ray(zero, 5, 3, 0, 0, A, u, &len));
+    TU_CHECK(!vdi_pixel_ray(inv, 0, 3, 0, 0, A, u, &len));
+    TU_CHECK(!vdi_pixel_ray(NULL, 5, 3, 0, 0, A, u, &len));
+}
+
 int main(void)
 {
     results();
@@ -222,6 +276,7 @@ int main(void)
     float_form();
     path_atomic();
     reader_bounds();
+    pixel_ray();
     printf("api ok\n");
     return 0;
 }
