@@ -1628,10 +1628,26 @@ static const char *const grey_tf_text = "0.00 0 0 0 0\n"
                                         "0.60 0.8 0.8 0.8 0.2\n"
                                         "1.00 1 1 1 0.6\n";
 
+/* Whether `name` is one of the comma-separated items of `list`. */
+static int in_list(const char *list, const char *name)
+{
+    size_t n = strlen(name);
+    const char *c = list;
+    while (*c) {
+        size_t k = strcspn(c, ",");
+        if (k == n && strncmp(c, name, n) == 0)
+            return 1;
+        c += k;
+        if (*c == ',')
+            c++;
+    }
+    return 0;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: vdi bench [--quick] [--out DIR] [--data DIR]\n\n"
+            "usage: vdi bench [--quick] [--out DIR] [--data DIR] [--only LIST]\n\n"
             "The error-against-run-time report: encodes the built-in phantoms and, when\n"
             "present, DIR/lidc2.nrrd and DIR/headsq.nrrd over a sweep of gamma, the cap K\n"
             "and budget mode at orbit angles 0..180 degrees, draws each view with the GLES2\n"
@@ -1640,12 +1656,14 @@ static void usage(FILE *f)
             "  --quick     a 64^3 phantom at 128x128 and few points (about a minute)\n"
             "  --out DIR   where the CSV files, plots and summary.md go\n"
             "              (default bench/results)\n"
-            "  --data DIR  where the CT volumes are (default ../shared/data)\n");
+            "  --data DIR  where the CT volumes are (default ../shared/data)\n"
+            "  --only LIST only these datasets (comma-separated names: shepp-logan,\n"
+            "              marschner-lobb, lidc2, headsq; with --quick: shepp-logan-64)\n");
 }
 
 int cmd_bench(int argc, char **argv)
 {
-    const char *out = "bench/results", *data = "../shared/data";
+    const char *out = "bench/results", *data = "../shared/data", *only = NULL;
     plan p;
     results res;
     run_info ri;
@@ -1666,6 +1684,9 @@ int cmd_bench(int argc, char **argv)
                 return CLI_USAGE;
         } else if (strcmp(argv[i], "--data") == 0) {
             if (!(data = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+        } else if (strcmp(argv[i], "--only") == 0) {
+            if (!(only = cli_value(argc, argv, &i)))
                 return CLI_USAGE;
         } else {
             cli_error(CLI_USAGE, CMD, "unknown argument '%s'", argv[i]);
@@ -1724,6 +1745,8 @@ int cmd_bench(int argc, char **argv)
         char path[1024];
         scene s;
         int c;
+        if (only && !in_list(only, d.name))
+            continue;
         if (d.is_file) {
             snprintf(path, sizeof path, "%s/%s", data, d.input);
             if (!file_readable(path)) {

@@ -12,14 +12,31 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT INT TERM
 out=$tmp/results
 
+# driver_leaks_only: the run finished (summary.md written) and its one
+# failure is a LeakSanitizer report whose every stack runs only through
+# code with no symbols, "<unknown module>": Mesa's driver, unloaded by
+# eglTerminate before the leak check (`vdi render --backend gles2` reports
+# the same 112 bytes). A leak of ours shows frames of the vdi binary.
+driver_leaks_only() {
+    [ -s "$out/summary.md" ] || return 1
+    grep -q "ERROR: LeakSanitizer" "$tmp/log" || return 1
+    grep -q "ERROR: AddressSanitizer\|runtime error:" "$tmp/log" && return 1
+    awk '/^ *#[1-9][0-9]* / && !/<unknown module>/ { ours = 1 } END { exit ours }' "$tmp/log"
+}
+
 if ! "$VDI" bench --quick --out "$out" >"$tmp/log" 2>&1; then
-    cat "$tmp/log"
     if grep -q "no EGL surfaceless display\|cannot create or bind an OpenGL ES 2" "$tmp/log"; then
+        cat "$tmp/log"
         echo "no EGL surfaceless OpenGL ES 2 context on this machine"
         exit 77
     fi
-    echo "FAIL: vdi bench --quick exited non-zero"
-    exit 1
+    if driver_leaks_only; then
+        echo "note: LeakSanitizer reported only leaks inside the GL driver (no vdi frames)"
+    else
+        cat "$tmp/log"
+        echo "FAIL: vdi bench --quick exited non-zero"
+        exit 1
+    fi
 fi
 
 fail() { echo "FAIL: $*"; exit 1; }
