@@ -6,6 +6,7 @@
  * regenerate the appendix (build/tests/spec_tables, between the table markers). */
 #include "vdi.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -16,13 +17,25 @@ static unsigned bits(float f)
     return u;
 }
 
+/* spec §7.2: a_c = 1 - 2^-lambda_c, lambda_c = 2^(-12 + (c - 1) s),
+ * s = (12 + log2 12) / 253; a_0 = 0, a_255 = 1. */
+static double opacity_of(int c)
+{
+    double s = (12.0 + log2(12.0)) / 253.0;
+    if (c == 0)
+        return 0.0;
+    if (c == 255)
+        return 1.0;
+    return -expm1(-exp2(-12.0 + (double)(c - 1) * s) * log(2.0));
+}
+
 int main(void)
 {
     int c, bad = 0;
-    printf("| code | colour = code/255 | float32 | opacity = code/255 | float32 |\n");
+    printf("| code | colour = code/255 | float32 | opacity = 1 - 2^-lambda | float32 |\n");
     printf("| ---: | :--- | :--- | :--- | :--- |\n");
     for (c = 0; c < 256; c++) {
-        double colour = c / 255.0, opacity = c / 255.0; /* spec §7.1, §7.2 */
+        double colour = c / 255.0, opacity = opacity_of(c); /* spec §7.1, §7.2 */
         float fc = (float)colour, fo = (float)opacity;
         if (bits(fc) != bits(vdi_colour_decode((uint8_t)c)) ||
             bits(fo) != bits(vdi_alpha_decode((uint8_t)c)) ||
