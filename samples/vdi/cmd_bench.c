@@ -141,6 +141,7 @@ typedef struct results {
     size_t nf, capf;
     char skipped[4][1200];
     int nskipped;
+    int gl_warm;   /* a first, untimed GLES2 load was made */
 } results;
 
 static int grow(void **p, size_t *cap, size_t n, size_t elem)
@@ -722,9 +723,20 @@ static int run_vdi(const plan *p, int set, const config *cfg, scene *s, gl_env *
     vr.write_ms = cli_now_ms() - t0;
     vr.bytes = size;
 
-    /* GLES2 load: file bytes -> GPU buffers (create_from_memory). */
+    /* GLES2 load: file bytes -> GPU buffers (create_from_memory). The first
+     * renderer of the process also pays for once-per-process costs (the
+     * driver's shader compiler starting up): one untimed load first. */
     memset(&go, 0, sizeof go);
     go.get_proc_address = egl_proc;
+    if (!res->gl_warm) {
+        if (vdi_gles2_create_from_memory(bytes, size, NULL, &go, &r, &e) != VDI_GLES2_OK) {
+            cli_error(-1, CMD, "%s: gles2 load failed", d->name);
+            goto done;
+        }
+        vdi_gles2_destroy(r);
+        r = NULL;
+        res->gl_warm = 1;
+    }
     for (k = 0, n = 0, m = BENCH_MAX_REPS; k < m; k++) {
         vdi_gles2_result gr;
         if (r)
@@ -1221,8 +1233,8 @@ static int draw_plots(const plan *p, const results *res, const char *dir, const 
                "set encoding utf8\nset grid\nset key top right font ',8'\n");
     fprintf(f, "set terminal pngcairo size %d,%d font ',9'\n", 560 * cols, 420 * rows);
     fprintf(f, "set output 'error_vs_time.png'\n"
-               "set multiplot layout %d,%d title 'Error against GLES2 frame time "
-               "(llvmpipe, %ux%u; points: gamma, fine to coarse)'\n"
+               "set multiplot layout %d,%d title \"Error against GLES2 frame time "
+               "(llvmpipe, %ux%u)\\npoints: the γ sweep, right (fine) to left (coarse)\"\n"
                "set logscale x\nset xlabel 'GLES2 frame ms (order + draw + finish)'\n"
                "set ylabel 'RMSE against the raycast (8-bit)'\n",
             rows, cols, p->width, p->height);
@@ -1236,9 +1248,9 @@ static int draw_plots(const plan *p, const results *res, const char *dir, const 
     fprintf(f, "unset multiplot\nunset logscale x\n");
     fprintf(f, "set terminal pngcairo size 1120,420 font ',9'\n"
                "set output 'gamma.png'\nset multiplot layout 1,2 title "
-               "'Supersegments and file bytes against gamma (K unlimited)'\n"
+               "'Supersegments and file bytes against γ (K unlimited)'\n"
                "set logscale x\nset xtics ('0' 0.001, '0.01' 0.01, '0.03' 0.03, '0.1' 0.1, "
-               "'0.3' 0.3, '1' 1)\nset xlabel 'gamma (Eq. 5)'\n"
+               "'0.3' 0.3, '1' 1)\nset xlabel 'γ (Eq. 5)'\n"
                "set ylabel 'supersegments per non-empty list'\nset logscale y\nset title ''\n"
                "plot ");
     for (si = 0; si < nids; si++)
@@ -1251,8 +1263,8 @@ static int draw_plots(const plan *p, const results *res, const char *dir, const 
     fprintf(f, "\nunset multiplot\nunset logscale\nset xtics autofreq\n");
     fprintf(f, "set terminal pngcairo size 720,480 font ',9'\n"
                "set output 'error_vs_angle.png'\n"
-               "set title 'Error against orbit angle (gamma %g, K unlimited): "
-               "solid GLES2, dashed CPU reference on the codes, dotted CPU on floats'\n"
+               "set title \"Error against orbit angle (γ %g, K unlimited)\\n"
+               "solid: GLES2; dashed: CPU reference on the codes; dotted: CPU on floats\"\n"
                "set xlabel 'orbit angle from the generating view (degrees)'\n"
                "set ylabel 'RMSE against the raycast (8-bit)'\nset xtics 0,45,180\nplot ",
             p->ref_gamma);
@@ -1264,8 +1276,8 @@ static int draw_plots(const plan *p, const results *res, const char *dir, const 
     fprintf(f, "\nset xtics autofreq\n");
     fprintf(f, "set terminal pngcairo size %d,%d font ',9'\n"
                "set output 'k_budget.png'\n"
-               "set multiplot layout %d,%d title 'Error against supersegments: gamma sweep, "
-               "cap K (merge) and budget mode (mean RMSE over the subset angles)'\n"
+               "set multiplot layout %d,%d title \"Error against supersegments: γ sweep, cap K "
+               "(merge), budget mode\\n(mean RMSE over the angles of the K/budget subset)\"\n"
                "set logscale x\nset xlabel 'supersegments'\n"
                "set ylabel 'mean RMSE (8-bit)'\n",
             560 * cols, 420 * rows, rows, cols);
