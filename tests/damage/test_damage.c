@@ -1,6 +1,7 @@
 /* test_damage.c — damaged real VDIs (issue 8, reliability): VDIs of the
- * phantoms (and of ../shared/data/headsq.nrrd when it is there) encoded
- * here, then damaged deterministically:
+ * phantoms (and of ../shared/data/headsq.nrrd and lidc2.nrrd when they are
+ * there; a table line says when they are skipped) encoded here, then
+ * damaged deterministically:
  *   - truncated at every length below the file's size;
  *   - a 4-byte window overwritten with 00 00 00 00, FF FF FF FF and the
  *     complement of the bytes, at every offset;
@@ -373,7 +374,9 @@ int main(void)
     vdi_enc_error eerr;
     unsigned char *f;
     size_t size;
-    static const char *head = "../shared/data/headsq.nrrd";
+    static const char *const shared[2] = { "../shared/data/headsq.nrrd",
+                                           "../shared/data/lidc2.nrrd" };
+    int i;
 
     /* A hang is a failure: the whole run takes well under this. */
     alarm(600);
@@ -412,20 +415,22 @@ int main(void)
     free(f);
     vdi_volume_destroy(vol);
 
-    if (access(head, R_OK) == 0) {
+    for (i = 0; i < 2; i++) {
+        if (access(shared[i], R_OK) != 0) {
+            printf("| %s absent: skipped | | | | | | | | |\n", shared[i]);
+            continue;
+        }
         vol = NULL;
-        if (vdi_volume_load(head, NULL, &vol, &eerr) != VDI_ENC_OK) {
-            fprintf(stderr, "%s: %s\n", head, eerr.message);
+        if (vdi_volume_load(shared[i], NULL, &vol, &eerr) != VDI_ENC_OK) {
+            fprintf(stderr, "%s: %s\n", shared[i], eerr.message);
             return 1;
         }
         f = encode(vol, "ct-bone", 16, 0, &size);
         if (!f)
             return 1;
-        damage_all("headsq zlib", f, size);
+        damage_all(i ? "lidc2 zlib" : "headsq zlib", f, size);
         free(f);
         vdi_volume_destroy(vol);
-    } else {
-        printf("| %s absent: skipped | | | | | | | | |\n", head);
     }
     printf("\nmemory bound per file under the limits: %zu bytes\n", peak_bound());
     if (failures) {

@@ -34,7 +34,8 @@ void stab_row(const char *name, const char *stage, double err, double bound,
 
 void stab_check(const char *name, const char *stage, int ok, const char *what)
 {
-    printf("| %-30s | %-22s | %23s | %s |\n", name, stage, what, ok ? "ok" : "FAIL");
+    printf("| %-30s | %-22s | %10s | %10s | %s |\n", name, stage, what, "(check)",
+           ok ? "ok" : "FAIL");
     if (!ok) {
         failures++;
         fprintf(stderr, "FAIL %s / %s: %s\n", name, stage, what);

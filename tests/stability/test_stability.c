@@ -389,7 +389,7 @@ static void case_volumes(void)
         if (d > e)
             e = d;
     }
-    stab_row(name, "raycast vs (0 | c,1)", e, 0.0, stab_nonfinite(rc.rgba, npix * 4));
+    stab_row(name, "raycast vs 0 or (c, 1)", e, 0.0, stab_nonfinite(rc.rgba, npix * 4));
     stab_check(name, "vdi", covered > 0 && rc.vdi->count == (uint64_t)covered,
                "1 supersegment per hit");
     cpu_vs_raycast(name, &rc, 1);

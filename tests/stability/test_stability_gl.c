@@ -69,7 +69,7 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
     if (be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
         if (!ctx && strstr(err, "EGL")) {
             no_gl = 1;
-            printf("| %-30s | %-22s | %23s | skipped |\n", name, "gles2", err);
+            printf("| %-30s | %-22s | %10s | %10s | skipped |\n", name, "gles2", err, "");
         } else {
             stab_check(name, "gles2 open", 0, err);
         }
