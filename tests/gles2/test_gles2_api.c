@@ -7,6 +7,9 @@
  *     context, create a new one, restore(r): the same image, bit for bit;
  *     draw between the two says VDI_GLES2_ERR_RELEASED; release(r, 0) and
  *     restore on a live context likewise;
+ *   - GL_OUT_OF_MEMORY (injected through the entry point table: llvmpipe
+ *     does not produce it on demand) at load and restore: a result code,
+ *     and the renderer recovers;
  *   - fragment count at the generating view: one per box, covering exactly
  *     the non-empty lists (the back depth face only; side faces edge-on);
  *   - errors: bad arguments, hostile bytes, every result string. */
@@ -36,6 +39,43 @@ static uint32_t W = 40, H = 32;
 static vdi_gles2_proc get_proc(void *user, const char *name)
 {
     (void)user;
+    return (vdi_gles2_proc)eglGetProcAddress(name);
+}
+
+/* Fault injection for GL_OUT_OF_MEMORY, which llvmpipe does not produce
+ * on demand: the first glBufferData after arming reports it through the
+ * next glGetError (the real call still runs). */
+static int oom_armed, oom_pending;
+static void GL_APIENTRY oom_buffer_data(GLenum t, GLsizeiptr n, const void *d, GLenum u)
+{
+    glBufferData(t, n, d, u);
+    if (oom_armed) {
+        oom_armed = 0;
+        oom_pending = 1;
+    }
+}
+static GLenum GL_APIENTRY oom_get_error(void)
+{
+    if (oom_pending) {
+        oom_pending = 0;
+        return GL_OUT_OF_MEMORY;
+    }
+    return glGetError();
+}
+static vdi_gles2_proc get_proc_oom(void *user, const char *name)
+{
+    vdi_gles2_proc p;
+    (void)user;
+    if (strcmp(name, "glBufferData") == 0) {
+        void (GL_APIENTRY *f)(GLenum, GLsizeiptr, const void *, GLenum) = oom_buffer_data;
+        memcpy(&p, &f, sizeof p);
+        return p;
+    }
+    if (strcmp(name, "glGetError") == 0) {
+        GLenum (GL_APIENTRY *f)(void) = oom_get_error;
+        memcpy(&p, &f, sizeof p);
+        return p;
+    }
     return (vdi_gles2_proc)eglGetProcAddress(name);
 }
 
@@ -192,6 +232,33 @@ int main(void)
           "release(0) + restore draws differently");
     printf("context loss: release, new EGL context, restore: same image\n");
     vdi_gles2_destroy(b);   /* released and never restored: frees CPU memory only */
+
+    /* GL_OUT_OF_MEMORY at load and at restore: a result code */
+    {
+        vdi_gles2_options oo = opt;
+        vdi_gles2 *x = NULL;
+        oo.get_proc_address = get_proc_oom;
+        oom_armed = 1;
+        CHECK(vdi_gles2_create(img, &oo, &x) == VDI_GLES2_ERR_GL_OUT_OF_MEMORY && !x,
+              "GL_OUT_OF_MEMORY at load");
+        oom_armed = 0;
+        oom_pending = 0;
+        CHECK(vdi_gles2_create(img, &oo, &x) == VDI_GLES2_OK, "create after the OOM");
+        if (x) {
+            vdi_gles2_release(x, 0);
+            oom_armed = 1;
+            CHECK(vdi_gles2_restore(x) == VDI_GLES2_ERR_GL_OUT_OF_MEMORY,
+                  "GL_OUT_OF_MEMORY at restore");
+            CHECK(vdi_gles2_draw(x) == VDI_GLES2_ERR_RELEASED, "still released after it");
+            oom_armed = 0;
+            oom_pending = 0;
+            CHECK(vdi_gles2_restore(x) == VDI_GLES2_OK, "restore after the OOM");
+            CHECK(draw(x, &img->h, 4, pb) == VDI_GLES2_OK &&
+                      memcmp(pa, pb, (size_t)W * H * 4) == 0, "draw after the OOM");
+            vdi_gles2_destroy(x);
+        }
+        printf("GL_OUT_OF_MEMORY (injected) at load and restore: result codes\n");
+    }
 
     /* errors */
     {
