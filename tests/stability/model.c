@@ -215,8 +215,8 @@ static void clip_face(const face *f, int open, ivl *v)
     }
 }
 
-/* Face k0 row - k row of the clip matrix: row_x - k row_w >= 0 (sign +1) or
- * k row_w - row_x >= 0 (sign -1), evaluated on the ray. */
+/* A pixel face of the clip matrix M: row_r - k row_w >= 0 (sign +1) or
+ * k row_w - row_r >= 0 (sign -1), r = 0 (x) or 1 (y), on the ray. */
 static void clip_row_face(const ld M[16], int row, ld k, int sign, const stab_ray *r,
                           face *f)
 {

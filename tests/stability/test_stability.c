@@ -144,33 +144,46 @@ static vdi_segment *run_segmenter(const char *name, const ray_samples *s, double
 /* ---- the quantizer (spec §6, §7) ---------------------------------------- */
 
 /* Quantizes img (float form) and compares the decoded values with the
- * floats: depth within half a code step plus the rounding of the formula,
- * colour and opacity within 1/510 plus float rounding. */
+ * floats (README, B2): depth within half a code step plus the rounding of
+ * the formula (spec §6); colour within 1/510 (§7.1, code/255); opacity
+ * (§7.2, codes on log2 of the optical depth lambda = -log2(1 - a), spaced
+ * by s in log2 lambda) within a relative optical-depth error of
+ * 2^(s/2) - 1 for codes 1..254, and within half the end gap (a_1 / 2,
+ * (1 - a_254) / 2) at the ends; s is read off the codec's own table. */
 static void quantizer_rows(const char *name, vdi_image *img)
 {
     const vdi_header *h = &img->h;
-    double step = (h->depth_far - h->depth_near) / 65535.0, ed = 0.0, ec = 0.0, bd;
+    double step = (h->depth_far - h->depth_near) / 65535.0, ed = 0.0, ec = 0.0, ea = 0.0, bd;
+    double a1 = vdi_alpha_decode(1), a254 = vdi_alpha_decode(254);
+    double s = log2(log1p(-(double)vdi_alpha_decode(2)) / log1p(-a1));
+    double rel = exp2(0.5 * s) - 1.0;
     uint64_t i, bad = 0;
     if (vdi_image_quantize(img) != VDI_OK)
         die("quantize");
     for (i = 0; i < img->count; i++) {
-        const vdi_segment *s = &img->seg[i];
+        const vdi_segment *sg = &img->seg[i];
         const vdi_qsegment *q = &img->qseg[i];
         double df = vdi_depth_decode(h, q->front), db = vdi_depth_decode(h, q->back);
-        double v[4] = { s->r, s->g, s->b, s->a };
-        double w[4];
+        double v[3] = { sg->r, sg->g, sg->b }, w[3], a = sg->a, aq = vdi_alpha_decode(q->a), e;
         int c;
         w[0] = vdi_colour_decode(q->r);
         w[1] = vdi_colour_decode(q->g);
         w[2] = vdi_colour_decode(q->b);
-        w[3] = vdi_alpha_decode(q->a);
-        if (!isfinite(df) || !isfinite(db))
+        if (!isfinite(df) || !isfinite(db) || !isfinite(aq))
             bad++;
-        if (fabs(df - s->front) / step > ed) ed = fabs(df - s->front) / step;
-        if (fabs(db - s->back) / step > ed) ed = fabs(db - s->back) / step;
-        for (c = 0; c < 4; c++)
+        if (fabs(df - sg->front) / step > ed) ed = fabs(df - sg->front) / step;
+        if (fabs(db - sg->back) / step > ed) ed = fabs(db - sg->back) / step;
+        for (c = 0; c < 3; c++)
             if (fabs(w[c] - v[c]) > ec)
                 ec = fabs(w[c] - v[c]);
+        if (a > a1 && a < a254)   /* interior: relative optical depth */
+            e = fabs(log1p(-aq) / log1p(-a) - 1.0) / (rel + 1e-9);
+        else if (a <= a1)
+            e = fabs(aq - a) / (0.5 * a1 * (1.0 + 1e-9));
+        else
+            e = fabs(aq - a) / (0.5 * (1.0 - a254) * (1.0 + 1e-9));
+        if (e > ea)
+            ea = e;
         if (q->front > q->back)
             bad++;
     }
@@ -179,7 +192,8 @@ static void quantizer_rows(const char *name, vdi_image *img)
     bd = 0.5 + 8.0 * STAB_U * 65535.0 +
          8.0 * STAB_U * (fabs(h->depth_near) + fabs(h->depth_far)) / step;
     stab_row(name, "quantizer depth (steps)", ed, bd, bad);
-    stab_row(name, "quantizer colour/alpha", ec, 1.0 / 510.0 + STAB_UF, 0);
+    stab_row(name, "quantizer colour", ec, 1.0 / 510.0 + STAB_UF, 0);
+    stab_row(name, "quantizer alpha (/bound)", ea, 1.0, 0);
 }
 
 /* ---- small scenes ------------------------------------------------------- */
@@ -370,7 +384,7 @@ static void case_volumes(void)
     vdi_header cam;
     vdi_raycast_output rc;
     uint64_t p, npix;
-    double e = 0.0, v[16], pr[16], c[3] = { 0.0, 0.0, 0.0 };
+    double e = 0.0, v[16], pr[16];
     int covered = 0;
     const char *name = "opaque volume";
 
@@ -401,8 +415,7 @@ static void case_volumes(void)
     name = "empty volume";
     const_tf(&tf, 0.0f);
     raycast(vol, &tf, &cam, 0.01, 0.5, 1, 0, &rc);
-    stab_row(name, "raycast vs 0", max_diff(rc.rgba, rc.rgba, 0) +
-             (double)(rc.vdi->count), 0.0, stab_nonfinite(rc.rgba, npix * 4));
+    stab_check(name, "segmenter", rc.vdi->count == 0, "0 supersegments");
     {
         float zero[16 * 16 * 4];
         memset(zero, 0, sizeof zero);
@@ -426,7 +439,6 @@ static void case_volumes(void)
     }
     vdi_camera_rotate(cam.view, cam.up, cam.bounds_min, cam.bounds_max, 120.0, v);
     stab_cpu_vs_model(name, rc.vdi, 0, v, cam.proj, 16, 16, 1);
-    (void)c;
     vdi_raycast_output_free(&rc);
     vdi_volume_destroy(vol);
 }
@@ -695,8 +707,7 @@ static void long_ray(int ftz, float opacity, float *img_out, uint64_t *count_out
         /* README "raycaster": 1.5 uf per sample, at most 1 / alpha samples
          * weigh in (the error of step k decays as (1 - alpha)^(n - k)). */
         bound = 1.5 * STAB_UF * fmin((double)rc.samples, af > 0 ? 1.0 / (double)af : 1e300) +
-                2.0 * STAB_UF + (double)rc.samples * (double)af * (ftz ? 1.0 : 0.0) *
-                (af < FLT_MIN ? 1.0 : 0.0);
+                2.0 * STAB_UF;
         stab_row(name, "raycast vs model", e, bound, stab_nonfinite(rc.rgba, 4));
         if (!(ftz && opacity < 1e-30f))   /* flushed: all empty, skipped */
             stab_check(name, "samples", rc.samples >= 99000, "about 1e5 samples");
