@@ -305,6 +305,141 @@ static void case_sizes(void)
     vdi_image_destroy(img);
 }
 
+/* Encoder VDIs (16^3 Shepp-Logan, 16 x 16): gamma 0 and 1e300, the
+ * alternating-slab volume, and the scene scaled by 2^-17 and 2^10. */
+static void case_encoded(void)
+{
+    static const double gam[2] = { 0.0, 1e300 }, sp[2] = { 1.0 / 131072.0, 1024.0 };
+    vdi_volume *vol = NULL;
+    vdi_enc_error err;
+    vdi_tf tf;
+    vdi_orbit o;
+    vdi_header cam;
+    vdi_raycast_options ro;
+    vdi_raycast_output out;
+    double bmin[3], bmax[3], v[16];
+    char name[64];
+    int i;
+    if (vdi_tf_preset("phantom", &tf) != VDI_ENC_OK)
+        die("tf");
+    for (i = 0; i < 6; i++) {
+        if (vdi_volume_phantom(VDI_PHANTOM_SHEPP_LOGAN, 16, &vol, &err) != VDI_ENC_OK)
+            die(err.message);
+        if (i >= 4)
+            vol->spacing[0] = vol->spacing[1] = vol->spacing[2] = sp[i - 4];
+        if (i == 2 || i == 3) {
+            /* z-slabs alternating 0 and 1, one voxel each */
+            uint32_t x, y, z;
+            for (z = 0; z < 16; z++)
+                for (y = 0; y < 16; y++)
+                    for (x = 0; x < 16; x++)
+                        vol->data[(z * 16 + y) * 16 + x] = (float)(z % 2);
+            vdi_volume_update_range(vol);
+        }
+        vdi_orbit_defaults(&o);
+        o.ortho = i == 3;
+        vdi_volume_bounds(vol, bmin, bmax);
+        memset(&cam, 0, sizeof cam);
+        if (vdi_camera_orbit(&o, bmin, bmax, 16, 16, &cam) != VDI_OK)
+            die("camera");
+        cam.width = cam.height = 16;
+        memset(&ro, 0, sizeof ro);
+        ro.want_vdi = 1;
+        ro.no_image = 1;
+        ro.threads = 1;
+        ro.seg.gamma = i < 2 ? gam[i] : 0.02;
+        if (vdi_raycast(vol, &tf, &cam, &ro, &out, &err) != VDI_ENC_OK)
+            die(err.message);
+        if (i < 2)
+            snprintf(name, sizeof name, "gamma = %g (phantom)", gam[i]);
+        else if (i < 4)
+            snprintf(name, sizeof name, "%s", i == 2 ? "alternating slabs" : "alternating slabs, ortho");
+        else
+            snprintf(name, sizeof name, "scene %s units (phantom)", i == 4 ? "1e-4" : "1e4");
+        gen(name, out.vdi);
+        vdi_camera_rotate(cam.view, cam.up, cam.bounds_min, cam.bounds_max, 40.0, v);
+        gl_vs_model(name, out.vdi, v, cam.proj, 16, 16);
+        vdi_raycast_output_free(&out);
+        vdi_volume_destroy(vol);
+    }
+}
+
+/* 4096 x 4096: a 64 x 64 patch and a sparse grid, drawn through a crop
+ * whose pixel centres are the generating ones: each pixel must be its
+ * supersegment's code composited once (kappa = alpha at l = mu). */
+static void case_4096(void)
+{
+    const char *name = "image 4096x4096";
+    vdi_header g;
+    vdi_image *img = NULL, *codes = NULL;
+    uint64_t npix = 4096ull * 4096ull, pix, k = 0, cnt = 0;
+    uint32_t x, y;
+    size_t size;
+    unsigned char *bytes;
+    void *ctx = NULL;
+    render_load_info li;
+    render_frame_info fi;
+    char err[256];
+    double p[16], e = 0.0;
+    float *out = malloc(64 * 64 * 4 * sizeof *out);
+    stab_header(&g, 4096, 4096, 1, ORIGIN, AHEAD, 0.0, 2048.0, 0.5, 4.0);
+    for (pix = 0; pix < npix; pix++) {
+        x = (uint32_t)(pix % 4096);
+        y = (uint32_t)(pix / 4096);
+        if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0))
+            cnt++;
+    }
+    if (!out || vdi_image_create(&g, NULL, &img) != VDI_OK ||
+        vdi_image_alloc(img, cnt, 1, 0) != VDI_OK)
+        die("4096");
+    for (pix = 0; pix < npix; pix++) {
+        x = (uint32_t)(pix % 4096);
+        y = (uint32_t)(pix / 4096);
+        img->offsets[pix] = k;
+        if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0)) {
+            vdi_segment *s = &img->seg[k++];
+            s->front = 1.0f + (float)(x % 5) * 0.25f;
+            s->back = s->front + 0.5f + (float)(y % 3) * 0.25f;
+            s->r = (float)(x % 255) / 255.0f;
+            s->g = (float)(y % 255) / 255.0f;
+            s->b = 0.5f;
+            s->a = 0.25f + 0.5f * (float)((x + y) % 3) / 2.0f;
+        }
+    }
+    img->offsets[npix] = k;
+    bytes = to_bytes(img, &size, &codes);
+    vdi_mat4_ortho(-32.0, 32.0, -32.0, 32.0, 0.5, 4.0, p);
+    if (render_backend_gles2.open(&ctx, bytes, size, 64, 64, &li, err, sizeof err) != 0 ||
+        render_backend_gles2.frame(ctx, g.view, p, out, &fi, err, sizeof err) != 0) {
+        stab_check(name, "gles2", 0, err);
+    } else {
+        for (y = 0; y < 64; y++)
+            for (x = 0; x < 64; x++) {
+                uint64_t q = (uint64_t)(2016 + y) * 4096 + 2016 + x;
+                const vdi_qsegment *s = &codes->qseg[codes->offsets[q]];
+                const float *o = out + 4 * (y * 64 + x);
+                double a = vdi_alpha_decode(s->a), want[4];
+                int c;
+                want[0] = a * vdi_colour_decode(s->r);
+                want[1] = a * vdi_colour_decode(s->g);
+                want[2] = a * vdi_colour_decode(s->b);
+                want[3] = a;
+                for (c = 0; c < 4; c++)
+                    if (!(fabs(o[c] - want[c]) <= e))
+                        e = fabs(o[c] - want[c]);
+            }
+        /* B8 with one fragment: 1/510 (blend) + 1/510 (readback) + 1e-6 */
+        stab_row(name, "gles2 crop (gen rays)", e, 2.0 / 510.0 + 1e-6,
+                 stab_nonfinite(out, 64 * 64 * 4));
+    }
+    if (ctx)
+        render_backend_gles2.close(ctx);
+    free(out);
+    free(bytes);
+    vdi_image_destroy(codes);
+    vdi_image_destroy(img);
+}
+
 int main(void)
 {
     printf("| case | stage | error | bound | |\n|---|---|---|---|---|\n");
@@ -317,6 +452,8 @@ int main(void)
     case_geometry();
     case_ranges();
     case_sizes();
+    case_4096();
+    case_encoded();
     if (stab_failures()) {
         fprintf(stderr, "%d row(s) failed\n", stab_failures());
         return 1;
