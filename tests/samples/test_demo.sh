@@ -31,10 +31,13 @@ fi
 
 : > "$tmp/none"
 rc=0
-DEMO_PACKAGES="$tmp/none" DEMO_SKIP_BUILD=1 DEMO_N=32 DEMO_SIZE=64x64 \
-    DEMO_OUT="$tmp/out" BUILD="$BUILD" sh samples/demo/demo.sh > "$tmp/demo.out" 2>&1 || rc=$?
-cat "$tmp/demo.out"
+gl_run "$tmp/demo.err" env DEMO_PACKAGES="$tmp/none" DEMO_SKIP_BUILD=1 DEMO_N=32 \
+    DEMO_SIZE=64x64 DEMO_OUT="$tmp/out" BUILD="$BUILD" sh samples/demo/demo.sh \
+    > "$tmp/demo.out" || rc=$?
+cat "$tmp/demo.out" "$tmp/demo.err"
 [ "$rc" = 0 ] || fail "demo exited $rc"
+# the demo keeps its programs' stderr in its log
+check_leaks "$tmp/out/demo.log" "the demo's programs"
 rows=$(awk '/^[0-9]+deg / && NF == 7 && $2 ~ /^[0-9]+$/ && $3 ~ /^[0-9]+$/ &&
             $4 ~ /^[0-9.]+$/ && $5 ~ /^[0-9.]+$/ && $6 ~ /^[0-9.]+$/ && $7 ~ /^[0-9.]+$/' \
        "$tmp/demo.out" | wc -l)

@@ -86,12 +86,15 @@ if readelf -d "$tmp/headless_static" | grep -q 'NEEDED.*libvdi_'; then
 fi
 
 "$STAGE/bin/vdi" encode phantom:shepp-logan:48 -o "$tmp/p.vdi" --size 96x80 >/dev/null
-"$STAGE/bin/vdi" render "$tmp/p.vdi" -o "$tmp/ref.png" --backend gles2 --orbit 30 >/dev/null
-LD_LIBRARY_PATH="$STAGE/lib" "$tmp/headless_shared" "$tmp/p.vdi" "$tmp/shared.png" 30 ||
-    fail "headless_shared did not run"
-"$tmp/headless_static" "$tmp/p.vdi" "$tmp/static.png" 30 || fail "headless_static did not run"
+gl_run "$tmp/err" "$STAGE/bin/vdi" render "$tmp/p.vdi" -o "$tmp/ref.png" --backend gles2 \
+    --orbit 30 >/dev/null || { cat "$tmp/err"; fail "vdi render"; }
+gl_run "$tmp/err" env LD_LIBRARY_PATH="$STAGE/lib" "$tmp/headless_shared" "$tmp/p.vdi" \
+    "$tmp/shared.png" 30 || { cat "$tmp/err"; fail "headless_shared did not run"; }
+gl_run "$tmp/err" "$tmp/headless_static" "$tmp/p.vdi" "$tmp/static.png" 30 ||
+    { cat "$tmp/err"; fail "headless_static did not run"; }
 # the reference is not blank: another view differs from it
-"$STAGE/bin/vdi" render "$tmp/p.vdi" -o "$tmp/other.png" --backend gles2 --orbit 120 >/dev/null
+gl_run "$tmp/err" "$STAGE/bin/vdi" render "$tmp/p.vdi" -o "$tmp/other.png" --backend gles2 \
+    --orbit 120 >/dev/null || { cat "$tmp/err"; fail "vdi render --orbit 120"; }
 psnr=$("$STAGE/bin/vdi" diff "$tmp/other.png" "$tmp/ref.png" --json |
        sed -n 's/.*"psnr":\([-0-9.eE+]*\).*/\1/p')
 awk -v p="$psnr" 'BEGIN { exit !(p != "" && p < 35) }' ||

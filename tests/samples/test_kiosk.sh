@@ -9,6 +9,7 @@
 set -eu
 BUILD=${BUILD:-build}
 . tests/samples/lib.sh
+need_xvfb
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir "$tmp/show" "$tmp/shots"
@@ -24,12 +25,14 @@ head -c $((size / 2)) "$tmp/show/a.vdi" > "$tmp/show/b.vdi"
 printf 'X' | dd of="$tmp/show/b.vdi" bs=1 seek=20 conv=notrunc 2>/dev/null
 ln -s "$tmp/nowhere.vdi" "$tmp/show/d.vdi"
 echo "not shown" > "$tmp/show/e.txt"
-"$VDI" render "$tmp/show/a.vdi" -o "$tmp/ref_a.png" >/dev/null || fail "vdi render a"
-"$VDI" render "$tmp/show/c.vdi" -o "$tmp/ref_c.png" >/dev/null || fail "vdi render c"
+for f in a c; do
+    gl_run "$tmp/render.err" "$VDI" render "$tmp/show/$f.vdi" -o "$tmp/ref_$f.png" >/dev/null ||
+        { cat "$tmp/render.err"; fail "vdi render $f"; }
+done
 
 rc=0
-xvfb_run 96x72 "$BUILD/bin/vdi-kiosk" "$tmp/show" --dwell 0.09 --frames 13 \
-    --screenshot-dir "$tmp/shots" 2> "$tmp/kiosk.err" || rc=$?
+gl_run "$tmp/kiosk.err" xvfb_run 96x72 "$BUILD/bin/vdi-kiosk" "$tmp/show" --dwell 0.09 \
+    --frames 13 --screenshot-dir "$tmp/shots" || rc=$?
 cat "$tmp/kiosk.err"
 [ "$rc" = 0 ] || fail "vdi-kiosk exited $rc"
 for f in 0000 0003 0006 0009 0012; do
