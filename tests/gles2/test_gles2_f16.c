@@ -126,7 +126,7 @@ int main(void)
         cb = img->qseg[i].back;
         if (cb == cf)
             continue;   /* thin boxes: kappa = alpha, no l / mu to model */
-        alpha = img->qseg[i].a / 255.0;
+        alpha = vdi_alpha_decode(img->qseg[i].a);   /* spec 7.2 */
         if (alpha >= 1.0)
             continue;
         x0 = -1.0 + 2.0 * (double)(p % 64) / 64;
@@ -264,7 +264,7 @@ int main(void)
             v.klo[k] /= L / mu;
             v.khi[k] /= L / mu;
         }
-        v.col_a = fmax(log2(fmax(1.0 - alpha, 5.9604645e-8)), -24.0);
+        v.col_a = log2(1.0 - alpha);   /* -lambda of the code (box.vert) */
         v.aux[0] = 0.0;
         v.aux[1] = mu / L;
         v.aux[2] = 0.01 * r / L;
