@@ -6,7 +6,8 @@
  * It shows the files of DIR in name order, each for --dwell seconds
  * (default 20) while the view swings gently about its generating view;
  * mouse or touch takes over (left drag orbits, the wheel zooms, right drag
- * pans) and --idle seconds (default 8) after the last input it returns to
+ * pans; a key holds the view) and --idle seconds (default 8) after the
+ * last input it returns to
  * the swing (kiosk_state.h). The folder is read again at every change of
  * file, so files can be added or removed while it runs. A file that cannot
  * be read, is not a valid .vdi, or that the GPU cannot draw shows an error
@@ -266,6 +267,17 @@ static void on_scroll(GLFWwindow *w, double xoff, double yoff)
     orbit_wheel(&k->st.manual_view, yoff);
 }
 
+static void on_key(GLFWwindow *w, int key, int scancode, int action, int mods)
+{
+    kiosk *k = glfwGetWindowUserPointer(w);
+    (void)key;
+    (void)scancode;
+    (void)action;
+    (void)mods;
+    /* a key holds the file and the view like a touch does; it steers nothing */
+    kiosk_input(&k->st, kiosk_now(k));
+}
+
 static int parse_size(const char *s, int *w, int *h)
 {
     char tail;
@@ -356,6 +368,7 @@ int main(int argc, char **argv)
     glfwSetMouseButtonCallback(k.win, on_button);
     glfwSetCursorPosCallback(k.win, on_cursor);
     glfwSetScrollCallback(k.win, on_scroll);
+    glfwSetKeyCallback(k.win, on_key);
     card_init(&k);
 
     now = kiosk_now(&k);
