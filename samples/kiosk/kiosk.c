@@ -7,8 +7,7 @@
  * (default 20) while the view swings gently about its generating view;
  * mouse or touch takes over (left drag orbits, the wheel zooms, right drag
  * pans; a key holds the view) and --idle seconds (default 8) after the
- * last input it returns to
- * the swing (kiosk_state.h). The folder is read again at every change of
+ * last input it returns to the swing (kiosk_state.h). The folder is read again at every change of
  * file, so files can be added or removed while it runs. A file that cannot
  * be read, is not a valid .vdi, or that the GPU cannot draw shows an error
  * card (red, with a white cross; the reason goes to stderr) for 4 seconds,
