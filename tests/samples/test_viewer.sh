@@ -2,8 +2,9 @@
 # test_viewer.sh — vdi-viewer under Xvfb (GLFW, GLES2 API, EGL context on
 # Mesa): the first frame's pixels (--screenshot) equal `vdi render` of the
 # same view within the runtime tests' tolerance, PSNR >= 45 dB, at the
-# generating view and at --orbit 30; and the two views differ (PSNR < 35),
-# so that a blank window cannot pass.
+# generating view and at --orbit 30, and in a window of another aspect;
+# the two views differ (PSNR < 35), so that a blank window cannot pass; a
+# file that is not a .vdi ends a --screenshot run with exit 2.
 set -eu
 BUILD=${BUILD:-build}
 . tests/samples/lib.sh
@@ -26,6 +27,18 @@ for d in 0 30; do
 done
 p=$(psnr "$tmp/ref_0.png" "$tmp/ref_30.png")
 at_least "$p" 35 && fail "the views 0 and 30 do not differ (PSNR $p dB): blank images?"
+
+# a window of another shape than the file: the projection is reaspected as
+# `vdi render --size` does (same vertical extent)
+gl_run "$tmp/render.err" "$VDI" render "$tmp/p.vdi" -o "$tmp/ref_wide.png" --size 144x60 \
+    --orbit 10 >/dev/null || { cat "$tmp/render.err"; fail "vdi render --size 144x60"; }
+gl_run "$tmp/viewer.err" xvfb_run 320x240 "$BUILD/bin/vdi-viewer" "$tmp/p.vdi" \
+    --size 144x60 --orbit 10 --screenshot "$tmp/shot_wide.png" ||
+    { cat "$tmp/viewer.err"; fail "vdi-viewer --size 144x60"; }
+[ "$("$PROBE" "$tmp/shot_wide.png")" = "144 60" ] || fail "screenshot is not 144x60"
+p=$(psnr "$tmp/shot_wide.png" "$tmp/ref_wide.png")
+echo "viewer 144x60 --orbit 10 vs vdi render --size 144x60 --orbit 10: PSNR $p dB"
+at_least "$p" 45 || fail "144x60 window differs from vdi render --size 144x60 ($p dB)"
 
 # a file that is not a .vdi: exit 2 with a message, no crash
 echo "not a vdi" > "$tmp/bad.vdi"
