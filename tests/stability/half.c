@@ -188,7 +188,7 @@ void stab_half_cases(void)
         }
     }
     stab_row("mediump fragment math", "_Float16 vs f64, a<1", err[0], bnd[0], bad);
-    stab_row("mediump fragment math", "_Float16 max |err|, a<1", amax, abnd, bad);
+    stab_row("mediump fragment math", "_Float16 max abs err, a<1", amax, abnd, bad);
     stab_row("mediump fragment math", "float32 vs f64, a<1", err[1], bnd[1], bad);
     stab_row("mediump fragment math", "_Float16 vs f64, a=1", err[2], bnd[2], bad);
     stab_row("mediump fragment math", "float32 vs f64, a=1", err[3], bnd[3], bad);
