@@ -6,8 +6,9 @@
  * corner's depth code and the other face's code (2 x u16; front and back
  * are their min and max), the colour bytes (4 or 2 x u8). Without vertex
  * texture fetch (optional in ES 2.0) every corner must carry its box's
- * data. The index stream (16 indices per box, rewritten per view in
- * back-to-front order) is 64 B (32-bit) or 32 B (16-bit) per box. */
+ * data. The index stream (rewritten per view in back-to-front order, 6
+ * indices per back face: 18 for the usual 3) is 72 B (32-bit) or 36 B
+ * (16-bit) per box. */
 #include "vdi_gles2.h"
 #include "gl.h"
 #include "order.h"
@@ -924,7 +925,6 @@ static void common_state(vdi_gles2 *r)
 
 static void fullscreen(vdi_gles2 *r, GLuint prog, GLint tex_loc, GLuint tex)
 {
-    r->gl.Disable(GL_CULL_FACE);
     r->gl.UseProgram(prog);
     r->gl.ActiveTexture(GL_TEXTURE0);
     r->gl.BindTexture(GL_TEXTURE_2D, tex);
