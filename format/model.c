@@ -310,7 +310,7 @@ float vdi_colour_decode(uint8_t code)
  * supersegments a ray composites, and the opacity correction
  * 1 - (1 - a)^(l / mu) = 1 - 2^(-lambda l / mu) scales it, not amplifies
  * it, at any l / mu (spec/rationale.md measures this against linear
- * code/255, which loses 10-25 dB at oblique views). */
+ * code/255, which loses up to 26 dB at oblique views). */
 #define VDI__ALPHA_LAMBDA_LO_LOG2 (-12.0)  /* log2 of lambda_1 */
 #define VDI__ALPHA_LAMBDA_HI 12.0          /* lambda_254 */
 
