@@ -260,6 +260,24 @@ int main(void)
         printf("GL_OUT_OF_MEMORY (injected) at load and restore: result codes\n");
     }
 
+    /* an empty VDI (no supersegment at all) draws nothing, without error */
+    {
+        vdi_image *e = NULL;
+        vdi_gles2 *x = NULL;
+        uint64_t f = 1, cv = 1;
+        if (vdi_image_create(&img->h, NULL, &e) == VDI_OK && vdi_image_alloc(e, 0, 0, 1) == VDI_OK) {
+            CHECK(vdi_gles2_create(e, &opt, &x) == VDI_GLES2_OK, "create an empty VDI");
+            if (x) {
+                CHECK(draw(x, &img->h, 3, pb) == VDI_GLES2_OK && nonzero(pb) == 0,
+                      "an empty VDI draws nothing");
+                CHECK(vdi_gles2_count_fragments(x, &f, &cv) == VDI_GLES2_OK && f == 0 && cv == 0,
+                      "an empty VDI has no fragment");
+                vdi_gles2_destroy(x);
+            }
+        }
+        vdi_image_destroy(e);
+    }
+
     /* errors */
     {
         double view[16], proj[16];
