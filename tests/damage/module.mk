@@ -14,3 +14,11 @@ KEEPDSO := $(LIB)/libvdi_keepdso.so
 $(KEEPDSO): tests/reliability/keep_dso.c
 	@mkdir -p $(dir $@)
 	$(CC) $(WARN) -O2 -shared -fPIC -o $@ $<
+
+# Damaged files through the GLES2 runtime's tile-by-tile loader and draw.
+$(TBIN)/test_damage_gl: $(OBJ)/tests/damage/test_damage_gl.o $(GLES2_LIB) $(ENCODER_LIB) \
+        $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ -lEGL $(GLES2_LDLIBS) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_damage_gl
