@@ -504,7 +504,7 @@ static void case_grazing(void)
         seg.a = al[j];
         img = stab_one_pixel(&seg, 1, 0.5, 2.5);
         for (i = 0; i < 3; i++) {
-            snprintf(buf, sizeof buf, "grazing l/mu->inf a=%g th=%g", al[j], th[i]);
+            snprintf(buf, sizeof buf, "grazing l/mu->inf a=%g th=%.8g", al[j], th[i]);
             name = buf;
             /* one column through the slab's centre line, rows across it */
             stab_oblique(c, th[i], 0.6, 1, 8, v, p);
