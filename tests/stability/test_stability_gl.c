@@ -1,7 +1,8 @@
 /* test_stability_gl.c — the GLES2 stage of the stiff and extreme cases
  * suite (README): the cases that the GLES2 runtime applies to, written to
- * .vdi bytes, drawn through the gles2 backend of `vdi render` (EGL
- * surfaceless Mesa, samples/vdi/render_gl.c) and compared per pixel with
+ * .vdi bytes, drawn through the gles2 and osmesa backends of `vdi render`
+ * (EGL surfaceless Mesa, and OSMesa's desktop GL with ES2 compatibility:
+ * samples/vdi/render_gl.c) and compared per pixel with
  * the long-double model on the same quantized codes (stab_model_ray_n).
  * Bound per pixel: the accumulation target rounds each blend (RGBA16F:
  * 2^-11 relative to a value <= 1; RGBA8, the fallback: 1/510 absolute),
@@ -13,7 +14,8 @@
  *     bound = 1/510 + (1/510 + 1e-6) sum_k T_k  (+ the model's own bound)
  * which covers both targets. Rays lying in an outer face of the data are
  * allowed 0 too (rasterisation rules, like rounding, put them in or out).
- * Exit 77 when no EGL display can be opened. */
+ * A backend that cannot start here is skipped with a table line; exit 77
+ * when neither can. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,6 +32,9 @@ static const double UPY[3] = { 0.0, 1.0, 0.0 };
 static const double PERSP_CENTRE[3] = { 0.0, 0.0, -4.0 };
 
 static int no_gl;
+/* The backend of this pass: gles2 (EGL surfaceless), then osmesa (desktop
+ * GL with ES2 compatibility, Mesa's other front end). */
+static const render_backend *BE;
 
 static void die(const char *what)
 {
@@ -53,7 +58,8 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
                              const double proj[16], uint32_t w, uint32_t h, uint32_t cols,
                              uint32_t rows)
 {
-    const render_backend *be = &render_backend_gles2;
+    const render_backend *be = BE;
+    char stage[64];
     vdi_image *codes = NULL;
     size_t size;
     unsigned char *bytes = to_bytes(img, &size, &codes);
@@ -67,16 +73,16 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
     if (!out)
         die("out of memory");
     if (be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
-        if (!ctx && strstr(err, "EGL")) {
+        if (!ctx && (strstr(err, "EGL") || strstr(err, "OSMesa"))) {
             no_gl = 1;
-            printf("| %-30s | %-22s | %10s | %10s | skipped |\n", name, "gles2", err, "");
+            printf("| %-30s | %-22s | %10s | %10s | skipped |\n", name, be->name, err, "");
         } else {
-            stab_check(name, "gles2 open", 0, err);
+            stab_check(name, be->name, 0, err);
         }
         goto done;
     }
     if (be->frame(ctx, view, proj, out, &fi, err, sizeof err) != 0) {
-        stab_check(name, "gles2 frame", 0, err);
+        stab_check(name, be->name, 0, err);
         be->close(ctx);
         goto done;
     }
@@ -114,7 +120,8 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
                 wbound = bound;
             }
         }
-    stab_row(name, "gles2 vs model (codes)", werr, wbound,
+    snprintf(stage, sizeof stage, "%s vs model (codes)", be->name);
+    stab_row(name, stage, werr, wbound,
              stab_nonfinite(out, (uint64_t)w * h * 4));
 done:
     free(out);
@@ -409,9 +416,9 @@ static void case_4096(void)
     img->offsets[npix] = k;
     bytes = to_bytes(img, &size, &codes);
     vdi_mat4_ortho(-32.0, 32.0, -32.0, 32.0, 0.5, 4.0, p);
-    if (render_backend_gles2.open(&ctx, bytes, size, 64, 64, &li, err, sizeof err) != 0 ||
-        render_backend_gles2.frame(ctx, g.view, p, out, &fi, err, sizeof err) != 0) {
-        stab_check(name, "gles2", 0, err);
+    if (BE->open(&ctx, bytes, size, 64, 64, &li, err, sizeof err) != 0 ||
+        BE->frame(ctx, g.view, p, out, &fi, err, sizeof err) != 0) {
+        stab_check(name, BE->name, 0, err);
     } else {
         for (y = 0; y < 64; y++)
             for (x = 0; x < 64; x++) {
@@ -429,11 +436,13 @@ static void case_4096(void)
                         e = fabs(o[c] - want[c]);
             }
         /* B8 with one fragment: 1/510 (blend) + 1/510 (readback) + 1e-6 */
-        stab_row(name, "gles2 crop (gen rays)", e, 2.0 / 510.0 + 1e-6,
+        char stage[64];
+        snprintf(stage, sizeof stage, "%s crop (gen rays)", BE->name);
+        stab_row(name, stage, e, 2.0 / 510.0 + 1e-6,
                  stab_nonfinite(out, 64 * 64 * 4));
     }
     if (ctx)
-        render_backend_gles2.close(ctx);
+        BE->close(ctx);
     free(out);
     free(bytes);
     vdi_image_destroy(codes);
@@ -442,18 +451,30 @@ static void case_4096(void)
 
 int main(void)
 {
+    static const render_backend *const backends[2] = { &render_backend_gles2,
+                                                        &render_backend_osmesa };
+    int b, ran = 0;
     printf("| case | stage | error | bound | |\n|---|---|---|---|---|\n");
-    case_opacity();
-    if (no_gl) {
-        printf("no EGL display (Mesa EGL surfaceless needed)\n");
+    for (b = 0; b < 2; b++) {
+        BE = backends[b];
+        no_gl = 0;
+        case_opacity();
+        if (no_gl) {
+            printf("| %s: no context here | skipped | | | |\n", BE->name);
+            continue;
+        }
+        ran++;
+        case_thin_grazing();
+        case_geometry();
+        case_ranges();
+        case_sizes();
+        case_4096();
+        case_encoded();
+    }
+    if (!ran) {
+        printf("no GL context (Mesa EGL surfaceless or OSMesa needed)\n");
         return 77;
     }
-    case_thin_grazing();
-    case_geometry();
-    case_ranges();
-    case_sizes();
-    case_4096();
-    case_encoded();
     if (stab_failures()) {
         fprintf(stderr, "%d row(s) failed\n", stab_failures());
         return 1;
