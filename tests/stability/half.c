@@ -118,7 +118,7 @@ void stab_half_cases(void)
     /* worst error over bound, per group: [0] alpha < 1 in half, [1] in
      * float, [2] alpha = 1 in half (r >= 2^-9), [3] in float */
     double err[4] = { 0, 0, 0, 0 }, bnd[4] = { 0, 0, 0, 0 }, worst[4] = { -1, -1, -1, -1 };
-    double e16_32 = 0.0, amax = 0.0, abnd = 0.0;
+    double e16_32 = 0.0, amax = 0.0, abnd = 0.0, fmax_ = 0.0, fbnd = 0.0;
     uint64_t bad = 0, tried = 0;
     int n, a, g;
     for (n = 0; n < 20000; n++) {
@@ -180,6 +180,10 @@ void stab_half_cases(void)
             }
             b = bound(STAB_UF, tr, L2, dt, r, x) + clamp;
             e = fabs(kf - ref);
+            if (g == 0 && e > fmax_) {
+                fmax_ = e;
+                fbnd = b;
+            }
             if (e / b > worst[g + 1]) {
                 worst[g + 1] = e / b;
                 err[g + 1] = e;
@@ -190,6 +194,7 @@ void stab_half_cases(void)
     stab_row("mediump fragment math", "_Float16 vs f64, a<1", err[0], bnd[0], bad);
     stab_row("mediump fragment math", "_Float16 max abs err, a<1", amax, abnd, bad);
     stab_row("mediump fragment math", "float32 vs f64, a<1", err[1], bnd[1], bad);
+    stab_row("mediump fragment math", "float32 max abs err, a<1", fmax_, fbnd, bad);
     stab_row("mediump fragment math", "_Float16 vs f64, a=1", err[2], bnd[2], bad);
     stab_row("mediump fragment math", "float32 vs f64, a=1", err[3], bnd[3], bad);
     printf("| %-30s | %-22s | %10.3g | %10s | %s |\n", "mediump fragment math",

@@ -9,8 +9,9 @@
  * and an error made blending fragment k reaches the pixel scaled by the
  * transmittance T_k in front of it (back to front, every later blend
  * multiplies it by 1 - kappa); the 8-bit readback rounds once more
- * (1/510); the float32 fragment math adds at most the float32 row of the
- * mediump model (half.c), below 1e-6 per fragment, also scaled by T_k:
+ * (1/510); the float32 fragment math adds 1e-6 per fragment, more than
+ * ten times the largest float32 error of half.c's model (9.3e-8 over
+ * 160000 fragments, 1 in 8 grazing: a measured margin), also scaled by T_k:
  *     bound = 1/510 + (1/510 + 1e-6) sum_k T_k  (+ the model's own bound)
  * which covers both targets. Rays lying in an outer face of the data are
  * allowed 0 too (rasterisation rules, like rounding, put them in or out).
