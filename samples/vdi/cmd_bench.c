@@ -785,17 +785,6 @@ static int run_vdi(const plan *p, int set, const config *cfg, scene *s, gl_env *
         cli_error(-1, CMD, "%s: cpu (float) create failed", d->name);
         goto done;
     }
-    if (want_footprint) {
-        footprint f;
-        if (!grow((void **)&res->f, &res->capf, res->nf, sizeof *res->f))
-            goto done;
-        if (measure_footprint(fp_name, bytes, size, &st, tile_cost(p), &f) != 0)
-            goto done;
-        res->f[res->nf++] = f;
-    }
-    if (!want_views)
-        goto keep;
-
     if (vdi_rgb8_alloc(&img, p->width, p->height) != VDI_IMG_OK ||
         !(rgba = (float *)malloc((size_t)p->width * p->height * 4 * sizeof *rgba))) {
         cli_error(-1, CMD, "out of memory");
@@ -808,6 +797,19 @@ static int run_vdi(const plan *p, int set, const config *cfg, scene *s, gl_env *
         cli_error(-1, CMD, "%s: gles2 warm-up draw failed", d->name);
         goto done;
     }
+    /* GPU bytes after a draw, so that the accumulation target exists. */
+    vdi_gles2_get_stats(r, &st);
+    vr.gpu_bytes = st.gpu_bytes;
+    if (want_footprint) {
+        footprint f;
+        if (!grow((void **)&res->f, &res->capf, res->nf, sizeof *res->f))
+            goto done;
+        if (measure_footprint(fp_name, bytes, size, &st, tile_cost(p), &f) != 0)
+            goto done;
+        res->f[res->nf++] = f;
+    }
+    if (!want_views)
+        goto keep;
     for (a = 0; a < nang; a++) {
         view_row w;
         double view[16], prime[16], to[BENCH_MAX_REPS], td[BENCH_MAX_REPS], tf_[BENCH_MAX_REPS];
@@ -1064,13 +1066,13 @@ static int write_csvs(const plan *p, const results *res, const char *dir)
                "empty_tile_cost,empty_tiles_saved,grey_saved,contiguous_saved,"
                "dense_slot_bytes,float_form_bytes,gpu_bytes,gpu_geometry_bytes,"
                "gpu_target_bytes,gpu_geometry_per_ss,vertex_bytes,index_bits,"
-               "paper_gpu_bytes\n");
+               "paper_gpu_bytes,grey_saved_unpacked,contiguous_saved_unpacked\n");
     for (i = 0; i < res->nf; i++) {
         const footprint *t = &res->f[i];
         uint64_t absent = t->tiles_total - t->tiles_present;
         fprintf(f, "%s,%llu,%llu,%llu,%s%s%s,%llu,%llu,%llu,%llu,%llu,%llu,%llu,%lld,%lld,"
                    "%llu,%llu,%llu,%llu,%llu,%lld,%lld,%llu,%llu,%llu,%llu,%llu,%.2f,%u,%d,"
-                   "%llu\n",
+                   "%llu,%lld,%lld\n",
                 t->scene, (unsigned long long)t->ss, (unsigned long long)t->nonempty,
                 (unsigned long long)t->pixels, (t->layout & VDI_LAYOUT_GREY) ? "grey" : "rgba",
                 (t->layout & VDI_LAYOUT_CONTIGUOUS) ? "+contiguous" : "", "",
@@ -1088,7 +1090,9 @@ static int write_csvs(const plan *p, const results *res, const char *dir)
                 (unsigned long long)t->gpu_geom_bytes,
                 (unsigned long long)(t->gpu_bytes - t->gpu_geom_bytes),
                 t->ss ? (double)t->gpu_geom_bytes / (double)t->ss : 0.0, t->vertex_bytes,
-                t->index_bits, (unsigned long long)(182u * t->ss));
+                t->index_bits, (unsigned long long)(182u * t->ss),
+                t->grey_saved >= 0 ? (long long)(2u * t->ss) : -1LL,
+                t->contig_saved >= 0 ? (long long)(2u * (t->ss - t->nonempty)) : -1LL);
     }
     fclose(f);
     return 0;
@@ -1469,6 +1473,12 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
                "- **Errors**: RMSE (8-bit), PSNR and SSIM as `vdi diff` computes them, of "
                "each image over black against the raycast of the same view.\n\n",
             BENCH_REPS, BENCH_MAX_REPS, BENCH_SLOW_MS / 1000.0);
+    if (p->quick)
+        fprintf(f, "`--quick` is the check `make test` runs in both of its passes (once "
+                   "under ASan+UBSan, several times slower), so it is kept small: one 64³ "
+                   "phantom at 128², two γ over three angles and one K and one budget over "
+                   "two. Its numbers show that the pipeline works, not what it costs: run "
+                   "`make bench` for those.\n\n");
     for (i = 0; i < (size_t)res->nskipped; i++)
         fprintf(f, "Skipped: %s\n\n", res->skipped[i]);
 
@@ -1535,14 +1545,19 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
     fprintf(f, "\n## Footprint\n\nPer scene (the reference γ %g, K unlimited; the last row, "
                "when present, is the first dataset with a grey transfer function, the scene "
                "the grey layout is for), bytes. *saved* = what the file would cost without "
-               "that saving minus what it costs, measured by writing the same codes with "
+               "that saving minus what it costs (compressed, as the file stores it; the "
+               "layouts' savings before compression are given too: spec §9.2, 2 bytes "
+               "per supersegment for grey, 2 per supersegment past the first of a list "
+               "for contiguous), measured by writing the same codes with "
                "the format library: uncompressed (zlib level store), with the metadata "
                "chunk, with one code changed so that the grey or contiguous layout no "
                "longer holds (n/a: the scene needs RGBA, or its lists have gaps), and each "
                "absent empty tile at the measured cost of a present one. *dense slots*: a "
                "fixed max-list-length slots of 8 B per pixel (the paper's layout, no "
-               "compression). GPU: the GLES2 runtime's vertex + index buffers (geometry) "
-               "and accumulation target; the paper's prototype needed about 182 B per "
+               "compression). GPU: what the GLES2 runtime holds after its first draw: vertex + "
+               "index buffers (geometry, built on the device from the codes; the file "
+               "carries no vertices) and the half-float accumulation target when it uses "
+               "one (8 B per pixel); the paper's prototype needed about 182 B per "
                "supersegment. Empty lists make no boxes at all, in the file or on the "
                "GPU.\n\n"
                "| scene | supersegments | layout | file | uncompressed (saved) | metadata "
@@ -1567,11 +1582,13 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
                 (unsigned long long)absent, (unsigned long long)t->empty_tile_cost,
                 (unsigned long long)(absent * t->empty_tile_cost));
         if (t->grey_saved >= 0)
-            fprintf(f, " %lld |", (long long)t->grey_saved);
+            fprintf(f, " %lld (%llu unpacked) |", (long long)t->grey_saved,
+                    (unsigned long long)(2u * t->ss));
         else
             fprintf(f, " n/a |");
         if (t->contig_saved >= 0)
-            fprintf(f, " %lld |", (long long)t->contig_saved);
+            fprintf(f, " %lld (%llu unpacked) |", (long long)t->contig_saved,
+                    (unsigned long long)(2u * (t->ss - t->nonempty)));
         else
             fprintf(f, " n/a |");
         fprintf(f, " %llu | %llu | %llu | %llu (%.1f) | %llu | %llu |\n",

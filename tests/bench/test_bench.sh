@@ -41,19 +41,20 @@ fi
 
 fail() { echo "FAIL: $*"; exit 1; }
 
-# csv FILE MIN_ROWS NUMERIC_COLUMNS: same field count on every row, at least
-# MIN_ROWS data rows, the listed columns (1-based) numeric and finite.
+# csv FILE MIN_ROWS TEXT_COLUMNS: same field count on every row, at least
+# MIN_ROWS data rows, every column but the listed (1-based) ones a finite
+# number.
 csv() {
     f=$out/$1
     [ -s "$f" ] || fail "$1 missing or empty"
-    awk -F, -v min="$2" -v cols="$3" -v name="$1" '
+    awk -F, -v min="$2" -v text="$3" -v name="$1" '
+        BEGIN { k = split(text, t, " "); for (i = 1; i <= k; i++) istext[t[i]] = 1 }
         NR == 1 { n = NF; next }
         {
             if (NF != n) { printf "%s line %d: %d fields, header has %d\n", name, NR, NF, n; bad = 1 }
-            k = split(cols, c, " ")
-            for (i = 1; i <= k; i++)
-                if ($(c[i]) !~ /^-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/) {
-                    printf "%s line %d column %d: \"%s\" is not a number\n", name, NR, c[i], $(c[i]); bad = 1
+            for (i = 1; i <= NF; i++)
+                if (!(i in istext) && $i !~ /^-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?$/) {
+                    printf "%s line %d column %d: \"%s\" is not a number\n", name, NR, i, $i; bad = 1
                 }
             rows++
         }
@@ -63,10 +64,11 @@ csv() {
         }' "$f" || fail "$1 is malformed"
 }
 
-# points.csv: 2 gamma configs x 3 angles + K and budget x 2 angles = 10 rows.
-csv points.csv 10 "3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34"
-csv configs.csv 4 "3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29"
-csv footprint.csv 2 "2 3 4 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30"
+# points.csv: 2 gamma configs x 3 angles + K and budget x 2 angles = 10 rows;
+# footprint.csv: the phantom and its grey-TF scene.
+csv points.csv 10 "1 2"
+csv configs.csv 4 "1 2"
+csv footprint.csv 2 "1 5"
 
 # The headers carry the names the issue asks for.
 for col in supersegments bytes gles2_frame_ms cpu_ms order_ms raycast_ms speedup_gles2 \
