@@ -126,29 +126,70 @@ typedef struct writer {
     uint64_t nruns;
 } writer;
 
-/* The triangles of the faces in mask (bit f: face f) of one box. */
+/* The silhouette of a box that shows exactly one face of each pair
+ * (mask: one bit of each of 0-1, 2-3, 4-5; the usual case, the eye outside
+ * all three slabs): its three back faces meet at the corner a and tile the
+ * convex hexagon of the six corners other than a and its opposite 7 - a,
+ * in the cycle a^1, a^3, a^2, a^6, a^4, a^5 (each step one box edge). It is
+ * drawn as 4 triangles instead of the faces' 6: one half of each back face
+ * (a^1 a^3 a^2, a^2 a^6 a^4, a^4 a^5 a^1) and the triangle a^1 a^2 a^4 that
+ * cuts the corner a off. That one is never seen edge-on (the eye is beyond
+ * it, away from a, by at least twice a's distance to it in box units), so
+ * no triangle is a sliver that a side face was not. Fragments of it lie
+ * inside the box, not on its exit face: box.frag takes the ray's whole
+ * piece in the box, both sides of P. Writes the 12 corner numbers; returns
+ * 0 when mask is not of that kind. */
+unsigned vdi__box_silhouette(unsigned mask, uint8_t out[VDI__INDICES_PER_HEXAGON])
+{
+    static const uint8_t tri[12] = { 1, 3, 2, 2, 6, 4, 4, 5, 1, 1, 2, 4 };
+    unsigned a, i;
+    if (((mask & 3u) != 1u && (mask & 3u) != 2u) ||
+        (((mask >> 2) & 3u) != 1u && ((mask >> 2) & 3u) != 2u) ||
+        (((mask >> 4) & 3u) != 1u && ((mask >> 4) & 3u) != 2u))
+        return 0;
+    /* the corner on all three back faces (vdi__box_faces: bit 0 is cx = 0,
+     * bit 2 cy = 1, bit 4 cz = 0) */
+    a = ((mask & 1u) ? 0u : 1u) | ((mask & 4u) ? 2u : 0u) | ((mask & 16u) ? 0u : 4u);
+    for (i = 0; i < VDI__INDICES_PER_HEXAGON; i++)
+        out[i] = (uint8_t)(a ^ tri[i]);
+    return VDI__INDICES_PER_HEXAGON;
+}
+
+/* The corner numbers of the triangles drawn for a box whose back faces are
+ * mask: its silhouette hexagon when it shows one face of each pair, else
+ * the back faces themselves. Returns how many (a multiple of 3). */
+static unsigned box_corners(unsigned mask, uint8_t out[VDI__MAX_INDICES_PER_BOX])
+{
+    unsigned f, n = vdi__box_silhouette(mask, out);
+    if (n)
+        return n;
+    for (f = 0; f < 6; f++) {
+        const uint8_t *q = vdi__box_faces[f];
+        if (!((mask >> f) & 1u))
+            continue;
+        out[n] = q[0]; out[n + 1] = q[1]; out[n + 2] = q[2];
+        out[n + 3] = q[0]; out[n + 4] = q[2]; out[n + 5] = q[3];
+        n += VDI__INDICES_PER_FACE;
+    }
+    return n;
+}
+
+/* The triangles of one box whose back faces are mask. */
 static void emit(writer *w, uint64_t box, unsigned mask)
 {
-    unsigned f, cnt = 0;
-    for (f = 0; f < 6; f++)
-        cnt += (mask >> f) & 1u;
+    uint8_t c[VDI__MAX_INDICES_PER_BOX];
+    unsigned i, cnt = box_corners(mask, c);
     if (!cnt)
         return;
-    if (w->n + cnt * VDI__INDICES_PER_FACE > w->cap) {
-        w->n += cnt * VDI__INDICES_PER_FACE;   /* counted, not written */
+    if (w->n + cnt > w->cap) {
+        w->n += cnt;   /* counted, not written */
         return;
     }
     if (w->idx32) {
         uint32_t base = (uint32_t)(box * VDI__VERTICES_PER_BOX);
         uint32_t *o = w->idx32 + w->n;
-        for (f = 0; f < 6; f++) {
-            const uint8_t *q = vdi__box_faces[f];
-            if (!((mask >> f) & 1u))
-                continue;
-            o[0] = base + q[0]; o[1] = base + q[1]; o[2] = base + q[2];
-            o[3] = base + q[0]; o[4] = base + q[2]; o[5] = base + q[3];
-            o += VDI__INDICES_PER_FACE;
-        }
+        for (i = 0; i < cnt; i++)
+            o[i] = base + c[i];
     } else {
         uint32_t block = (uint32_t)(box / w->block_boxes);
         uint16_t base = (uint16_t)((box - (uint64_t)block * w->block_boxes) * VDI__VERTICES_PER_BOX);
@@ -159,18 +200,11 @@ static void emit(writer *w, uint64_t box, unsigned mask)
             r->first = w->n;
             r->count = 0;
         }
-        for (f = 0; f < 6; f++) {
-            const uint8_t *q = vdi__box_faces[f];
-            if (!((mask >> f) & 1u))
-                continue;
-            o[0] = (uint16_t)(base + q[0]); o[1] = (uint16_t)(base + q[1]);
-            o[2] = (uint16_t)(base + q[2]); o[3] = (uint16_t)(base + q[0]);
-            o[4] = (uint16_t)(base + q[2]); o[5] = (uint16_t)(base + q[3]);
-            o += VDI__INDICES_PER_FACE;
-        }
-        w->runs[w->nruns - 1].count += cnt * VDI__INDICES_PER_FACE;
+        for (i = 0; i < cnt; i++)
+            o[i] = (uint16_t)(base + c[i]);
+        w->runs[w->nruns - 1].count += cnt;
     }
-    w->n += cnt * VDI__INDICES_PER_FACE;
+    w->n += cnt;
 }
 
 /* The depth faces of a box that are back faces: front (bit 4) when the eye

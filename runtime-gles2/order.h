@@ -14,12 +14,20 @@
  * face f is a back face exactly when the eye K satisfies g_f(K) > 0. */
 extern const uint8_t vdi__box_faces[6][4];
 #define VDI__INDICES_PER_FACE 6u
+#define VDI__INDICES_PER_HEXAGON 12u
 #define VDI__MAX_INDICES_PER_BOX 36u
 /* What the index arrays are first sized for: 3 back faces, the case of an
- * eye outside the box's three slabs (more only for boxes whose slabs hold
- * the eye, which grows the arrays once). */
-#define VDI__TYPICAL_INDICES_PER_BOX 18u
+ * eye outside the box's three slabs (drawn as the 12 indices of their
+ * silhouette hexagon; more only for boxes whose slabs hold the eye, which
+ * grows the arrays once). */
+#define VDI__TYPICAL_INDICES_PER_BOX 12u
 #define VDI__VERTICES_PER_BOX 8u
+
+/* A box showing one face of each pair (mask of back faces as above) is
+ * drawn as the 4 triangles of its silhouette hexagon: writes their 12
+ * corner numbers and returns 12; returns 0 for any other mask (those boxes
+ * are drawn as their back faces, 2 triangles each). */
+unsigned vdi__box_silhouette(unsigned mask, uint8_t out[VDI__INDICES_PER_HEXAGON]);
 
 /* What the order of one view depends on. */
 typedef struct vdi__order_key {

@@ -1,12 +1,14 @@
 // box.frag -- opacity-corrected compositing of one back-face fragment of a
 // frustum (paper Alg. 2, Eq. 6), GLSL ES 1.00. Defines as in box.vert.
-// The fragment P lies on a back face of the box dilated by a small margin
-// (box.vert), so that every pixel centre whose ray meets the exact box gets
-// a fragment whatever the rasterizer's sub-pixel snapping. Going back along
+// The fragment P lies on a back face or, for a box drawn as its silhouette
+// hexagon (order.c), on a triangle through its corners, of the box dilated
+// by a small margin (box.vert), so that every pixel centre whose ray meets
+// the exact box gets a fragment whatever the rasterizer's sub-pixel
+// snapping. P is any point of the ray in the dilated box. Going along
 // the view ray, X(u) = P + u V (V = E - P for a perspective camera, the
 // unit direction towards the viewer for an orthographic one), each exact
 // constraint g(X(u)) = g(P) + u g(V) (linear, so interpolated exactly) is
-// >= 0 on an interval of u; their intersection with [0, near plane] is the
+// >= 0 on an interval of u; their intersection, below the near plane, is the
 // piece [ulo, uhi] of the ray inside the box, in units of mu / |V| so that
 // it is O(1) (see box.vert). Then l / mu = (uhi - ulo) |V| / L and
 // kappa = 1 - (1 - alpha)^(l / mu) = 1 - exp2(log2(1 - alpha) l / mu)
@@ -54,7 +56,10 @@ void main()
     vec3 hi3 = min(rlo + VDI_BIG * (1.0 - nlo), rhi + VDI_BIG * (1.0 - nhi));
     vec3 lo3 = max(-rlo - VDI_BIG * nlo, -rhi - VDI_BIG * nhi);
     float uhi = min(min(min(hi3.x, hi3.y), hi3.z), umax);
-    float ulo = max(max(max(lo3.x, lo3.y), lo3.z), 0.0);
+    // No lower bound at P: a fragment of a silhouette triangle (order.c)
+    // lies inside the box, and the ray's piece beyond it (u < 0) counts.
+    // Some pair of constraints always bounds u from below (V != 0).
+    float ulo = max(max(lo3.x, lo3.y), lo3.z);
     // l / mu, capped at 2048: with alpha >= 1/255 the exponent is then
     // below -11.6 (kappa within 3.2e-4 of its true value) and stays in
     // the fp16 range.

@@ -7,7 +7,8 @@
  *     2^-11 relative). Varyings are rounded to fp16 on entry.
  * Random boxes of a 64x48 perspective VDI seen from random perspective
  * cameras (0.3 to 4 radii from the centre, some inside), the fragment on a
- * back face of the dilated box (as rasterized), its ray through the box.
+ * back face of the dilated box (as rasterized) or, half of them, inside it
+ * (a silhouette triangle, order.c), its ray through the box.
  * It reports and bounds the error in kappa and in l / mu.
  *
  * Why mediump holds: every varying is a box-local quantity, O(1) at the
@@ -33,7 +34,7 @@ typedef struct varyings {
 #define FRAG_MODEL(NAME, T, EPS, BIG)                                                  \
     static double NAME(const varyings *v)                                              \
     {                                                                                  \
-        T plo[3], phi[3], vlo[3], vhi[3], hi = (T)(BIG), lo = (T)0.0f, umax, pe2, len; \
+        T plo[3], phi[3], vlo[3], vhi[3], hi = (T)(BIG), lo = (T)(-(BIG)), umax, pe2, len; \
         T lmu, kappa, e;                                                               \
         int i;                                                                         \
         for (i = 0; i < 3; i++) {                                                      \
@@ -215,6 +216,17 @@ int main(void)
                     }
                 if (face < 0)
                     continue;
+                /* half of the fragments: a point inside the dilated box
+                 * (beyond the near plane), where a triangle of a box drawn
+                 * as its silhouette hexagon (order.c) cuts through it */
+                if (rnd() < 0.5) {
+                    double te = dn;
+                    for (k = 0; k < 6; k++)
+                        if (g3[k] > 0.0)
+                            te = fmax(te, -g2[k] / g3[k]);
+                    if (te < tx)
+                        tx = te + (tx - te) * rnd();
+                }
                 for (k = 0; k < 4; k++)
                     qP[k] = qo[k] + tx * qd[k];
             }

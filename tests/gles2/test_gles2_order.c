@@ -16,7 +16,8 @@
  * other is drawn in back-to-front order; (2) compositing "over" in the draw
  * order gives the front-to-back composite of the exact sorted crossings.
  * Also: every box is drawn exactly once with exactly its back faces
- * (g_f(K) > 0), and the 16-bit runs give the same stream as the 32-bit
+ * (g_f(K) > 0), as their silhouette hexagon when they are one face of each
+ * pair (a triangulation of it, checked edge by edge), and the 16-bit runs give the same stream as the 32-bit
  * one with every index inside its block. */
 #include "order.h"
 
@@ -229,32 +230,96 @@ static uint32_t *rows_buf, *cols_buf, *idx32;
 static uint16_t *idx16;
 static vdi__run *runs;
 
-/* Boxes of a stream in draw order: each face is 6 indices of one box. */
-static uint64_t stream_boxes(const uint32_t *idx, uint64_t n, uint64_t *seq, unsigned *mask)
+/* Whether the 12 corner numbers c are 4 triangles tiling the silhouette
+ * hexagon of the corners other than a and 7 - a (what a box showing one
+ * face of each pair is drawn as): every corner of the six used, a and 7 - a
+ * unused, no degenerate triangle, each of the hexagon's 6 edges (box edges
+ * not touching a or 7 - a) used once and any other edge twice (a
+ * triangulated disc: 6 vertices, 9 edges, 4 triangles). */
+static int hexagon_of(const uint32_t *c, unsigned a)
 {
-    uint64_t j, m = 0;
-    for (j = 0; j < n; j += VDI__INDICES_PER_FACE) {
-        uint64_t box = idx[j] / VDI__VERTICES_PER_BOX;
-        unsigned f, c;
+    unsigned use[8][8], i, j, t;
+    memset(use, 0, sizeof use);
+    for (t = 0; t < 4; t++)
+        for (i = 0; i < 3; i++) {
+            unsigned u = c[3 * t + i], v = c[3 * t + (i + 1) % 3];
+            if (u == v || u == a || u == 7u - a)
+                return 0;
+            use[u < v ? u : v][u < v ? v : u]++;
+        }
+    for (i = 0; i < 8; i++)
+        for (j = i + 1; j < 8; j++) {
+            unsigned d = i ^ j;
+            int boundary = (d == 1u || d == 2u || d == 4u) && i != a && j != a &&
+                           i != 7u - a && j != 7u - a;
+            if (use[i][j] != (boundary ? 1u : (use[i][j] ? 2u : 0u)))
+                return 0;
+        }
+    return 1;
+}
+
+/* The back-face mask of a box that shows one face of each pair, its back
+ * faces meeting at corner a (vdi__box_faces: face 0 has cx = 0, face 2
+ * cy = 1, face 4 cz = 0). */
+static unsigned corner_mask(unsigned a)
+{
+    return ((a & 1u) ? 2u : 1u) | ((a & 2u) ? 4u : 8u) | ((a & 4u) ? 32u : 16u);
+}
+
+/* Boxes of a stream in draw order, and what each is drawn as: the quads of
+ * 6 indices of its faces (bit f of mask), or 12 indices of a silhouette
+ * hexagon (hex: 1 + the lower of the two unused corners a, 7 - a, the
+ * corner its back faces meet at seen from one side or the other: the
+ * same outline). Anything else sets bit 6 (fails every check). */
+static uint64_t stream_boxes(const uint32_t *idx, uint64_t n, uint64_t *seq, unsigned *mask,
+                             unsigned *hex)
+{
+    uint64_t j = 0, m = 0;
+    while (j < n) {
+        uint64_t box = idx[j] / VDI__VERTICES_PER_BOX, e = j, g;
+        uint32_t c[VDI__MAX_INDICES_PER_BOX];
+        unsigned a;
+        while (e < n && idx[e] / VDI__VERTICES_PER_BOX == box && e - j < VDI__MAX_INDICES_PER_BOX)
+            e++;
         if (m == 0 || seq[m - 1] != box)
             seq[m++] = box;
-        /* which face: the quad whose corners these are */
-        for (f = 0; f < 6; f++) {
-            int same = 1;
-            for (c = 0; c < 6; c++) {
-                static const int tri[6] = { 0, 1, 2, 0, 2, 3 };
-                if (idx[j + c] != box * VDI__VERTICES_PER_BOX + vdi__box_faces[f][tri[c]])
-                    same = 0;
-            }
-            if (same)
-                mask[box] |= 1u << f;
+        for (g = j; g < e; g++)
+            c[g - j] = (uint32_t)(idx[g] - box * VDI__VERTICES_PER_BOX);
+        if (e - j == VDI__INDICES_PER_HEXAGON)
+            for (a = 0; a < 4; a++)
+                if (hexagon_of(c, a))
+                    hex[box] = 1u + a;
+        if (hex[box]) {
+            j = e;
+            continue;
         }
+        if ((e - j) % VDI__INDICES_PER_FACE)
+            mask[box] |= 64u;
+        /* which faces: the quads whose corners these are */
+        for (g = j; g + VDI__INDICES_PER_FACE <= e; g += VDI__INDICES_PER_FACE) {
+            unsigned f, k, found = 0;
+            for (f = 0; f < 6; f++) {
+                int same = 1;
+                for (k = 0; k < 6; k++) {
+                    static const int tri[6] = { 0, 1, 2, 0, 2, 3 };
+                    if (c[g - j + k] != vdi__box_faces[f][tri[k]])
+                        same = 0;
+                }
+                if (same) {
+                    mask[box] |= 1u << f;
+                    found = 1;
+                }
+            }
+            if (!found)
+                mask[box] |= 64u;
+        }
+        j = e;
     }
     return m;
 }
 
 static uint64_t *seq_buf;
-static unsigned *mask_buf;
+static unsigned *mask_buf, *hex_buf;
 
 /* Builds the order for eye k; checks that every box is drawn once, with
  * exactly its back faces (g_f(K) > 0), and the 16-bit runs. */
@@ -269,14 +334,15 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
     /* a too small array reports the size it needs */
     n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          s->n ? 1 : 0, block_boxes, NULL, NULL);
-    CHECK(n % VDI__INDICES_PER_FACE == 0, "%s: the size needed is not whole faces", what);
+    CHECK(n % 3u == 0, "%s: the size needed is not whole triangles", what);
     n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          cap, block_boxes, NULL, NULL);
     for (j = 0; j < s->n; j++) {
         pos[j] = UINT64_MAX;
         mask_buf[j] = 0;
+        hex_buf[j] = 0;
     }
-    m = stream_boxes(idx32, n, seq_buf, mask_buf);
+    m = stream_boxes(idx32, n, seq_buf, mask_buf, hex_buf);
     for (j = 0; j < m; j++) {
         CHECK(seq_buf[j] < s->n && pos[seq_buf[j]] == UINT64_MAX,
               "%s: box %llu drawn twice or out of range", what, (unsigned long long)seq_buf[j]);
@@ -294,9 +360,23 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
                 edge |= (fabs(g[f]) <= 1e-9 * (1.0 + fabs(k[0]) + fabs(k[1]) + fabs(k[2]))
                              ? 1u : 0u) << f;
             }
-            CHECK((mask_buf[i] & ~edge) == (want & ~edge),
-                  "%s: box %llu has faces 0x%x, its back faces are 0x%x", what,
-                  (unsigned long long)i, mask_buf[i], want);
+            if (hex_buf[i]) {
+                /* its silhouette: back faces one of each pair, meeting at
+                 * an unused corner (edge-on faces either way) */
+                unsigned a = hex_buf[i] - 1u;
+                CHECK((corner_mask(a) & ~edge) == (want & ~edge) ||
+                          (corner_mask(7u - a) & ~edge) == (want & ~edge),
+                      "%s: box %llu is drawn as the hexagon without corners %u and %u, "
+                      "its back faces are 0x%x", what, (unsigned long long)i, a, 7u - a, want);
+            } else {
+                CHECK((mask_buf[i] & ~edge) == (want & ~edge),
+                      "%s: box %llu has faces 0x%x, its back faces are 0x%x", what,
+                      (unsigned long long)i, mask_buf[i], want);
+                /* one face of each pair (not edge-on) is drawn as a hexagon */
+                CHECK(edge || !vdi__box_silhouette(want, (uint8_t[VDI__INDICES_PER_HEXAGON]){ 0 }),
+                      "%s: box %llu shows 3 faces 0x%x, not drawn as its silhouette", what,
+                      (unsigned long long)i, want);
+            }
             /* a box with no back face is seen edge-on only: not drawn */
             if (!want)
                 pos[i] = 0;
@@ -408,6 +488,7 @@ static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
     idx16 = calloc((size_t)s.n * VDI__MAX_INDICES_PER_BOX + 1, sizeof *idx16);
     seq_buf = calloc((size_t)s.n + 1, sizeof *seq_buf);
     mask_buf = calloc((size_t)s.n + 1, sizeof *mask_buf);
+    hex_buf = calloc((size_t)s.n + 1, sizeof *hex_buf);
     runs = calloc((size_t)vdi__order_max_runs(s.n, (uint64_t)w * h, 3) + 1, sizeof *runs);
     for (pose = 0; pose < poses; pose++) {
         int kind = pose % 7, r;
@@ -449,6 +530,7 @@ static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
     free(idx16);
     free(seq_buf);
     free(mask_buf);
+    free(hex_buf);
     free(runs);
     return multi;
 }
