@@ -1,7 +1,8 @@
 /* write.c — the writer (spec §3–§10): picks the smallest lossless layout,
- * encodes every present tile with the smaller of filter 0 and filter 1
- * (stored when zlib does not shrink), and writes to memory, a FILE* or a
- * path through a temporary file that is renamed on success. */
+ * encodes every present tile with the filter that deflates smaller (chosen
+ * by an estimate, tile.c; stored when zlib does not shrink), and writes to
+ * memory, a FILE* or a path through a temporary file that is renamed on
+ * success. */
 #include "internal.h"
 
 #include <errno.h>
