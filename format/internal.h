@@ -129,6 +129,9 @@ vdi_result vdi__head_decode(const vdi__ctx *c, const unsigned char *p,
                             const vdi_limits *lim, vdi__head *out);
 /* Semantic header rules (R-0206..R-0212). */
 vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h);
+/* R-0409/R-0410: offsets[0] == 0, offsets[pixels] == count, monotonic,
+ * lists of at most 65535 (validate.c; the writer's memory-safety check). */
+vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t pixels);
 
 /* ---- tiles (tile.c, spec §9, §10) -------------------------------------- */
 

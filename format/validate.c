@@ -60,11 +60,35 @@ static vdi_result check_lists_f(const vdi__ctx *c, const vdi_image *img,
     return VDI_OK;
 }
 
+/* R-0409, R-0410 on the offsets table, before anything is read through
+ * it: the writer runs this even when the semantic check is off. */
+vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t pixels)
+{
+    uint64_t p;
+    if (img->offsets[0] != 0 || img->offsets[pixels] != img->count)
+        return vdi__fail(c, VDI_ERR_INVALID, "R-0409", -1, -1,
+                         "offsets table: first %llu, last %llu, count %llu",
+                         (unsigned long long)img->offsets[0],
+                         (unsigned long long)img->offsets[pixels],
+                         (unsigned long long)img->count);
+    for (p = 0; p < pixels; p++) {
+        if (img->offsets[p + 1] < img->offsets[p])
+            return vdi__fail(c, VDI_ERR_INVALID, "R-0409", -1, (int64_t)p,
+                             "offsets decrease at pixel %llu", (unsigned long long)p);
+        if (img->offsets[p + 1] - img->offsets[p] > 65535u)
+            return vdi__fail(c, VDI_ERR_INVALID, "R-0410", -1, (int64_t)p,
+                             "pixel %llu: %llu supersegments, at most 65535",
+                             (unsigned long long)p,
+                             (unsigned long long)(img->offsets[p + 1] - img->offsets[p]));
+    }
+    return VDI_OK;
+}
+
 vdi_result vdi_validate(const vdi_image *img, vdi_error *err)
 {
     vdi__ctx c;
     vdi_header h;
-    uint64_t pixels, p;
+    uint64_t pixels;
     size_t i, j;
     vdi_result r;
 
@@ -80,22 +104,9 @@ vdi_result vdi_validate(const vdi_image *img, vdi_error *err)
     if (r != VDI_OK)
         return r;
     pixels = (uint64_t)h.width * h.height;
-    if (img->offsets[0] != 0 || img->offsets[pixels] != img->count)
-        return vdi__fail(&c, VDI_ERR_INVALID, "R-0409", -1, -1,
-                         "offsets table: first %llu, last %llu, count %llu",
-                         (unsigned long long)img->offsets[0],
-                         (unsigned long long)img->offsets[pixels],
-                         (unsigned long long)img->count);
-    for (p = 0; p < pixels; p++) {
-        if (img->offsets[p + 1] < img->offsets[p])
-            return vdi__fail(&c, VDI_ERR_INVALID, "R-0409", -1, (int64_t)p,
-                             "offsets decrease at pixel %llu", (unsigned long long)p);
-        if (img->offsets[p + 1] - img->offsets[p] > 65535u)
-            return vdi__fail(&c, VDI_ERR_INVALID, "R-0410", -1, (int64_t)p,
-                             "pixel %llu: %llu supersegments, at most 65535",
-                             (unsigned long long)p,
-                             (unsigned long long)(img->offsets[p + 1] - img->offsets[p]));
-    }
+    r = vdi__offsets_check(&c, img, pixels);
+    if (r != VDI_OK)
+        return r;
     if (img->count && !img->qseg && !img->seg)
         return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "no segment arrays");
     r = img->qseg ? check_lists_q(&c, img, pixels) : check_lists_f(&c, img, pixels);

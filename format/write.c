@@ -59,31 +59,6 @@ static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img, vdi__buf *ou
     return ok ? VDI_OK : vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "meta: out of memory");
 }
 
-/* Offsets must describe the segment arrays before anything is read through
- * them (memory safety, even when the semantic check is off). */
-static vdi_result check_offsets(const vdi__ctx *c, const vdi_image *img,
-                                uint64_t pixels)
-{
-    uint64_t p;
-    if (img->offsets[0] != 0 || img->offsets[pixels] != img->count)
-        return vdi__fail(c, VDI_ERR_INVALID, "R-0409", -1, -1,
-                         "offsets[0] = %llu and offsets[W*H] = %llu, count %llu",
-                         (unsigned long long)img->offsets[0],
-                         (unsigned long long)img->offsets[pixels],
-                         (unsigned long long)img->count);
-    for (p = 0; p < pixels; p++) {
-        if (img->offsets[p + 1] < img->offsets[p])
-            return vdi__fail(c, VDI_ERR_INVALID, "R-0409", -1, (int64_t)p,
-                             "offsets decrease at pixel %llu", (unsigned long long)p);
-        if (img->offsets[p + 1] - img->offsets[p] > 65535u)
-            return vdi__fail(c, VDI_ERR_INVALID, "R-0410", -1, (int64_t)p,
-                             "list of pixel %llu has %llu supersegments (max 65535)",
-                             (unsigned long long)p,
-                             (unsigned long long)(img->offsets[p + 1] - img->offsets[p]));
-    }
-    return VDI_OK;
-}
-
 vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
                           int check, vdi__buf *out, vdi_error *err)
 {
@@ -125,7 +100,9 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
                          "tile size %ux%u outside 1..4096", hd.h.tile_width,
                          hd.h.tile_height);
     pixels = (uint64_t)hd.h.width * hd.h.height;
-    r = check_offsets(&c, img, pixels);
+    /* Offsets must describe the segment arrays before anything is read
+     * through them (memory safety, even when the semantic check is off). */
+    r = vdi__offsets_check(&c, img, pixels);
     if (r != VDI_OK)
         return r;
     q = img->qseg;
