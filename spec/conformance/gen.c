@@ -265,21 +265,6 @@ static vdi_image *smooth(uint32_t w, uint32_t h, uint32_t t)
     return img;
 }
 
-static uint32_t layout_of(const vdi_image *img)
-{
-    uint32_t l = VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS;
-    uint64_t p, e;
-    for (p = 0; p < (uint64_t)img->h.width * img->h.height; p++)
-        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++) {
-            const vdi_qsegment *q = &img->qseg[e];
-            if (q->r != q->g || q->g != q->b)
-                l &= ~VDI_LAYOUT_GREY;
-            if (e > img->offsets[p] && q[-1].back != q->front)
-                l &= ~VDI_LAYOUT_CONTIGUOUS;
-        }
-    return l;
-}
-
 static void valid_random(const char *name, uint32_t w, uint32_t h, uint32_t t, int kind,
                          uint32_t maxlen, uint64_t seed, int level)
 {
@@ -288,7 +273,7 @@ static void valid_random(const char *name, uint32_t w, uint32_t h, uint32_t t, i
     vdi_image_set_meta(img, "generator", "spec/conformance/gen.c");
     vdi_image_set_meta(img, "gamma", "0.02");
     build(img, level, 0, 1, &g);
-    emit_valid(name, img, layout_of(img), &g, 1);
+    emit_valid(name, img, tu_layout(img), &g, 1);
     release(&g);
     vdi_image_destroy(img);
 }
@@ -916,16 +901,16 @@ int main(int argc, char **argv)
     build(img, 0, 0, 1, &base);
     if (base.c[find(&base, "TILE", 0)].d[4] != 1)
         die("the base tile must be zlib-compressed");
-    emit_valid("valid_smooth.vdi", img, layout_of(img), &base, 1);
+    emit_valid("valid_smooth.vdi", img, tu_layout(img), &base, 1);
     build(img, VDI_LEVEL_STORE, 0, 1, &stored);
-    emit_valid("valid_stored.vdi", img, layout_of(img), &stored, 0);
+    emit_valid("valid_stored.vdi", img, tu_layout(img), &stored, 0);
     build(img, 0, 1, 1, &g);
     {
         vdi_meta *keep = img->meta;
         size_t kc = img->meta_count;
         img->meta = NULL;
         img->meta_count = 0;
-        emit_valid("valid_no_meta.vdi", img, layout_of(img), &g, 0);
+        emit_valid("valid_no_meta.vdi", img, tu_layout(img), &g, 0);
         img->meta = keep;
         img->meta_count = kc;
     }
@@ -941,7 +926,7 @@ int main(int argc, char **argv)
         parse(b, n, &g);
         free(b);
     }
-    emit_valid("valid_unknown_ancillary_chunks.vdi", img, layout_of(img), &g, 0);
+    emit_valid("valid_unknown_ancillary_chunks.vdi", img, tu_layout(img), &g, 0);
     release(&g);
 
     valid_random("valid_rgba.vdi", 24, 20, 8, TU_RGBA, 4, 10, 0);
@@ -963,7 +948,7 @@ int main(int argc, char **argv)
         one->qseg[1].front = 300; one->qseg[1].back = 65535;
         one->qseg[1].r = 0; one->qseg[1].g = 0; one->qseg[1].b = 255; one->qseg[1].a = 255;
         build(one, 0, 1, 1, &g1);
-        emit_valid("valid_1x1.vdi", one, layout_of(one), &g1, 1);
+        emit_valid("valid_1x1.vdi", one, tu_layout(one), &g1, 1);
         vdi_image_create(&h, NULL, &empty);
         build(empty, 0, 1, 1, &ge);
         emit_valid("valid_1x1_empty.vdi", empty, VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS,

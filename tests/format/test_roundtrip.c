@@ -20,22 +20,6 @@ static void same_image(const vdi_image *a, const vdi_image *b)
     TU_CHECK(a->h.projection == b->h.projection);
 }
 
-/* The smallest lossless layout, computed independently of the writer. */
-static uint32_t expected_layout(const vdi_image *img)
-{
-    uint32_t l = VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS;
-    uint64_t p, e, pixels = (uint64_t)img->h.width * img->h.height;
-    for (p = 0; p < pixels; p++)
-        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++) {
-            const vdi_qsegment *q = &img->qseg[e];
-            if (q->r != q->g || q->g != q->b)
-                l &= ~VDI_LAYOUT_GREY;
-            if (e > img->offsets[p] && q[-1].back != q->front)
-                l &= ~VDI_LAYOUT_CONTIGUOUS;
-        }
-    return l;
-}
-
 /* Tile access must give the same lists as the whole-image read. */
 static void check_tiles(const unsigned char *data, size_t size, const vdi_image *img)
 {
@@ -96,7 +80,7 @@ static void roundtrip(vdi_image *src, int kind, int level)
         exit(1);
     }
     same_image(src, back);
-    TU_CHECK(back->h.layout == expected_layout(src));
+    TU_CHECK(back->h.layout == tu_layout(src));
     /* The generator's kind is a lower bound (random data may be more). */
     TU_CHECK(!(kind & TU_GREY) || (back->h.layout & VDI_LAYOUT_GREY));
     TU_CHECK(!(kind & TU_CONTIG) || (back->h.layout & VDI_LAYOUT_CONTIGUOUS));

@@ -74,6 +74,23 @@ static inline vdi_image *tu_random(uint32_t w, uint32_t hh, uint32_t tw, uint32_
     return img;
 }
 
+/* The layout the writer must pick for img's codes (spec §5.4), computed
+ * here independently of format/write.c. */
+static inline uint32_t tu_layout(const vdi_image *img)
+{
+    uint32_t l = VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS;
+    uint64_t p, e, pixels = (uint64_t)img->h.width * img->h.height;
+    for (p = 0; p < pixels; p++)
+        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++) {
+            const vdi_qsegment *q = &img->qseg[e];
+            if (q->r != q->g || q->g != q->b)
+                l &= ~VDI_LAYOUT_GREY;
+            if (e > img->offsets[p] && q[-1].back != q->front)
+                l &= ~VDI_LAYOUT_CONTIGUOUS;
+        }
+    return l;
+}
+
 /* Reads a whole file (malloc). 0 on success. */
 static inline int tu_slurp(const char *path, unsigned char **data, size_t *size)
 {
