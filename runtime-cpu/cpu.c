@@ -115,14 +115,6 @@ struct vdi_cpu_renderer {
 
 /* ---- small helpers ------------------------------------------------------ */
 
-static void xform(const double m[16], double x, double y, double z, double w,
-                  double out[4])
-{
-    int r;
-    for (r = 0; r < 4; r++)
-        out[r] = m[r] * x + m[4 + r] * y + m[8 + r] * z + m[12 + r] * w;
-}
-
 static float clamp01f(float v)
 {
     if (!(v > 0.0f))
@@ -180,11 +172,12 @@ static double kappa(double alpha, double lg, double l, double mu)
  * rigid view matrix, and 1 for an orthographic camera. 0 if degenerate. */
 static double inv_cos(const vdi_cpu_renderer *r, uint64_t p)
 {
-    double A[3], u[3], len, e[4], c;
+    double A[3], u[4], len, e[4], c;
     if (!vdi_pixel_ray(r->invM, r->gw, r->gh, (uint32_t)(p % r->gw), (uint32_t)(p / r->gw),
                        A, u, &len))
         return 0.0;
-    xform(r->view, u[0], u[1], u[2], 0.0, e);
+    u[3] = 0.0;
+    vdi_mat4_transform(r->view, u, e);
     c = fabs(e[2]);
     return c > 0.0 ? 1.0 / c : 0.0;
 }
@@ -690,17 +683,19 @@ static void walk(worker *wk, ray *ry, uint32_t unit, long x0, long x1, long y0, 
 static void trace(worker *wk, uint32_t x, uint32_t y, float *outp)
 {
     const vdi_cpu_renderer *r = wk->r;
-    double A[3], u[3], len, e0[4], eu[4], lo, hi, pad, Xl, Xh, Yl, Yh;
+    double A[4], u[4], len, e0[4], eu[4], lo, hi, pad, Xl, Xh, Yl, Yh;
     const double *c0, *cu;
     ray ry;
 
     outp[0] = outp[1] = outp[2] = outp[3] = 0.0f;
     if (!r->any || !vdi_pixel_ray(r->inv, r->w, r->h, x, y, A, u, &len))
         return;
-    xform(r->M, A[0], A[1], A[2], 1.0, ry.c0);
-    xform(r->M, u[0], u[1], u[2], 0.0, ry.cu);
-    xform(r->view, A[0], A[1], A[2], 1.0, e0);
-    xform(r->view, u[0], u[1], u[2], 0.0, eu);
+    A[3] = 1.0;   /* a point */
+    u[3] = 0.0;   /* a direction */
+    vdi_mat4_transform(r->M, A, ry.c0);
+    vdi_mat4_transform(r->M, u, ry.cu);
+    vdi_mat4_transform(r->view, A, e0);
+    vdi_mat4_transform(r->view, u, eu);
     ry.d0 = -e0[2];
     ry.dd = -eu[2];
     ry.C[0] = ry.C[1] = ry.C[2] = 0.0;
