@@ -1,6 +1,17 @@
 /* vdi_image.h — RGB images for the tools and tests: PNG I/O through libpng,
  * compositing a float RGBA image over a background, and the image metrics of
- * ../shared/CLI.md (`vdi diff`). Internal to the project (not installed). */
+ * ../shared/CLI.md (`vdi diff`). Internal to the project (not installed).
+ *
+ * How to use it
+ *   vdi_rgb8_alloc(&img, w, h);                      an 8-bit RGB image
+ *   vdi_rgba_to_rgb8(rgba, w, h, NULL, &img);        a renderer's output, over black
+ *   vdi_png_write("out.png", &img);                  or vdi_png_read()
+ *   vdi_metrics_compute(&a, &b, &m);                 rmse, psnr, ssim, max_abs
+ *   vdi_rgb8_free(&img);
+ *
+ * Every call returns a vdi_img_result (vdi_img_result_string() names it);
+ * the library never prints, exits or asserts, and PNG sizes are checked
+ * against VDI_IMG_MAX_DIM and size_t before anything is allocated. */
 #ifndef VDI_IMAGE_H
 #define VDI_IMAGE_H
 
