@@ -142,6 +142,8 @@ typedef struct results {
     char skipped[4][1200];
     int nskipped;
     int gl_warm;   /* a first, untimed GLES2 load was made */
+    const double *subset;   /* the angles every config has (aggregate) */
+    int nsubset;
 } results;
 
 static int grow(void **p, size_t *cap, size_t n, size_t elem)
@@ -955,41 +957,57 @@ typedef struct agg {
     int n;
 } agg;
 
-/* Medians of the times over the views, means of the errors. */
+/* Over the views of one VDI at the angles every config has (the subset:
+ * so that the gamma sweep, K and budget compare alike): medians of the
+ * times, means of the errors. */
 static void aggregate(const results *res, size_t vi, agg *g)
 {
     double fr[BENCH_MAX_ANGLES], or_[BENCH_MAX_ANGLES], cp[BENCH_MAX_ANGLES];
     double gt[BENCH_MAX_ANGLES], sg[BENCH_MAX_ANGLES], sc[BENCH_MAX_ANGLES];
     double sp[BENCH_MAX_ANGLES];
-    size_t first, n = views_of(res, vi, &first), i;
+    size_t first, m = views_of(res, vi, &first), i;
+    int n = 0, j;
     memset(g, 0, sizeof *g);
-    if (n > BENCH_MAX_ANGLES)
-        n = BENCH_MAX_ANGLES;
-    for (i = 0; i < n; i++) {
+    for (i = 0; i < m && n < BENCH_MAX_ANGLES; i++) {
         const view_row *w = &res->w[first + i];
-        fr[i] = w->frame_ms;
-        or_[i] = w->order_ms;
-        cp[i] = w->cpu_ms;
-        gt[i] = w->gt_ms;
-        sg[i] = w->frame_ms > 0 ? w->gt_ms / w->frame_ms : 0;
-        sc[i] = w->cpu_ms > 0 ? w->gt_ms / w->cpu_ms : 0;
-        sp[i] = w->frame_proc > 0 ? w->gt_proc / w->frame_proc : 0;
-        g->psnr_gl += w->gl.psnr / (double)n;
-        g->ssim_gl += w->gl.ssim / (double)n;
-        g->rmse_gl += w->gl.rmse / (double)n;
-        g->psnr_cpu += w->cpu.psnr / (double)n;
-        g->rmse_cpu += w->cpu.rmse / (double)n;
-        g->psnr_flt += w->flt.psnr / (double)n;
-        g->rmse_flt += w->flt.rmse / (double)n;
+        int in = 0;
+        for (j = 0; j < res->nsubset; j++)
+            in |= w->angle == res->subset[j];
+        if (!in)
+            continue;
+        fr[n] = w->frame_ms;
+        or_[n] = w->order_ms;
+        cp[n] = w->cpu_ms;
+        gt[n] = w->gt_ms;
+        sg[n] = w->frame_ms > 0 ? w->gt_ms / w->frame_ms : 0;
+        sc[n] = w->cpu_ms > 0 ? w->gt_ms / w->cpu_ms : 0;
+        sp[n] = w->frame_proc > 0 ? w->gt_proc / w->frame_proc : 0;
+        g->psnr_gl += w->gl.psnr;
+        g->ssim_gl += w->gl.ssim;
+        g->rmse_gl += w->gl.rmse;
+        g->psnr_cpu += w->cpu.psnr;
+        g->rmse_cpu += w->cpu.rmse;
+        g->psnr_flt += w->flt.psnr;
+        g->rmse_flt += w->flt.rmse;
+        n++;
     }
-    g->n = (int)n;
-    g->frame_ms = cli_median(fr, (int)n);
-    g->order_ms = cli_median(or_, (int)n);
-    g->cpu_ms = cli_median(cp, (int)n);
-    g->gt_ms = cli_median(gt, (int)n);
-    g->speed_gl = cli_median(sg, (int)n);
-    g->speed_cpu = cli_median(sc, (int)n);
-    g->speed_gl_proc = cli_median(sp, (int)n);
+    g->n = n;
+    if (n == 0)
+        return;
+    g->psnr_gl /= n;
+    g->ssim_gl /= n;
+    g->rmse_gl /= n;
+    g->psnr_cpu /= n;
+    g->rmse_cpu /= n;
+    g->psnr_flt /= n;
+    g->rmse_flt /= n;
+    g->frame_ms = cli_median(fr, n);
+    g->order_ms = cli_median(or_, n);
+    g->cpu_ms = cli_median(cp, n);
+    g->gt_ms = cli_median(gt, n);
+    g->speed_gl = cli_median(sg, n);
+    g->speed_cpu = cli_median(sc, n);
+    g->speed_gl_proc = cli_median(sp, n);
 }
 
 static const view_row *view_at(const results *res, size_t vi, double angle)
@@ -1363,11 +1381,13 @@ static void psnr_cell(FILE *f, const results *res, size_t vi, double angle)
 }
 
 /* The config of set s and kind k with the best mean GLES2 PSNR, and the
- * cheapest (median frame ms) within 1 dB of it. */
+ * one with the fewest supersegments within 1 dB of it (a count, not a
+ * time: deterministic, and what the GLES2 frame and the file grow with). */
 static void best_of(const results *res, int s, cfg_kind k, long *best, long *knee)
 {
     size_t i;
-    double bp = -1e9, kt = 1e300;
+    double bp = -1e9;
+    uint64_t kt = UINT64_MAX;
     agg g;
     *best = *knee = -1;
     for (i = 0; i < res->nv; i++) {
@@ -1383,8 +1403,8 @@ static void best_of(const results *res, int s, cfg_kind k, long *best, long *kne
         if (res->v[i].set != s || res->v[i].cfg.kind != k)
             continue;
         aggregate(res, i, &g);
-        if (g.n && g.psnr_gl >= bp - 1.0 && g.frame_ms < kt) {
-            kt = g.frame_ms;
+        if (g.n && g.psnr_gl >= bp - 1.0 && res->v[i].ss < kt) {
+            kt = res->v[i].ss;
             *knee = (long)i;
         }
     }
@@ -1482,9 +1502,13 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
     for (i = 0; i < (size_t)res->nskipped; i++)
         fprintf(f, "Skipped: %s\n\n", res->skipped[i]);
 
-    fprintf(f, "## Results\n\n"
-               "Times: medians over the config's angles; PSNR: GLES2 against the raycast "
-               "(dB); mean PSNR / SSIM over the config's angles; speed-up: raycast ms / "
+    fprintf(f, "## Results\n\nTimes are medians and *mean PSNR* / *mean SSIM* means over the "
+               "angles every config has,");
+    for (a = 0; a < p->nsubset; a++)
+        fprintf(f, " %g°", p->subset[a]);
+    fprintf(f, " (so that the γ sweep, K and budget compare alike; every angle of the γ "
+               "sweep is in points.csv and the plots). PSNR: GLES2 against the raycast "
+               "(dB); speed-up: raycast ms / "
                "GLES2 frame ms. *overhead* and *speed-up* are given twice: wall clock / "
                "process CPU time (all threads; the work done, which the other load on a "
                "shared machine disturbs far less).\n\n"
@@ -1512,7 +1536,7 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
         psnr_cell(f, res, i, 90);
         fprintf(f, " %.2f | %.4f |\n", g.psnr_gl, g.ssim_gl);
     }
-    fprintf(f, "\n### Where the error comes from (gamma sweep, mean RMSE over all angles)\n\n"
+    fprintf(f, "\n### Where the error comes from (γ sweep, mean RMSE over the same angles)\n\n"
                "| dataset | γ | CPU on floats | CPU on codes | GLES2 |\n"
                "| --- | ---: | ---: | ---: | ---: |\n");
     for (i = 0; i < res->nv; i++) {
@@ -1524,9 +1548,10 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
                 res->v[i].cfg.gamma, g.rmse_flt, g.rmse_cpu, g.rmse_gl);
     }
     fprintf(f, "\n### Best γ and K per dataset\n\n"
-               "*best*: the highest mean GLES2 PSNR of its kind; *cheapest within 1 dB*: "
-               "the lowest median frame time whose mean PSNR is within 1 dB of that "
-               "(K and budget are compared over their own, smaller set of angles).\n\n");
+               "*best*: the highest mean GLES2 PSNR of its kind; *fewest supersegments "
+               "within 1 dB*: the smallest VDI whose mean PSNR is within 1 dB of that (a "
+               "count rather than a time, since counts are exact and the frame time and "
+               "the file grow with them). Means over the angles above.\n\n");
     for (si = 0; si < nids; si++) {
         int k;
         fprintf(f, "- **%s**\n", p->sets[ids[si]].name);
@@ -1537,7 +1562,7 @@ static int write_summary(const plan *p, const results *res, const char *dir, con
                 continue;
             fprintf(f, "  - %s sweep: best ", kind_names[k]);
             describe(f, res, best);
-            fprintf(f, "; cheapest within 1 dB ");
+            fprintf(f, "; fewest supersegments within 1 dB ");
             describe(f, res, knee);
             fprintf(f, "\n");
         }
@@ -1749,6 +1774,8 @@ int cmd_bench(int argc, char **argv)
         p.ref_gamma = 0.03;
     }
     memset(&res, 0, sizeof res);
+    res.subset = p.subset;
+    res.nsubset = p.nsubset;
     memset(&ri, 0, sizeof ri);
     if (mkdir_p(out) != 0)
         return cli_error(CLI_FAIL, CMD, "%s: cannot create: %s", out, strerror(errno));
