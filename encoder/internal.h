@@ -43,6 +43,12 @@ vdi_enc_result vdi__read_voxels(FILE *f, vdi_volume *vol, int type, int big_endi
                                 const char *file, vdi_enc_error *err);
 /* Bytes per element of a voxel type code. */
 unsigned vdi__voxel_size(int type);
+/* A buffer for the n voxels of `type` as they are stored (for readers that
+ * must decompress or scan them whole): the byte count checked against
+ * 64 bits and size_t (LIMIT), then malloc (NOMEM); messages name `file`. */
+vdi_enc_result vdi__alloc_stored_voxels(uint64_t n, int type, const char *file,
+                                        unsigned char **raw, uint64_t *bytes,
+                                        vdi_enc_error *err);
 
 /* The raycaster's path into the segmenter: a ray's non-empty samples as
  * (step index, table entry), the table of colour and opacity per step, and

@@ -147,15 +147,9 @@ vdi_enc_result vdi_volume_read_nifti(const char *path, const vdi_volume_limits *
     if (r != VDI_ENC_OK)
         goto done;
     n = (uint64_t)dim[0] * dim[1] * dim[2];
-    if (!vdi__enc_mul(n, vdi__voxel_size(type), &bytes) || bytes > SIZE_MAX) {
-        r = vdi__enc_fail(err, VDI_ENC_ERR_LIMIT, "%s: data too large", path);
+    r = vdi__alloc_stored_voxels(n, type, path, &raw, &bytes, err);
+    if (r != VDI_ENC_OK)
         goto done;
-    }
-    raw = (unsigned char *)malloc((size_t)bytes);
-    if (!raw) {
-        r = vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "%s: out of memory", path);
-        goto done;
-    }
     for (pos = 0; pos < bytes;) {
         uint64_t want = bytes - pos;
         int got = gzread(gz, raw + pos, (unsigned)(want < (1u << 30) ? want : (1u << 30)));

@@ -364,15 +364,9 @@ vdi_enc_result vdi_volume_read_nrrd(const char *path, const vdi_volume_limits *l
         if (r != VDI_ENC_OK)
             goto done;
     } else {
-        if (!vdi__enc_mul(n, vdi__voxel_size(h.type), &bytes) || bytes > SIZE_MAX) {
-            r = vdi__enc_fail(err, VDI_ENC_ERR_LIMIT, "%s: data too large", path);
+        r = vdi__alloc_stored_voxels(n, h.type, path, &raw, &bytes, err);
+        if (r != VDI_ENC_OK)
             goto done;
-        }
-        raw = (unsigned char *)malloc((size_t)bytes);
-        if (!raw) {
-            r = vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "%s: out of memory", path);
-            goto done;
-        }
         r = inflate_file(df ? df : f, raw, (size_t)bytes, dfile, err);
         if (r != VDI_ENC_OK)
             goto done;

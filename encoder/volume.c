@@ -85,6 +85,19 @@ unsigned vdi__voxel_size(int type)
     return type >= 0 && type < 4 ? sizes[type] : 0;
 }
 
+vdi_enc_result vdi__alloc_stored_voxels(uint64_t n, int type, const char *file,
+                                        unsigned char **raw, uint64_t *bytes,
+                                        vdi_enc_error *err)
+{
+    *raw = NULL;
+    if (!vdi__enc_mul(n, vdi__voxel_size(type), bytes) || *bytes > SIZE_MAX)
+        return vdi__enc_fail(err, VDI_ENC_ERR_LIMIT, "%s: data too large", file);
+    *raw = (unsigned char *)malloc(*bytes ? (size_t)*bytes : 1);
+    if (!*raw)
+        return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "%s: out of memory", file);
+    return VDI_ENC_OK;
+}
+
 void vdi__convert_voxels(const unsigned char *src, uint64_t n, int type,
                          int big_endian, float *dst)
 {
