@@ -135,7 +135,13 @@ void main()
     float thin = max(step(cb, cf), step(1.0, alpha));
     v_col = vec4(rgb, (1.0 - thin) * l2);
     // 1 / lv scales the fragment's own constraint values into u' units;
-    // lv (capped: only boxes cut by the near plane use it, and those are
-    // close to the eye) scales the near-plane bound.
+    // lv scales the near-plane bound. lv = L / mu is large for a box cut by
+    // a near plane far from the eye (near / far = 1 - 1e-6: 2e6), so it is
+    // capped (fp16 range) only where the fragment shader has no highp: a
+    // mediump-only device loses the near-plane cut of such boxes.
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+    v_aux = vec4(thin * l2, 1.0 / lv, az, lv);
+#else
     v_aux = vec4(thin * l2, 1.0 / lv, az, min(lv, 60000.0));
+#endif
 }

@@ -280,12 +280,13 @@ int main(void)
         v.aux[0] = 0.0;
         v.aux[1] = mu / L;
         v.aux[2] = 0.01 * r / L;
-        v.aux[3] = fmin(L / mu, 60000.0);
+        v.aux[3] = L / mu;   /* capped for mediump only (box.vert) */
         (void)pw4;
         /* the mediump vertex stage clamps (box.vert) */
         {
             varyings vm = v;
             double kh, km;
+            vm.aux[3] = fmin(vm.aux[3], 60000.0);
             for (k = 0; k < 3; k++) {
                 vm.klo[k] = fmax(-16384.0, fmin(16384.0, vm.klo[k]));
                 vm.khi[k] = fmax(-16384.0, fmin(16384.0, vm.khi[k]));
