@@ -26,6 +26,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 /* OSMesa's interface, declared here: the program never links libOSMesa. */
 #define VDI_OSMESA_RGBA 0x1908
@@ -208,6 +211,27 @@ static void gl_close(void *p)
     free(c);
 }
 
+/* llvmpipe mallocs its binned scene (tens of MB at a million boxes) and
+ * frees it after every draw; glibc gives the top of the heap back to the
+ * kernel (brk) past a 128 KiB trim threshold and maps big blocks afresh, so
+ * each frame page-faults and zeroes that memory again: 2600 brk calls in 5
+ * frames of the lidc2 VDI, a fifth of the application thread in the
+ * kernel. Keeping freed memory in the process (the process's policy, hence
+ * here and not in the library) roughly halved the frame time there
+ * (docs/runtime-gles2.md). Other C libraries keep their own policy. */
+static void keep_freed_memory(void)
+{
+#ifdef __GLIBC__
+    static int done;
+    if (done)
+        return;
+    done = 1;
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);   /* glibc's upper limit */
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+    mallopt(M_TOP_PAD, 64 * 1024 * 1024);
+#endif
+}
+
 static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, size_t size,
                           uint32_t width, uint32_t height, render_load_info *info, char *err,
                           size_t errlen)
@@ -219,6 +243,7 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
     vdi_error e;
     double t0 = cli_now_ms();
     *ctx = NULL;
+    keep_freed_memory();
     if (!c) {
         snprintf(err, errlen, "out of memory");
         return -1;
