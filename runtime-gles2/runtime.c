@@ -781,7 +781,7 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
                                     const double proj[16], int32_t x, int32_t y,
                                     uint32_t width, uint32_t height)
 {
-    double qeye[16], qworld[16], m[16], pv[16], k[4], e[4], c[4];
+    double qeye[16], qworld[16], m[16], pv[16], pz[16], k[4], e[4], c[4], zn, zf, zc;
     vdi__order_key key;
     vdi_gles2_result res;
     int i, ortho;
@@ -805,7 +805,32 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     q_maps(&r->h, r->gen_ortho, qeye, qworld);
     vdi_mat4_mul(view, qworld, m);
     to_float16(m, r->u_eye);
-    vdi_mat4_mul(proj, m, pv);
+    /* The rasterizer clips at a plane nearer than the near plane (the far
+     * plane stays): a box drawn as its silhouette hexagon (order.c) has
+     * fragments inside it, which for a box cut by the near plane may lie
+     * in front of that plane while the ray's piece beyond it is seen
+     * (fov 179.9, tests/stability: a hole). box.frag cuts every piece at
+     * the near plane itself (umax); the depth buffer is not used. Nearer
+     * plane: near / 1024 (perspective: clipping stays away from w = 0),
+     * or, orthographic, near less the scene's extent. */
+    zn = ortho ? (proj[14] + 1.0) / proj[10] : proj[14] / (proj[10] - 1.0);
+    zf = ortho ? (proj[14] - 1.0) / proj[10] : proj[14] / (proj[10] + 1.0);
+    memcpy(pz, proj, sizeof pz);
+    if (ortho) {
+        double ext = 0.0;
+        for (i = 0; i < 3; i++)
+            ext += (r->h.bounds_max[i] - r->h.bounds_min[i]) * (r->h.bounds_max[i] - r->h.bounds_min[i]);
+        zc = zn - fmax(sqrt(ext), zf - zn);
+        pz[10] = -2.0 / (zf - zc);
+        pz[14] = -(zf + zc) / (zf - zc);
+    } else {
+        zc = zn / 1024.0;
+        pz[10] = -(zf + zc) / (zf - zc);
+        pz[14] = -2.0 * zf * zc / (zf - zc);
+    }
+    if (!(zf > zn && zc < zn && isfinite(pz[10]) && isfinite(pz[14])))
+        memcpy(pz, proj, sizeof pz);   /* not a standard projection: as given */
+    vdi_mat4_mul(pz, m, pv);
     to_float16(pv, r->u_clip);
     to_float16(qeye, r->u_geye);
     /* The new eye in Q: a point (perspective) or, for an orthographic
@@ -838,7 +863,7 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     r->u_grid[2] = (GLfloat)r->h.depth_near;
     r->u_grid[3] = (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0);
     /* Near plane: NDC z = -1 (the CPU reference starts its rays there). */
-    r->u_near = (GLfloat)(ortho ? (proj[14] + 1.0) / proj[10] : proj[14] / (proj[10] - 1.0));
+    r->u_near = (GLfloat)zn;
     vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
                     (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
     r->have_view = 1;
