@@ -17,11 +17,20 @@
 precision highp float;
 #define VDI_EPS 1.0e-30
 #define VDI_BIG 1.0e30
+#define VDI_TOL 1.0e-5
+#define VDI_PAR 1.0e-6
 #else
 precision mediump float;
 #define VDI_EPS 6.1035156e-5
 #define VDI_BIG 16384.0
+#define VDI_TOL 3.90625e-3
+#define VDI_PAR 6.1035156e-5
 #endif
+// VDI_TOL: box-local units (the box is [0, 1] on each axis), some hundred
+// times the interpolation error of a varying of that size (float32, or
+// fp16 for mediump). VDI_PAR: |g(V)| below it is a ray parallel to a face
+// up to rounding (float32; mediump: the smallest normal fp16, so that only
+// a g(V) that is 0 or nearly so counts).
 
 varying vec3 v_plo, v_phi;
 varying vec3 v_klo, v_khi;
@@ -49,8 +58,22 @@ void main()
     // The bound that does not apply is pushed to -+VDI_BIG by adding
     // 0 or VDI_BIG (exact: never mix() with VDI_BIG, whose x + (y - x) a
     // form cancels to 0).
-    vec3 rlo = v_plo / max(abs(vlo), VDI_EPS);
-    vec3 rhi = v_phi / max(abs(vhi), VDI_EPS);
+    // A ray lying in a face plane (|g(V)| < VDI_PAR and |g(P)| < VDI_TOL)
+    // is in a face that neighbouring boxes share, and each interpolates
+    // its own g(P) ~ 0: its rounding must not decide (holes, or the ray
+    // drawn twice). Faces are half-open as in the CPU reference (cpu.c):
+    // x0, y1 (a pixel owns its left and top line) and the front are
+    // closed, inside; x1, y0 and the back are open, outside. Such a
+    // constraint becomes g(V) = 0 with g(P) = +-1: no bound, or empty.
+    vec3 clo = vec3(1.0, 0.0, 1.0);   // which of v_plo are closed
+    vec3 slo = (1.0 - step(VDI_PAR, abs(vlo))) * (1.0 - step(VDI_TOL, abs(v_plo)));
+    vec3 shi = (1.0 - step(VDI_PAR, abs(vhi))) * (1.0 - step(VDI_TOL, abs(v_phi)));
+    vec3 plo = (1.0 - slo) * v_plo + slo * (2.0 * clo - 1.0);
+    vec3 phi = (1.0 - shi) * v_phi + shi * (1.0 - 2.0 * clo);
+    vlo *= 1.0 - slo;
+    vhi *= 1.0 - shi;
+    vec3 rlo = plo / max(abs(vlo), VDI_EPS);
+    vec3 rhi = phi / max(abs(vhi), VDI_EPS);
     vec3 nlo = 1.0 - step(0.0, vlo);   // 1 where g(V) < 0
     vec3 nhi = 1.0 - step(0.0, vhi);
     vec3 hi3 = min(rlo + VDI_BIG * (1.0 - nlo), rhi + VDI_BIG * (1.0 - nhi));

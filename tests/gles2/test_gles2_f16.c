@@ -31,7 +31,10 @@ typedef struct varyings {
 } varyings;
 
 /* The fragment shader in type T, every operation rounded to T by R(). */
-#define FRAG_MODEL(NAME, T, EPS, BIG)                                                  \
+/* A ray in a face plane (|g(V)| < PAR, |g(P)| < TOL): x0, y1 and the
+ * front closed (inside), x1, y0 and the back open (outside), as box.frag. */
+static const int CLOSED_LO[3] = { 1, 0, 1 };
+#define FRAG_MODEL(NAME, T, EPS, BIG, TOL, PAR)                                        \
     static double NAME(const varyings *v)                                              \
     {                                                                                  \
         T plo[3], phi[3], vlo[3], vhi[3], hi = (T)(BIG), lo = (T)(-(BIG)), umax, pe2, len; \
@@ -43,6 +46,16 @@ typedef struct varyings {
             phi[i] = (T)v->phi[i];                                                     \
             vlo[i] = (T)(klo - (T)(plo[i] * (T)v->aux[1]));                           \
             vhi[i] = (T)(khi - (T)(phi[i] * (T)v->aux[1]));                           \
+            if ((vlo[i] < (T)0.0f ? (T)-vlo[i] : vlo[i]) < (T)(PAR) &&                 \
+                (plo[i] < (T)0.0f ? (T)-plo[i] : plo[i]) < (T)(TOL)) {                 \
+                plo[i] = CLOSED_LO[i] ? (T)1.0f : (T)-1.0f;                            \
+                vlo[i] = (T)0.0f;                                                      \
+            }                                                                          \
+            if ((vhi[i] < (T)0.0f ? (T)-vhi[i] : vhi[i]) < (T)(PAR) &&                 \
+                (phi[i] < (T)0.0f ? (T)-phi[i] : phi[i]) < (T)(TOL)) {                 \
+                phi[i] = CLOSED_LO[i] ? (T)-1.0f : (T)1.0f;                            \
+                vhi[i] = (T)0.0f;                                                      \
+            }                                                                          \
         }                                                                              \
         {                                                                              \
             T pz = (T)(-(T)v->pe[2]);                                                  \
@@ -79,8 +92,8 @@ typedef struct varyings {
         return (double)kappa;                                                          \
     }
 
-FRAG_MODEL(frag_highp, float, 1.0e-30f, 1.0e30f)
-FRAG_MODEL(frag_mediump, _Float16, 6.1035156e-5f, 16384.0f)
+FRAG_MODEL(frag_highp, float, 1.0e-30f, 1.0e30f, 1.0e-5f, 1.0e-6f)
+FRAG_MODEL(frag_mediump, _Float16, 6.1035156e-5f, 16384.0f, 3.90625e-3f, 6.1035156e-5f)
 
 #define MARGIN (1.0 / 64.0)
 
