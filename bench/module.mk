@@ -1,4 +1,5 @@
-# bench/ — rules added by its owner.
+# bench/ — the benchmarks: `make bench` (bench.c, the `vdi bench` subcommand
+# linked into the tool by samples/module.mk) and `make encoding-study`.
 
 # ---- encoding-study (issue 3 §2; the encoding helper's rule) ----------------
 # The measurement behind spec §6-7 and the table in spec/rationale.md: PSNR
@@ -21,7 +22,7 @@ encoding-study: $(ENCODING_STUDY)
 	$(ENCODING_STUDY) --csv $(BUILD)/encoding_study.csv $(ENCODING_STUDY_FLAGS)
 
 # ---- make bench (issue 7): the error-against-run-time report ----------------
-# `vdi bench` drives the libraries in-process (samples/vdi/cmd_bench.c) and
+# `vdi bench` drives the libraries in-process (bench/bench.c, linked into the tool) and
 # writes CSV files, gnuplot PNG plots and summary.md into BENCH_OUT. The full
 # run takes tens of minutes on 2 cores; BENCH_FLAGS=--quick for a short one.
 BENCH_OUT ?= bench/results

@@ -1,8 +1,10 @@
 # samples/ — the vdi tool (samples/vdi), the viewer, the kiosk and the
 # headless example. The tool links every library; each library's module.mk
 # sets its *_LIB and *_LDLIBS.
-VDI_TOOL_SRC := $(wildcard samples/vdi/*.c)
+VDI_TOOL_SRC := $(wildcard samples/vdi/*.c) bench/bench.c
 VDI_TOOL_OBJ := $(VDI_TOOL_SRC:%.c=$(OBJ)/%.o)
+# `vdi bench` (bench/bench.c) is a subcommand like the others in samples/vdi.
+$(OBJ)/bench/bench.o: CPPFLAGS += -Isamples/vdi
 VDI_TOOL_LIBS := $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
 VDI_TOOL_LDLIBS := $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) \
                    $(FORMAT_LDLIBS) -lpthread -lm

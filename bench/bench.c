@@ -1,4 +1,4 @@
-/* cmd_bench.c — `vdi bench [--quick] [--out DIR] [--data DIR]`: error
+/* bench.c — `vdi bench [--quick] [--out DIR] [--data DIR]`: error
  * against run time (issue 7). It drives the libraries in-process through
  * their public headers: the encoder makes each VDI and the ground-truth
  * raycast of every view, the format library writes and reads the file, the
