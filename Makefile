@@ -16,7 +16,7 @@ OPT     ?= -O2
 
 WARN     := -std=c99 -Wall -Wextra -pedantic -Werror
 CPPFLAGS := -D_POSIX_C_SOURCE=200809L -Iformat -Iencoder -Iruntime-cpu \
-            -Iruntime-gles2 -Iimage
+            -Iruntime-gles2 -Iimage -Itests
 CFLAGS   := $(WARN) $(OPT) -g -fPIC
 LDFLAGS  :=
 ifeq ($(SAN),1)

@@ -26,17 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int failures;
-#define CHECK(cond, ...)                                                        \
-    do {                                                                        \
-        if (!(cond)) {                                                          \
-            if (failures++ < 20) {                                              \
-                fprintf(stderr, "%s:%d: ", __FILE__, __LINE__);                 \
-                fprintf(stderr, __VA_ARGS__);                                   \
-                fprintf(stderr, "\n");                                          \
-            }                                                                   \
-        }                                                                       \
-    } while (0)
+#include "check.h"
 
 static uint64_t rng = 88172645463325252ull;
 static double rnd(void)   /* [0, 1) */

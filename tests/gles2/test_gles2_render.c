@@ -23,16 +23,7 @@
 #include "vdi_cpu.h"
 #include "vdi_encoder.h"
 
-static int failures;
-#define CHECK(cond, ...)                                                        \
-    do {                                                                        \
-        if (!(cond)) {                                                          \
-            failures++;                                                         \
-            fprintf(stderr, "%s:%d: ", __FILE__, __LINE__);                     \
-            fprintf(stderr, __VA_ARGS__);                                       \
-            fprintf(stderr, "\n");                                              \
-        }                                                                       \
-    } while (0)
+#include "check.h"
 
 /* RGBA16F target: the issue's bound. RGBA8 (the fallback) rounds every
  * blend to 1/255, dozens of layers deep: its measured error is reported and
