@@ -31,8 +31,7 @@
 #include "vdi_gles2.h"
 #include "vdi_image.h"
 
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
+#include "egl_surfaceless.h"
 #include <GLES2/gl2.h>
 #include <errno.h>
 #include <math.h>
@@ -164,19 +163,12 @@ static int grow(void **p, size_t *cap, size_t n, size_t elem)
 /* ---- the GL context ---------------------------------------------------- */
 
 typedef struct gl_env {
-    EGLDisplay dpy;
-    EGLContext ctx;
+    egl_surfaceless egl;
     GLuint fbo, tex;
     uint32_t width, height;
     unsigned char *px;
     char renderer[160], version[160];
 } gl_env;
-
-static vdi_gles2_proc egl_proc(void *user, const char *name)
-{
-    (void)user;
-    return (vdi_gles2_proc)eglGetProcAddress(name);
-}
 
 static void gl_down(gl_env *g)
 {
@@ -184,49 +176,22 @@ static void gl_down(gl_env *g)
         glDeleteFramebuffers(1, &g->fbo);
     if (g->tex)
         glDeleteTextures(1, &g->tex);
-    if (g->dpy != EGL_NO_DISPLAY) {
-        eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        if (g->ctx != EGL_NO_CONTEXT)
-            eglDestroyContext(g->dpy, g->ctx);
-        eglTerminate(g->dpy);
-    }
+    egl_surfaceless_close(&g->egl);
     free(g->px);
     memset(g, 0, sizeof *g);
-    g->dpy = EGL_NO_DISPLAY;
-    g->ctx = EGL_NO_CONTEXT;
+    g->egl.dpy = EGL_NO_DISPLAY;
+    g->egl.ctx = EGL_NO_CONTEXT;
 }
 
 /* EGL on Mesa's surfaceless platform, an ES 2 context, an RGBA8 FBO: the
  * context `vdi render --backend gles2` uses, made once for the whole run. */
 static int gl_up(gl_env *g, uint32_t width, uint32_t height)
 {
-    static const EGLint cfg_attr[] = { EGL_RENDERABLE_TYPE, EGL_OPENGL_ES2_BIT, EGL_NONE };
-    static const EGLint ctx_attr[] = { EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE };
-    PFNEGLGETPLATFORMDISPLAYEXTPROC get_display =
-        (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");
-    EGLConfig cfg = NULL;
-    EGLint n = 0, major, minor;
+    char why[160];
     const char *s;
     memset(g, 0, sizeof *g);
-    g->dpy = EGL_NO_DISPLAY;
-    g->ctx = EGL_NO_CONTEXT;
-    if (!get_display)
-        return cli_error(-1, CMD, "EGL lacks eglGetPlatformDisplayEXT");
-    g->dpy = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
-    if (g->dpy == EGL_NO_DISPLAY || !eglInitialize(g->dpy, &major, &minor)) {
-        g->dpy = EGL_NO_DISPLAY;
-        return cli_error(-1, CMD, "no EGL surfaceless display (Mesa's EGL needed)");
-    }
-    if (!eglBindAPI(EGL_OPENGL_ES_API) || !eglChooseConfig(g->dpy, cfg_attr, &cfg, 1, &n)) {
-        gl_down(g);
-        return cli_error(-1, CMD, "no EGL config for OpenGL ES 2");
-    }
-    g->ctx = eglCreateContext(g->dpy, n > 0 ? cfg : (EGLConfig)0, EGL_NO_CONTEXT, ctx_attr);
-    if (g->ctx == EGL_NO_CONTEXT ||
-        !eglMakeCurrent(g->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, g->ctx)) {
-        gl_down(g);
-        return cli_error(-1, CMD, "cannot create or bind an OpenGL ES 2 context");
-    }
+    if (egl_surfaceless_open(&g->egl, why, sizeof why) != 0)
+        return cli_error(-1, CMD, "%s", why);
     s = (const char *)glGetString(GL_RENDERER);
     snprintf(g->renderer, sizeof g->renderer, "%s", s ? s : "?");
     s = (const char *)glGetString(GL_VERSION);
@@ -729,7 +694,7 @@ static int run_vdi(const plan *p, int set, const config *cfg, scene *s, gl_env *
      * renderer of the process also pays for once-per-process costs (the
      * driver's shader compiler starting up): one untimed load first. */
     memset(&go, 0, sizeof go);
-    go.get_proc_address = egl_proc;
+    go.get_proc_address = egl_surfaceless_proc;
     if (!res->gl_warm) {
         if (vdi_gles2_create_from_memory(bytes, size, NULL, &go, &r, &e) != VDI_GLES2_OK) {
             cli_error(-1, CMD, "%s: gles2 load failed", d->name);

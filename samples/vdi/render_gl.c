@@ -19,8 +19,7 @@
 #include "cli.h"
 #include "vdi_gles2.h"
 
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
+#include "egl_surfaceless.h"
 #include <GLES2/gl2.h>
 #include <dlfcn.h>
 #include <stdio.h>
@@ -60,8 +59,7 @@ typedef struct gl_fns {
 
 typedef struct gl_ctx {
     int osmesa;
-    EGLDisplay dpy;
-    EGLContext egl;
+    egl_surfaceless egl;
     void *lib;
     vdi_osmesa_ctx osm;
     osmesa_make_current_fn osm_make_current;
@@ -75,12 +73,6 @@ typedef struct gl_ctx {
     vdi_gles2 *r;
     int frames;
 } gl_ctx;
-
-static vdi_gles2_proc egl_proc(void *user, const char *name)
-{
-    (void)user;
-    return (vdi_gles2_proc)eglGetProcAddress(name);
-}
 
 static vdi_gles2_proc osmesa_proc(void *user, const char *name)
 {
@@ -101,7 +93,7 @@ static int sym(void *lib, const char *name, void *fn_out, size_t fn_size)
 
 static int load_fns(gl_ctx *c)
 {
-    vdi_gles2_get_proc_fn gp = c->osmesa ? osmesa_proc : egl_proc;
+    vdi_gles2_get_proc_fn gp = c->osmesa ? osmesa_proc : egl_surfaceless_proc;
     int ok = 1;
 #define GET(name)                                                              \
     do {                                                                       \
@@ -127,39 +119,6 @@ static int load_fns(gl_ctx *c)
     GET(Finish);
 #undef GET
     return ok;
-}
-
-static int egl_up(gl_ctx *c, char *err, size_t errlen)
-{
-    static const EGLint cfg_attr[] = { EGL_RENDERABLE_TYPE, EGL_OPENGL_ES2_BIT, EGL_NONE };
-    static const EGLint ctx_attr[] = { EGL_CONTEXT_CLIENT_VERSION, 2, EGL_NONE };
-    PFNEGLGETPLATFORMDISPLAYEXTPROC get_display =
-        (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");
-    EGLConfig cfg = NULL;
-    EGLint n = 0, major, minor;
-    if (!get_display) {
-        snprintf(err, errlen, "EGL lacks eglGetPlatformDisplayEXT");
-        return -1;
-    }
-    c->dpy = get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, NULL);
-    if (c->dpy == EGL_NO_DISPLAY || !eglInitialize(c->dpy, &major, &minor)) {
-        snprintf(err, errlen, "no EGL surfaceless display (Mesa's EGL needed)");
-        c->dpy = EGL_NO_DISPLAY;
-        return -1;
-    }
-    if (!eglBindAPI(EGL_OPENGL_ES_API) || !eglChooseConfig(c->dpy, cfg_attr, &cfg, 1, &n)) {
-        snprintf(err, errlen, "no EGL config for OpenGL ES 2");
-        return -1;
-    }
-    /* EGL_KHR_no_config_context lets a surfaceless context go without one. */
-    c->egl = eglCreateContext(c->dpy, n > 0 ? cfg : (EGLConfig)0, EGL_NO_CONTEXT, ctx_attr);
-    if (c->egl == EGL_NO_CONTEXT ||
-        !eglMakeCurrent(c->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, c->egl)) {
-        snprintf(err, errlen, "cannot create or bind an OpenGL ES 2 context (EGL error 0x%x)",
-                 (unsigned)eglGetError());
-        return -1;
-    }
-    return 0;
 }
 
 static int osmesa_up(gl_ctx *c, char *err, size_t errlen)
@@ -201,12 +160,7 @@ static void gl_close(void *p)
         c->osm_destroy(c->osm);
     if (c->lib)
         dlclose(c->lib);
-    if (c->dpy != EGL_NO_DISPLAY) {
-        eglMakeCurrent(c->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        if (c->egl != EGL_NO_CONTEXT)
-            eglDestroyContext(c->dpy, c->egl);
-        eglTerminate(c->dpy);
-    }
+    egl_surfaceless_close(&c->egl);
     free(c->px);
     free(c);
 }
@@ -249,11 +203,12 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
         return -1;
     }
     c->osmesa = osmesa;
-    c->dpy = EGL_NO_DISPLAY;
-    c->egl = EGL_NO_CONTEXT;
+    c->egl.dpy = EGL_NO_DISPLAY;
+    c->egl.ctx = EGL_NO_CONTEXT;
     c->width = width;
     c->height = height;
-    if ((osmesa ? osmesa_up(c, err, errlen) : egl_up(c, err, errlen)) != 0 || !load_fns(c)) {
+    if ((osmesa ? osmesa_up(c, err, errlen) : egl_surfaceless_open(&c->egl, err, errlen)) != 0 ||
+        !load_fns(c)) {
         if (!err[0])
             snprintf(err, errlen, "GL entry points missing");
         gl_close(c);
@@ -278,7 +233,7 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
         return -1;
     }
     memset(&opt, 0, sizeof opt);
-    opt.get_proc_address = osmesa ? osmesa_proc : egl_proc;
+    opt.get_proc_address = osmesa ? osmesa_proc : egl_surfaceless_proc;
     opt.get_proc_user = c;
     opt.ignore_extensions = getenv("VDI_GLES2_IGNORE");
     memset(&e, 0, sizeof e);
