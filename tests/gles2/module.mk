@@ -10,7 +10,8 @@ $(TBIN)/test_gles2_order: $(OBJ)/tests/gles2/test_gles2_order.o $(GLES2_LIB) $(F
 UNIT_TESTS += $(TBIN)/test_gles2_order
 
 # Golden images through the backends of `vdi render` (EGL and OSMesa).
-GLES2_TEST_GL_OBJ := $(OBJ)/samples/vdi/render_gl.o $(OBJ)/samples/vdi/cli.o
+GLES2_TEST_GL_OBJ := $(OBJ)/samples/vdi/render_gl.o $(OBJ)/samples/vdi/egl_surfaceless.o \
+                     $(OBJ)/samples/vdi/cli.o
 GLES2_TEST_GL_LIBS := $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(FORMAT_LIB)
 GLES2_TEST_GL_LDLIBS := $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) \
                         $(FORMAT_LDLIBS) -lm

@@ -21,6 +21,7 @@ UNIT_TESTS += $(TBIN)/test_stability
 $(OBJ)/tests/stability/test_stability_gl.o: CPPFLAGS += -Isamples/vdi
 $(TBIN)/test_stability_gl: $(OBJ)/tests/stability/test_stability_gl.o \
         $(OBJ)/tests/stability/model.o $(OBJ)/samples/vdi/render_gl.o \
+        $(OBJ)/samples/vdi/egl_surfaceless.o \
         $(OBJ)/samples/vdi/cli.o $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) \
