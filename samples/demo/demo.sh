@@ -86,9 +86,11 @@ enc_ms=$(json ms "$OUT/encode.json")
 # ---- 4-5. render and raycast every view -------------------------------------
 row_vdi=""
 row_ray=""
+# render ms: the median frame of --repeat 5 (the first frame also compiles the
+# shaders and counts fragments; the PNG is that first frame, at exactly d).
 for d in $VIEWS; do
     run "$VDI" render "$OUT/phantom.vdi" -o "$OUT/vdi_$d.png" --backend gles2 \
-        --orbit "$d" --json > "$OUT/render_$d.json"
+        --orbit "$d" --repeat 5 --json > "$OUT/render_$d.json"
     run "$VDI" raycast "$IN" -o "$OUT/raycast_$d.png" --size "$SIZE" --orbit "$d" \
         --json > "$OUT/raycast_$d.json"
     run "$VDI" diff "$OUT/vdi_$d.png" "$OUT/raycast_$d.png" --json > "$OUT/diff_$d.json"
