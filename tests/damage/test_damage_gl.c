@@ -26,6 +26,7 @@
 #include <string.h>
 #include <zlib.h>
 
+#include "damage.h"
 #include "vdi.h"
 #include "vdi_encoder.h"
 #include "vdi_gles2.h"
@@ -39,40 +40,6 @@ static vdi_gles2_proc get_proc(void *user, const char *name)
     return (vdi_gles2_proc)eglGetProcAddress(name);
 }
 
-static uint32_t rng = 0x5eedu;
-static uint32_t next(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 17;
-    rng ^= rng << 5;
-    return rng;
-}
-
-static uint32_t rd32(const unsigned char *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
-
-/* As in test_damage.c: repair the CRC of chunks overlapping [lo, hi). */
-static void fix_crcs(const unsigned char *orig, unsigned char *buf, size_t size, size_t lo,
-                     size_t hi)
-{
-    size_t at = 8;
-    while (at + 12 <= size) {
-        uint32_t len = rd32(orig + at);
-        size_t end = at + 12 + (size_t)len;
-        if (end > size || end < at)
-            break;
-        if (lo < end && hi > at && rd32(buf + at) == len) {
-            uint32_t crc = (uint32_t)crc32(0L, buf + at + 4, (uInt)len + 4);
-            buf[end - 4] = (unsigned char)crc;
-            buf[end - 3] = (unsigned char)(crc >> 8);
-            buf[end - 2] = (unsigned char)(crc >> 16);
-            buf[end - 1] = (unsigned char)(crc >> 24);
-        }
-        at = end;
-    }
-}
 
 static struct {
     uint64_t tried, drawn, refused_format, refused_limit, refused_arg, other, no_rule, gl_errors,
