@@ -226,7 +226,6 @@ static void tally_print(const tally *t)
 
 /* ---- damage -------------------------------------------------------------- */
 
-
 static void damage_all(const char *name, const unsigned char *data, size_t size)
 {
     unsigned char *buf = malloc(size);
