@@ -611,3 +611,42 @@ void stab_oblique(const double c[3], double th_deg, double half, uint32_t w, uin
     eye[2] = c[2] + 10.0 * cos(th);
     stab_camera(eye, c, up, 1, 0.0, half, (double)w / h, 0.01, 40.0, view, proj);
 }
+
+/* 4096 x 4096, orthographic, eye at the origin looking down -z: a dense
+ * 64 x 64 patch at the centre and a sparse grid every 64 pixels, with
+ * deterministic colours and lengths. Exits the test on allocation failure. */
+vdi_image *stab_big_image(vdi_header *g)
+{
+    const uint64_t npix = 4096ull * 4096ull;
+    const double origin[3] = { 0.0, 0.0, 0.0 }, ahead[3] = { 0.0, 0.0, -1.0 };
+    uint64_t pix, k = 0, cnt = 0;
+    uint32_t x, y;
+    vdi_image *img = NULL;
+    stab_header(g, 4096, 4096, 1, origin, ahead, 0.0, 2048.0, 0.5, 4.0);
+    for (pix = 0; pix < npix; pix++) {
+        x = (uint32_t)(pix % 4096);
+        y = (uint32_t)(pix / 4096);
+        if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0))
+            cnt++;
+    }
+    if (vdi_image_create(g, NULL, &img) != VDI_OK || vdi_image_alloc(img, cnt, 1, 0) != VDI_OK) {
+        fprintf(stderr, "model: out of memory (4096)\n");
+        exit(1);
+    }
+    for (pix = 0; pix < npix; pix++) {
+        x = (uint32_t)(pix % 4096);
+        y = (uint32_t)(pix / 4096);
+        img->offsets[pix] = k;
+        if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0)) {
+            vdi_segment *s = &img->seg[k++];
+            s->front = 1.0f + (float)(x % 5) * 0.25f;
+            s->back = s->front + 0.5f + (float)(y % 3) * 0.25f;
+            s->r = (float)(x % 255) / 255.0f;
+            s->g = (float)(y % 255) / 255.0f;
+            s->b = 0.5f;
+            s->a = 0.25f + 0.5f * (float)((x + y) % 3) / 2.0f;
+        }
+    }
+    img->offsets[npix] = k;
+    return img;
+}

@@ -101,6 +101,8 @@ vdi_image *stab_block(const vdi_header *h, uint32_t x0, uint32_t x1, uint32_t y0
 /* A 1 x 1 orthographic VDI (the pixel is the unit square about the -z
  * axis, the eye at the origin) holding the list l of n supersegments. */
 vdi_image *stab_one_pixel(const vdi_segment *l, uint32_t n, double znear, double zfar);
+/* The 4096 x 4096 case: a dense 64 x 64 centre patch and a sparse grid. */
+vdi_image *stab_big_image(vdi_header *g);
 /* An orthographic w x h view of the point c from the direction
  * (sin th, 0, cos th), th in degrees from the generating axis +z. */
 void stab_oblique(const double c[3], double th_deg, double half, uint32_t w, uint32_t h,

@@ -853,7 +853,6 @@ static void case_image_sizes(void)
     {
         const char *name = "image 4096x4096";
         vdi_header g;
-        uint64_t npix = 4096ull * 4096ull, pix, k = 0, cnt = 0;
         vdi_image *back = NULL;
         vdi_error err;
         vdi_result r;
@@ -862,30 +861,7 @@ static void case_image_sizes(void)
         float *out;
         double e = 0.0;
         uint32_t x, y;
-        stab_header(&g, 4096, 4096, 1, ORIGIN, AHEAD, 0.0, 2048.0, 0.5, 4.0);
-        for (pix = 0; pix < npix; pix++) {
-            x = (uint32_t)(pix % 4096);
-            y = (uint32_t)(pix / 4096);
-            if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0))
-                cnt++;
-        }
-        if (vdi_image_create(&g, NULL, &img) != VDI_OK || vdi_image_alloc(img, cnt, 1, 0) != VDI_OK)
-            die("4096");
-        for (pix = 0; pix < npix; pix++) {
-            x = (uint32_t)(pix % 4096);
-            y = (uint32_t)(pix / 4096);
-            img->offsets[pix] = k;
-            if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0)) {
-                vdi_segment *s = &img->seg[k++];
-                s->front = 1.0f + (float)(x % 5) * 0.25f;
-                s->back = s->front + 0.5f + (float)(y % 3) * 0.25f;
-                s->r = (float)(x % 255) / 255.0f;
-                s->g = (float)(y % 255) / 255.0f;
-                s->b = 0.5f;
-                s->a = 0.25f + 0.5f * (float)((x + y) % 3) / 2.0f;
-            }
-        }
-        img->offsets[npix] = k;
+        img = stab_big_image(&g);
         r = vdi_write_size(img, NULL, &size, &err);
         if (r == VDI_OK && (buf = malloc(size)) != NULL)
             r = vdi_write_memory(img, NULL, buf, size, &size, &err);
@@ -893,7 +869,7 @@ static void case_image_sizes(void)
             r = vdi_read_memory(buf, size, NULL, &back, &err);
         if (r == VDI_OK)
             r = vdi_validate(back, &err);
-        stab_check(name, "write/read/validate", r == VDI_OK && back->count == cnt,
+        stab_check(name, "write/read/validate", r == VDI_OK && back->count == img->count,
                    vdi_result_string(r));
         free(buf);
         vdi_image_destroy(back);

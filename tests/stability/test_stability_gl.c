@@ -380,7 +380,6 @@ static void case_4096(void)
     const char *name = "image 4096x4096";
     vdi_header g;
     vdi_image *img = NULL, *codes = NULL;
-    uint64_t npix = 4096ull * 4096ull, pix, k = 0, cnt = 0;
     uint32_t x, y;
     size_t size;
     unsigned char *bytes;
@@ -390,31 +389,9 @@ static void case_4096(void)
     char err[256];
     double p[16], e = 0.0;
     float *out = malloc(64 * 64 * 4 * sizeof *out);
-    stab_header(&g, 4096, 4096, 1, ORIGIN, AHEAD, 0.0, 2048.0, 0.5, 4.0);
-    for (pix = 0; pix < npix; pix++) {
-        x = (uint32_t)(pix % 4096);
-        y = (uint32_t)(pix / 4096);
-        if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0))
-            cnt++;
-    }
-    if (!out || vdi_image_create(&g, NULL, &img) != VDI_OK ||
-        vdi_image_alloc(img, cnt, 1, 0) != VDI_OK)
+    if (!out)
         die("4096");
-    for (pix = 0; pix < npix; pix++) {
-        x = (uint32_t)(pix % 4096);
-        y = (uint32_t)(pix / 4096);
-        img->offsets[pix] = k;
-        if ((x >= 2016 && x < 2080 && y >= 2016 && y < 2080) || (x % 64 == 0 && y % 64 == 0)) {
-            vdi_segment *s = &img->seg[k++];
-            s->front = 1.0f + (float)(x % 5) * 0.25f;
-            s->back = s->front + 0.5f + (float)(y % 3) * 0.25f;
-            s->r = (float)(x % 255) / 255.0f;
-            s->g = (float)(y % 255) / 255.0f;
-            s->b = 0.5f;
-            s->a = 0.25f + 0.5f * (float)((x + y) % 3) / 2.0f;
-        }
-    }
-    img->offsets[npix] = k;
+    img = stab_big_image(&g);
     bytes = to_bytes(img, &size, &codes);
     vdi_mat4_ortho(-32.0, 32.0, -32.0, 32.0, 0.5, 4.0, p);
     if (BE->open(&ctx, bytes, size, 64, 64, &li, err, sizeof err) != 0 ||
