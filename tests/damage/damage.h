@@ -6,6 +6,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 #include <zlib.h>
 
 static uint32_t rng = 0x5eedu;
@@ -43,6 +44,19 @@ static void fix_crcs(const unsigned char *orig, unsigned char *buf, size_t size,
         }
         at = end;
     }
+}
+
+/* The sliding-window damage: a copy of data with the 4 bytes at i set by
+ * pattern m (0: 0x00, 1: 0xFF, 2: inverted). Returns 0 when the pattern
+ * leaves those bytes as they were (nothing to try). */
+static int overwrite_window(unsigned char *buf, const unsigned char *data, size_t size,
+                            size_t i, int m)
+{
+    size_t k;
+    memcpy(buf, data, size);
+    for (k = 0; k < 4; k++)
+        buf[i + k] = m == 0 ? 0x00 : m == 1 ? 0xFF : (unsigned char)~data[i + k];
+    return memcmp(buf + i, data + i, 4) != 0;
 }
 
 #endif

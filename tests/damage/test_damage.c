@@ -262,11 +262,7 @@ static void damage_all(const char *name, const unsigned char *data, size_t size)
     for (fix = 0; fix <= 1; fix++)
         for (i = 0; i + 4 <= size; i++)
             for (m = 0; m < 3; m++) {
-                size_t k;
-                memcpy(buf, data, size);
-                for (k = 0; k < 4; k++)
-                    buf[i + k] = m == 0 ? 0x00 : m == 1 ? 0xFF : (unsigned char)~data[i + k];
-                if (memcmp(buf + i, data + i, 4) == 0)
+                if (!overwrite_window(buf, data, size, i, m))
                     continue;
                 if (fix)
                     fix_crcs(data, buf, size, i, i + 4);

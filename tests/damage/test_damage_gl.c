@@ -237,11 +237,7 @@ int main(void)
     memset(&st, 0, sizeof st);
     for (i = 0; i + 4 <= size; i += 5)
         for (m = 0; m < 3; m++) {
-            size_t k;
-            memcpy(buf, data, size);
-            for (k = 0; k < 4; k++)
-                buf[i + k] = m == 0 ? 0x00 : m == 1 ? 0xFF : (unsigned char)~data[i + k];
-            if (memcmp(buf + i, data + i, 4) == 0)
+            if (!overwrite_window(buf, data, size, i, m))
                 continue;
             fix_crcs(data, buf, size, i, i + 4);
             try_file(buf, size);
