@@ -48,24 +48,30 @@ static int32_t cell_of(double v, uint32_t n)
     return (int32_t)floor(v);
 }
 
+uint32_t vdi__grid_cells(uint32_t pixels, uint32_t span)
+{
+    return pixels / span + (pixels % span != 0);
+}
+
 void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
-                     uint32_t height, double depth_near, double depth_step,
-                     vdi__order_key *key)
+                     uint32_t height, uint32_t span, double depth_near,
+                     double depth_step, vdi__order_key *key)
 {
     double w = gen_ortho ? k[3] : k[2];
     double ex, ey;
+    uint32_t nc = vdi__grid_cells(width, span), nr = vdi__grid_cells(height, span);
     if (w == 0.0) {
         /* Direction in the pixel plane: the eye's cell is at infinity in
          * the direction of (X, Y) (pixel rows grow downwards). */
         key->reverse = 0;
-        key->c0 = k[0] > 0.0 ? (int32_t)width : -1;
-        key->r0 = k[1] > 0.0 ? -1 : (int32_t)height;
+        key->c0 = k[0] > 0.0 ? (int32_t)nc : -1;
+        key->r0 = k[1] > 0.0 ? -1 : (int32_t)nr;
     } else {
-        ex = (k[0] / w + 1.0) * 0.5 * (double)width;
-        ey = (1.0 - k[1] / w) * 0.5 * (double)height;
+        ex = (k[0] / w + 1.0) * 0.5 * (double)width / (double)span;
+        ey = (1.0 - k[1] / w) * 0.5 * (double)height / (double)span;
         key->reverse = w < 0.0;
-        key->c0 = cell_of(ex, width);
-        key->r0 = cell_of(ey, height);
+        key->c0 = cell_of(ex, nc);
+        key->r0 = cell_of(ey, nr);
     }
     /* Depth: a box is before the eye when back < d_E (the eye's planar
      * depth, code units); for a direction eye all boxes are on one side. */
@@ -218,7 +224,7 @@ static unsigned depth_faces(const vdi_qsegment *q, double ce, unsigned front_bac
     return front_back;
 }
 
-uint64_t vdi__order_write(uint32_t width, uint32_t height,
+uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
                           const uint64_t *offsets, const vdi_qsegment *qs,
                           const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
@@ -226,7 +232,7 @@ uint64_t vdi__order_write(uint32_t width, uint32_t height,
                           vdi__run *runs, uint64_t *nruns)
 {
     writer w;
-    uint32_t ri, ci;
+    uint32_t ri, ci, nc = vdi__grid_cells(width, span), nr = vdi__grid_cells(height, span);
     int32_t t = key->t;
     /* Back faces: g_f(K) > 0 (shaders/box.vert's constraints at the eye;
      * w = the eye's projective weight). Lateral ones per column and row,
@@ -242,12 +248,13 @@ uint64_t vdi__order_write(uint32_t width, uint32_t height,
     w.block_boxes = block_boxes ? block_boxes : 1;
     w.runs = runs;
     w.nruns = 0;
-    for (ri = 0; ri < height; ri++) {
+    for (ri = 0; ri < nr; ri++) {
         uint32_t row = rows[ri];
-        double y1 = 1.0 - 2.0 * (double)row / height, y0 = 1.0 - 2.0 * (double)(row + 1) / height;
+        double y1 = 1.0 - 2.0 * (double)row * span / height;
+        double y0 = 1.0 - 2.0 * (double)(row + 1) * span / height;
         unsigned ymask = (k[1] - y0 * wk > 0.0 ? 4u : 0u) | (y1 * wk - k[1] > 0.0 ? 8u : 0u);
-        uint64_t rowbase = (uint64_t)row * width;
-        for (ci = 0; ci < width; ci++) {
+        uint64_t rowbase = (uint64_t)row * nc;
+        for (ci = 0; ci < nc; ci++) {
             uint32_t col = cols[ci];
             uint64_t p = rowbase + col;
             uint64_t b = offsets[p], e = offsets[p + 1];
@@ -256,8 +263,8 @@ uint64_t vdi__order_write(uint32_t width, uint32_t height,
             unsigned lat;
             if (b == e)
                 continue;
-            x0 = -1.0 + 2.0 * (double)col / width;
-            x1 = -1.0 + 2.0 * (double)(col + 1) / width;
+            x0 = -1.0 + 2.0 * (double)col * span / width;
+            x1 = -1.0 + 2.0 * (double)(col + 1) * span / width;
             lat = ymask | (k[0] - x0 * wk > 0.0 ? 1u : 0u) | (x1 * wk - k[0] > 0.0 ? 2u : 0u);
             /* The depth order within a column does not depend on the
              * side of the generating eye plane the eye is on. */

@@ -1,14 +1,17 @@
-/* runtime.c — the GLES2 runtime: load (codes -> device geometry), per-view
- * uniforms and order, draw, statistics, release/restore.
+/* runtime.c — the GLES2 runtime: load (codes -> device geometry and
+ * textures), per-view uniforms and order, draw, statistics,
+ * release/restore.
  *
- * GPU data per supersegment: 8 vertices (its box corners) of 12 bytes
- * (RGBA layout) or 10 bytes (grey): the cell and corner bits (2 x u16), the
+ * Boxes live on a grid of cells (order.h): the box path draws one box per
+ * supersegment on the pixel grid; the walk path one box per non-empty tile
+ * of span x span lists, whose supersegments the fragment shader reads from
+ * textures. Per box: 8 vertices (its corners) of 12 bytes (RGBA layout), 10
+ * (grey) or 8 (walk: no colour): the cell and corner bits (2 x u16), the
  * corner's depth code and the other face's code (2 x u16; front and back
  * are their min and max), the colour bytes (4 or 2 x u8). Without vertex
  * texture fetch (optional in ES 2.0) every corner must carry its box's
- * data. The index stream (rewritten per view in back-to-front order, 6
- * indices per back face: 18 for the usual 3) is 72 B (32-bit) or 36 B
- * (16-bit) per box. */
+ * data. The index stream, rewritten per view in back-to-front order, has
+ * 12 indices for the usual box (its silhouette hexagon). */
 #include "vdi_gles2.h"
 #include "gl.h"
 #include "order.h"
@@ -48,11 +51,19 @@ const char *vdi_gles2_result_string(vdi_gles2_result r)
 #define VDI__MAX_BLOCK_BOXES 8192u   /* 8192 boxes x 8 corners = 65536 */
 #define VDI__STAGING_BOXES 16384u
 
+#define VDI__DEFAULT_TILE 8u
+#define VDI__MAX_TILE 64u
+/* Texels per row of the walk's supersegment textures (a power of two, so
+ * that the shader's texel addressing is exact). */
+#define VDI__SEG_ROW 4096u
+#define VDI__TEX_CHUNK_ROWS 64u
+
 enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
 
 typedef struct box_program {
     GLuint prog;
     GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near;
+    GLint u_lists, u_segdep, u_segcol, u_texdim;   /* walk only, else -1 */
 } box_program;
 
 struct vdi_gles2 {
@@ -70,14 +81,35 @@ struct vdi_gles2 {
     uint64_t total;
     int grey, gen_ortho;
 
+    uint32_t maxlist;             /* the longest list */
+    int path_opt;
+    uint32_t tile_opt;
+
+    /* Tiles of the walk path (built once, when first needed): one box per
+     * non-empty tile, spanning its lists' depth range. */
+    uint64_t *toffsets;
+    vdi_qsegment *tqs;
+    uint64_t ttotal;
+
     /* Capabilities of the context. */
     int desktop, idx32, half, highp;
     GLint max_tex, max_viewport[2];
     uint32_t stride, block_boxes;
 
+    /* The boxes drawn on this context: the pixel grid's supersegments (box
+     * path) or the tiles (walk path). */
+    int walk;
+    uint32_t span, gw, gh;         /* pixels per cell side; cells */
+    const uint64_t *goffsets;
+    const vdi_qsegment *gqs;
+    uint64_t gtotal, glists;
+    uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
+    vdi__shader_defs defs;         /* walk: tile side, longest list + 1 */
+
     /* GL objects. */
     int released;
     GLuint vbo, ibo, quad;
+    GLuint tex_lists, tex_segdep, tex_segcol;   /* walk */
     box_program box[2], count[2];  /* [new camera orthographic] */
     GLuint resolve, countres;
     GLint resolve_tex, countres_tex;
@@ -153,7 +185,7 @@ static int has_ext(const vdi_gles2 *r, const char *exts, const char *name)
 static GLuint compile(vdi_gles2 *r, vdi__shader_id id, unsigned variant)
 {
     const char *strs[VDI__SH_MAX_STRINGS];
-    GLsizei n = (GLsizei)vdi__shader_strings(id, variant, strs);
+    GLsizei n = (GLsizei)vdi__shader_strings(id, variant, &r->defs, strs);
     GLuint s = r->gl.CreateShader(vdi__shader_is_vertex(id) ? GL_VERTEX_SHADER
                                                              : GL_FRAGMENT_SHADER);
     GLint ok = 0;
@@ -210,6 +242,10 @@ static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
     bp->u_k = r->gl.GetUniformLocation(bp->prog, "u_k");
     bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
     bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
+    bp->u_lists = r->gl.GetUniformLocation(bp->prog, "u_lists");
+    bp->u_segdep = r->gl.GetUniformLocation(bp->prog, "u_segdep");
+    bp->u_segcol = r->gl.GetUniformLocation(bp->prog, "u_segcol");
+    bp->u_texdim = r->gl.GetUniformLocation(bp->prog, "u_texdim");
     return 1;
 }
 
@@ -251,17 +287,17 @@ static vdi_gles2_result probe(vdi_gles2 *r)
 
 /* ---- geometry -------------------------------------------------------------- */
 
-/* Writes the 8 corners of every box of lists [p0, p1) (spec §5: list p is
- * pixel (p mod W, p div W)). */
+/* Writes the 8 corners of every box of cells [p0, p1) (spec §5: list p is
+ * pixel (p mod W, p div W); tile p likewise on the tile grid). */
 static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
                            uint8_t *out)
 {
     uint64_t p, i;
     unsigned c;
     for (p = p0; p < p1; p++) {
-        uint16_t px = (uint16_t)(p % r->width), py = (uint16_t)(p / r->width);
-        for (i = r->offsets[p]; i < r->offsets[p + 1]; i++) {
-            const vdi_qsegment *q = &r->qs[i];
+        uint16_t px = (uint16_t)(p % r->gw), py = (uint16_t)(p / r->gw);
+        for (i = r->goffsets[p]; i < r->goffsets[p + 1]; i++) {
+            const vdi_qsegment *q = &r->gqs[i];
             for (c = 0; c < VDI__VERTICES_PER_BOX; c++) {
                 uint16_t v[4];
                 v[0] = (uint16_t)(px | ((c & 1u) << 15));
@@ -269,9 +305,11 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
                 v[2] = (c & 4u) ? q->back : q->front;
                 v[3] = (c & 4u) ? q->front : q->back;
                 memcpy(out, v, sizeof v);
-                out[8] = q->r;   /* grey: L == r == g == b */
-                out[9] = r->grey ? q->a : q->g;
-                if (!r->grey) {
+                if (!r->walk) {
+                    out[8] = q->r;   /* grey: L == r == g == b */
+                    out[9] = r->grey ? q->a : q->g;
+                }
+                if (!r->walk && !r->grey) {
                     out[10] = q->b;
                     out[11] = q->a;
                 }
@@ -283,18 +321,14 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
 
 static vdi_gles2_result upload_geometry(vdi_gles2 *r)
 {
-    uint64_t vbytes = r->total * VDI__VERTICES_PER_BOX * r->stride;
+    uint64_t vbytes = r->gtotal * VDI__VERTICES_PER_BOX * r->stride;
     uint64_t ibytes = r->index_cap * (r->idx32 ? 4u : 2u);
     uint64_t cap = VDI__STAGING_BOXES, p = 0, done = 0;
     uint8_t *staging;
     vdi_gles2_result res;
-    uint64_t m = 0, q;
-    /* The staging buffer must hold the longest list. */
-    for (q = 0; q < r->lists; q++)
-        if (r->offsets[q + 1] - r->offsets[q] > m)
-            m = r->offsets[q + 1] - r->offsets[q];
-    if (m > cap)
-        cap = m;
+    /* The staging buffer must hold the longest list (a tile: 1 box). */
+    if (r->maxlist > cap)
+        cap = r->maxlist;
     if (vbytes > 0x7fffffffu || ibytes > 0x7fffffffu)
         return VDI_GLES2_ERR_LIMIT;   /* GLsizeiptr of a 32-bit device */
     staging = (uint8_t *)malloc((size_t)(cap * VDI__VERTICES_PER_BOX * r->stride) + 1);
@@ -307,10 +341,10 @@ static vdi_gles2_result upload_geometry(vdi_gles2 *r)
         free(staging);
         return res;
     }
-    while (p < r->lists) {
+    while (p < r->glists) {
         uint64_t p1 = p, n = 0;
-        while (p1 < r->lists && n + (r->offsets[p1 + 1] - r->offsets[p1]) <= cap) {
-            n += r->offsets[p1 + 1] - r->offsets[p1];
+        while (p1 < r->glists && n + (r->goffsets[p1 + 1] - r->goffsets[p1]) <= cap) {
+            n += r->goffsets[p1 + 1] - r->goffsets[p1];
             p1++;
         }
         write_vertices(r, p, p1, staging);
@@ -405,14 +439,246 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t w, uint32_t h)
 
 /* ---- creation ---------------------------------------------------------------- */
 
+/* ---- the walk path's tiles and textures ------------------------------------ */
+
+/* One box per non-empty tile of span x span lists, from the front of its
+ * nearest to the back of its farthest supersegment, one code more on each
+ * side (clamped) so that a thin supersegment on the tile's front or back
+ * plane is inside the box's open interval of the walk, not on its end. */
+static vdi_gles2_result build_tiles(vdi_gles2 *r)
+{
+    uint32_t span = r->tile_opt, tw = vdi__grid_cells(r->width, span);
+    uint32_t th = vdi__grid_cells(r->height, span);
+    uint64_t nt = (uint64_t)tw * th, t, n = 0, p;
+    uint16_t *lo = (uint16_t *)malloc(sizeof(uint16_t) * (size_t)nt);
+    uint16_t *hi = (uint16_t *)malloc(sizeof(uint16_t) * (size_t)nt);
+    r->toffsets = (uint64_t *)malloc(sizeof(uint64_t) * (size_t)(nt + 1));
+    if (!lo || !hi || !r->toffsets) {
+        free(lo);
+        free(hi);
+        return VDI_GLES2_ERR_NOMEM;
+    }
+    for (t = 0; t < nt; t++) {
+        lo[t] = 65535u;
+        hi[t] = 0u;
+    }
+    for (p = 0; p < r->lists; p++) {
+        uint64_t b = r->offsets[p], e = r->offsets[p + 1];
+        if (b == e)
+            continue;
+        t = (uint64_t)((p / r->width) / span) * tw + (p % r->width) / span;
+        if (r->qs[b].front < lo[t])   /* sorted lists (R-0302) */
+            lo[t] = r->qs[b].front;
+        if (r->qs[e - 1].back > hi[t])
+            hi[t] = r->qs[e - 1].back;
+    }
+    for (n = 0, t = 0; t < nt; t++)
+        n += lo[t] <= hi[t];
+    r->tqs = (vdi_qsegment *)calloc((size_t)(n ? n : 1), sizeof(vdi_qsegment));
+    if (!r->tqs) {
+        free(lo);
+        free(hi);
+        return VDI_GLES2_ERR_NOMEM;
+    }
+    for (n = 0, t = 0; t < nt; t++) {
+        r->toffsets[t] = n;
+        if (lo[t] > hi[t])
+            continue;
+        r->tqs[n].front = (uint16_t)(lo[t] - (lo[t] > 0u));
+        r->tqs[n].back = (uint16_t)(hi[t] + (hi[t] < 65535u));
+        n++;
+    }
+    r->toffsets[nt] = n;
+    r->ttotal = n;
+    free(lo);
+    free(hi);
+    return VDI_GLES2_OK;
+}
+
+/* Texels of the supersegment textures: a shared sentinel (texel 0, the
+ * list of every empty pixel), then each non-empty list and its sentinel. */
+static uint64_t walk_texels(const vdi_gles2 *r)
+{
+    uint64_t p, n = 1 + r->total;
+    for (p = 0; p < r->lists; p++)
+        n += r->offsets[p + 1] > r->offsets[p];
+    return n;
+}
+
+/* Whether this context can run the walk: highp fragments (24-bit texel
+ * indices and 16-bit depth codes must be exact) and textures within
+ * GL_MAX_TEXTURE_SIZE. Sets the supersegment texture size. */
+static int walk_fits(vdi_gles2 *r)
+{
+    uint64_t n = walk_texels(r), rows;
+    uint32_t w = VDI__SEG_ROW;
+    if (!r->highp || r->max_tex < 1 || r->width > (uint32_t)r->max_tex ||
+        r->height > (uint32_t)r->max_tex || n >= (UINT64_C(1) << 24))
+        return 0;
+    while (w > (uint32_t)r->max_tex)
+        w /= 2u;
+    rows = (n + w - 1) / w;
+    if (rows > (uint64_t)r->max_tex)
+        return 0;
+    r->seg_w = w;
+    r->seg_h = (uint32_t)rows;
+    return 1;
+}
+
+static vdi_gles2_result choose_path(vdi_gles2 *r)
+{
+    int walk = 0, sized = r->index_cap != 0;
+    vdi_gles2_result res;
+    if (r->path_opt != VDI_GLES2_PATH_BOXES) {
+        walk = walk_fits(r);
+        if (!walk && r->path_opt == VDI_GLES2_PATH_WALK)
+            return VDI_GLES2_ERR_UNSUPPORTED;
+    }
+    if (walk && !r->toffsets && (res = build_tiles(r)) != VDI_GLES2_OK)
+        return res;
+    if (sized && walk != r->walk)
+        sized = 0;   /* a restored context that took the other path */
+    r->walk = walk;
+    r->span = walk ? r->tile_opt : 1u;
+    r->gw = vdi__grid_cells(r->width, r->span);
+    r->gh = vdi__grid_cells(r->height, r->span);
+    r->glists = (uint64_t)r->gw * r->gh;
+    r->goffsets = walk ? r->toffsets : r->offsets;
+    r->gqs = walk ? r->tqs : r->qs;
+    r->gtotal = walk ? r->ttotal : r->total;
+    r->defs.tile = r->tile_opt;
+    r->defs.maxlist = r->maxlist + 1u;
+    if (!sized)
+        r->index_cap = r->gtotal * VDI__TYPICAL_INDICES_PER_BOX;
+    return VDI_GLES2_OK;
+}
+
+static GLuint new_texture(vdi_gles2 *r, GLenum format, uint32_t w, uint32_t h,
+                          const void *data)
+{
+    GLuint t = 0;
+    r->gl.GenTextures(1, &t);
+    r->gl.BindTexture(GL_TEXTURE_2D, t);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    r->gl.TexImage2D(GL_TEXTURE_2D, 0, (GLint)format, (GLsizei)w, (GLsizei)h, 0, format,
+                     GL_UNSIGNED_BYTE, data);
+    return t;
+}
+
+typedef struct texel_writer {
+    vdi_gles2 *r;
+    uint8_t *dep, *col;    /* VDI__TEX_CHUNK_ROWS rows of each */
+    uint64_t base, n;      /* first texel of the chunk; texels written */
+    unsigned cb;           /* colour bytes per texel */
+} texel_writer;
+
+static void flush_texels(texel_writer *w)
+{
+    vdi_gles2 *r = w->r;
+    uint32_t rows = (uint32_t)((w->n - w->base + r->seg_w - 1) / r->seg_w);
+    GLint y = (GLint)(w->base / r->seg_w);
+    if (!rows)
+        return;
+    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
+    r->gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, y, (GLsizei)r->seg_w, (GLsizei)rows, GL_RGBA,
+                        GL_UNSIGNED_BYTE, w->dep);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
+    r->gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, y, (GLsizei)r->seg_w, (GLsizei)rows,
+                        r->grey ? GL_LUMINANCE_ALPHA : GL_RGBA, GL_UNSIGNED_BYTE, w->col);
+    w->base += (uint64_t)rows * r->seg_w;
+    memset(w->dep, 0, (size_t)r->seg_w * VDI__TEX_CHUNK_ROWS * 4u);
+    memset(w->col, 0, (size_t)r->seg_w * VDI__TEX_CHUNK_ROWS * w->cb);
+}
+
+/* Appends one texel: a supersegment's codes, or (q NULL) a sentinel,
+ * front 65535 > back 0, which no supersegment is (R-0301). */
+static void put_texel(texel_writer *w, const vdi_qsegment *q)
+{
+    uint64_t i = w->n - w->base;
+    uint8_t *d = w->dep + 4u * i, *c = w->col + w->cb * i;
+    if (q) {
+        d[0] = (uint8_t)(q->front >> 8);
+        d[1] = (uint8_t)(q->front & 255u);
+        d[2] = (uint8_t)(q->back >> 8);
+        d[3] = (uint8_t)(q->back & 255u);
+        c[0] = q->r;
+        c[1] = w->cb == 2u ? q->a : q->g;
+        if (w->cb == 4u) {
+            c[2] = q->b;
+            c[3] = q->a;
+        }
+    } else {
+        d[0] = d[1] = 255u;
+    }
+    w->n++;
+    if (w->n - w->base == (uint64_t)w->r->seg_w * VDI__TEX_CHUNK_ROWS)
+        flush_texels(w);
+}
+
+/* The walk's textures (shaders/box.frag): per pixel the index of its
+ * list's first texel; per texel a supersegment's depth codes and colour
+ * (grey layout: L, A), each list followed by its sentinel. 4 + 8 (grey: 6)
+ * bytes per supersegment, 4 bytes per pixel, 8 per non-empty list. */
+static vdi_gles2_result upload_textures(vdi_gles2 *r)
+{
+    texel_writer w;
+    uint8_t *lt = (uint8_t *)malloc((size_t)r->lists * 4u);
+    uint64_t p, i;
+    vdi_gles2_result res;
+    w.r = r;
+    w.cb = r->grey ? 2u : 4u;
+    w.base = w.n = 0;
+    w.dep = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, 4u);
+    w.col = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, w.cb);
+    if (!lt || !w.dep || !w.col) {
+        free(lt);
+        free(w.dep);
+        free(w.col);
+        return VDI_GLES2_ERR_NOMEM;
+    }
+    r->gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    r->gl.ActiveTexture(GL_TEXTURE0);
+    r->tex_segdep = new_texture(r, GL_RGBA, r->seg_w, r->seg_h, NULL);
+    r->tex_segcol = new_texture(r, r->grey ? GL_LUMINANCE_ALPHA : GL_RGBA, r->seg_w,
+                                r->seg_h, NULL);
+    if ((res = gl_result(r)) != VDI_GLES2_OK)
+        goto done;
+    put_texel(&w, NULL);
+    for (p = 0; p < r->lists; p++) {
+        uint64_t b = r->offsets[p], e = r->offsets[p + 1], first = b == e ? 0 : w.n;
+        lt[4 * p] = (uint8_t)(first >> 16);
+        lt[4 * p + 1] = (uint8_t)((first >> 8) & 255u);
+        lt[4 * p + 2] = (uint8_t)(first & 255u);
+        lt[4 * p + 3] = 0u;
+        if (b == e)
+            continue;
+        for (i = b; i < e; i++)
+            put_texel(&w, &r->qs[i]);
+        put_texel(&w, NULL);
+    }
+    flush_texels(&w);
+    r->tex_lists = new_texture(r, GL_RGBA, r->width, r->height, lt);
+    res = gl_result(r);
+done:
+    free(lt);
+    free(w.dep);
+    free(w.col);
+    return res;
+}
+
 static vdi_gles2_result build_gl(vdi_gles2 *r)
 {
-    unsigned variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) | (r->grey ? VDI__SH_GREY : 0u);
+    unsigned variant;
     vdi_gles2_result res;
     int i;
-    if ((res = probe(r)) != VDI_GLES2_OK)
+    if ((res = probe(r)) != VDI_GLES2_OK || (res = choose_path(r)) != VDI_GLES2_OK)
         return res;
-    r->stride = r->grey ? 10u : 12u;
+    variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) |
+              (r->walk ? VDI__SH_WALK : (r->grey ? VDI__SH_GREY : 0u));
+    r->stride = r->walk ? 8u : (r->grey ? 10u : 12u);
     for (i = 0; i < 2; i++) {
         unsigned v = variant | (i ? VDI__SH_NEW_ORTHO : 0u);
         if (!make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
@@ -427,6 +693,8 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
     r->countres_tex = r->gl.GetUniformLocation(r->countres, "u_tex");
     if ((res = upload_geometry(r)) != VDI_GLES2_OK)
         return res;
+    if (r->walk && (res = upload_textures(r)) != VDI_GLES2_OK)
+        return res;
     return DEBUG_CHECK(r);
 }
 
@@ -439,6 +707,12 @@ static void delete_gl(vdi_gles2 *r)
         r->gl.DeleteBuffers(1, &r->ibo);
     if (r->quad)
         r->gl.DeleteBuffers(1, &r->quad);
+    if (r->tex_lists)
+        r->gl.DeleteTextures(1, &r->tex_lists);
+    if (r->tex_segdep)
+        r->gl.DeleteTextures(1, &r->tex_segdep);
+    if (r->tex_segcol)
+        r->gl.DeleteTextures(1, &r->tex_segcol);
     for (i = 0; i < 2; i++) {
         if (r->box[i].prog)
             r->gl.DeleteProgram(r->box[i].prog);
@@ -455,6 +729,7 @@ static void delete_gl(vdi_gles2 *r)
 static void forget_gl(vdi_gles2 *r)
 {
     r->vbo = r->ibo = r->quad = 0;
+    r->tex_lists = r->tex_segdep = r->tex_segcol = 0;
     memset(r->box, 0, sizeof r->box);
     memset(r->count, 0, sizeof r->count);
     r->resolve = r->countres = 0;
@@ -489,12 +764,44 @@ static int q_maps(const vdi_header *h, int ortho, double qeye[16], double qworld
     return 1;
 }
 
+/* The per-view CPU arrays for the boxes of this context (after build_gl:
+ * a restored context may have taken the other path or index width). */
+static vdi_gles2_result size_view(vdi_gles2 *r)
+{
+    uint64_t ib = r->index_cap * (r->idx32 ? 4u : 2u);
+    size_t isz = (size_t)ib;
+    void *p;
+    if ((uint64_t)isz != ib)
+        return VDI_GLES2_ERR_LIMIT;
+    r->max_runs = vdi__order_max_runs(r->gtotal, r->glists, r->block_boxes);
+    if (!(p = realloc(r->indices, isz ? isz : 1)))
+        return VDI_GLES2_ERR_NOMEM;
+    r->indices = p;
+    if (!(p = realloc(r->runs, sizeof(vdi__run) * (size_t)r->max_runs)))
+        return VDI_GLES2_ERR_NOMEM;
+    r->runs = (vdi__run *)p;
+    if (!(p = realloc(r->rows, sizeof(uint32_t) * r->gh)))
+        return VDI_GLES2_ERR_NOMEM;
+    r->rows = (uint32_t *)p;
+    if (!(p = realloc(r->cols, sizeof(uint32_t) * r->gw)))
+        return VDI_GLES2_ERR_NOMEM;
+    r->cols = (uint32_t *)p;
+    return VDI_GLES2_OK;
+}
+
 static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt)
 {
     double qeye[16], qworld[16];
     vdi_gles2_result res;
-    uint64_t nidx;
-    size_t isz;
+    uint64_t p;
+    r->path_opt = opt ? opt->path : VDI_GLES2_PATH_AUTO;
+    r->tile_opt = opt && opt->tile ? opt->tile : VDI__DEFAULT_TILE;
+    if (r->path_opt < VDI_GLES2_PATH_AUTO || r->path_opt > VDI_GLES2_PATH_WALK ||
+        r->tile_opt > VDI__MAX_TILE)
+        return VDI_GLES2_ERR_ARG;
+    for (p = 0; p < r->lists; p++)
+        if (r->offsets[p + 1] - r->offsets[p] > r->maxlist)
+            r->maxlist = (uint32_t)(r->offsets[p + 1] - r->offsets[p]);
     if (opt && opt->ignore_extensions) {
         size_t n = strlen(opt->ignore_extensions);
         r->ignore = (char *)malloc(n + 1);
@@ -517,23 +824,9 @@ static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt
     if (r->width > 32768u || r->height > 32768u ||
         r->total > (UINT64_C(1) << 29))
         return VDI_GLES2_ERR_LIMIT;
-    nidx = r->total * VDI__TYPICAL_INDICES_PER_BOX;
-    r->index_cap = nidx;
-    r->rows = (uint32_t *)malloc(sizeof(uint32_t) * r->height);
-    r->cols = (uint32_t *)malloc(sizeof(uint32_t) * r->width);
-    if (!r->rows || !r->cols)
-        return VDI_GLES2_ERR_NOMEM;
     if ((res = build_gl(r)) != VDI_GLES2_OK)
         return res;
-    isz = (size_t)(nidx * (r->idx32 ? 4u : 2u));
-    if ((uint64_t)isz != nidx * (r->idx32 ? 4u : 2u))
-        return VDI_GLES2_ERR_LIMIT;
-    r->indices = malloc(isz ? isz : 1);
-    r->max_runs = vdi__order_max_runs(r->total, r->lists, r->block_boxes);
-    r->runs = (vdi__run *)malloc(sizeof(vdi__run) * (size_t)r->max_runs);
-    if (!r->indices || !r->runs)
-        return VDI_GLES2_ERR_NOMEM;
-    return VDI_GLES2_OK;
+    return size_view(r);
 }
 
 static vdi_gles2 *alloc_renderer(const vdi_header *h, uint64_t total)
@@ -564,6 +857,8 @@ static void free_cpu(vdi_gles2 *r)
     free(r->ignore);
     free(r->offsets);
     free(r->qs);
+    free(r->toffsets);
+    free(r->tqs);
     free(r->rows);
     free(r->cols);
     free(r->indices);
@@ -728,8 +1023,8 @@ static vdi_gles2_result grow_indices(vdi_gles2 *r, uint64_t need)
     size_t bytes;
     void *p;
     vdi_gles2_result res;
-    if (cap > r->total * VDI__MAX_INDICES_PER_BOX)
-        cap = r->total * VDI__MAX_INDICES_PER_BOX;
+    if (cap > r->gtotal * VDI__MAX_INDICES_PER_BOX)
+        cap = r->gtotal * VDI__MAX_INDICES_PER_BOX;
     bytes = (size_t)(cap * (r->idx32 ? 4u : 2u));
     if ((uint64_t)bytes != cap * (r->idx32 ? 4u : 2u) || bytes > 0x7fffffffu)
         return VDI_GLES2_ERR_LIMIT;
@@ -750,10 +1045,11 @@ static vdi_gles2_result write_order(vdi_gles2 *r)
     double t0 = now_ms(), t1;
     uint64_t need;
     vdi_gles2_result res;
-    vdi__order_axis((int32_t)r->height, r->key.r0, r->key.reverse, r->rows);
-    vdi__order_axis((int32_t)r->width, r->key.c0, r->key.reverse, r->cols);
+    vdi__order_axis((int32_t)r->gh, r->key.r0, r->key.reverse, r->rows);
+    vdi__order_axis((int32_t)r->gw, r->key.c0, r->key.reverse, r->cols);
     for (;;) {
-        need = vdi__order_write(r->width, r->height, r->offsets, r->qs, r->rows, r->cols,
+        need = vdi__order_write(r->width, r->height, r->span, r->goffsets, r->gqs,
+                                r->rows, r->cols,
                                 &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
                                 r->idx32 ? (uint32_t *)r->indices : NULL, r->index_cap,
                                 r->block_boxes, r->runs, &r->nruns);
@@ -858,13 +1154,13 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     k[3] = ortho ? 0.0 : 1.0;
     for (i = 0; i < 4; i++)
         r->u_k[i] = (GLfloat)k[i];
-    r->u_grid[0] = (GLfloat)(2.0 / r->width);
-    r->u_grid[1] = (GLfloat)(2.0 / r->height);
+    r->u_grid[0] = (GLfloat)(2.0 * r->span / r->width);    /* per cell */
+    r->u_grid[1] = (GLfloat)(2.0 * r->span / r->height);
     r->u_grid[2] = (GLfloat)r->h.depth_near;
     r->u_grid[3] = (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0);
     /* Near plane: NDC z = -1 (the CPU reference starts its rays there). */
     r->u_near = (GLfloat)zn;
-    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
+    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->span, r->h.depth_near,
                     (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
     r->have_view = 1;
     if ((res = ensure_target(r, width, height)) != VDI_GLES2_OK)
@@ -894,6 +1190,22 @@ static void bind_box_program(vdi_gles2 *r, const box_program *bp)
     r->gl.Uniform4f(bp->u_grid, r->u_grid[0], r->u_grid[1], r->u_grid[2], r->u_grid[3]);
     if (bp->u_near >= 0)
         r->gl.Uniform1f(bp->u_near, r->u_near);
+    if (r->walk) {
+        static const GLenum units[3] = { GL_TEXTURE0, GL_TEXTURE1, GL_TEXTURE2 };
+        const GLuint tex[3] = { r->tex_lists, r->tex_segdep, r->tex_segcol };
+        const GLint loc[3] = { bp->u_lists, bp->u_segdep, bp->u_segcol };
+        int i;
+        for (i = 0; i < 3; i++) {
+            r->gl.ActiveTexture(units[i]);
+            r->gl.BindTexture(GL_TEXTURE_2D, tex[i]);
+            if (loc[i] >= 0)
+                r->gl.Uniform1i(loc[i], i);
+        }
+        r->gl.ActiveTexture(GL_TEXTURE0);
+        if (bp->u_texdim >= 0)
+            r->gl.Uniform3f(bp->u_texdim, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
+                            1.0f / (GLfloat)r->seg_h);
+    }
 }
 
 static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
@@ -903,8 +1215,9 @@ static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
     r->gl.VertexAttribPointer(ATTR_PIX, 2, GL_UNSIGNED_SHORT, GL_FALSE, s, (const void *)base);
     r->gl.VertexAttribPointer(ATTR_DEPTH, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
                               (const void *)(base + 4));
-    r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
-                              (const void *)(base + 8));
+    if (!r->walk)
+        r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
+                                  (const void *)(base + 8));
 }
 
 /* The boxes with the bound program, in the current order. */
@@ -914,7 +1227,8 @@ static void draw_boxes(vdi_gles2 *r)
     r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
     r->gl.EnableVertexAttribArray(ATTR_PIX);
     r->gl.EnableVertexAttribArray(ATTR_DEPTH);
-    r->gl.EnableVertexAttribArray(ATTR_COL);
+    if (!r->walk)
+        r->gl.EnableVertexAttribArray(ATTR_COL);
     r->st.draw_calls = 0;
     if (r->nindices == 0) {
         /* nothing */
@@ -1060,15 +1374,21 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
 
 vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
 {
-    uint64_t vb, ib;
+    uint64_t vb, ib, tb = 0;
     if (!r || !st)
         return VDI_GLES2_ERR_ARG;
     *st = r->st;
-    vb = r->total * VDI__VERTICES_PER_BOX * r->stride;
+    vb = r->gtotal * VDI__VERTICES_PER_BOX * r->stride;
     ib = r->index_cap * (r->idx32 ? 4u : 2u);
+    if (r->walk)
+        tb = r->lists * 4u + (uint64_t)r->seg_w * r->seg_h * (4u + (r->grey ? 2u : 4u));
     st->supersegments = r->total;
-    st->gpu_bytes = vb + ib + (uint64_t)r->acc_w * r->acc_h * 8u;
-    st->gpu_bytes_per_supersegment = r->total ? (double)(vb + ib) / (double)r->total : 0.0;
+    st->path = r->walk ? VDI_GLES2_PATH_WALK : VDI_GLES2_PATH_BOXES;
+    st->tile = r->span;
+    st->boxes = r->gtotal;
+    st->texture_bytes = tb;
+    st->gpu_bytes = vb + ib + tb + (uint64_t)r->acc_w * r->acc_h * 8u;
+    st->gpu_bytes_per_supersegment = r->total ? (double)(vb + ib + tb) / (double)r->total : 0.0;
     st->vertex_bytes = r->stride;
     st->index_bits = r->idx32 ? 32 : 16;
     st->half_float_target = r->half && r->acc_fbo;
@@ -1095,19 +1415,11 @@ vdi_gles2_result vdi_gles2_restore(vdi_gles2 *r)
     if (!r->released)
         return VDI_GLES2_OK;
     r->released = 0;
-    /* The CPU-side index array was sized for the old context's index
-     * width: a new context that adds 32-bit indices keeps 16-bit ones
-     * (the ibo is then larger than needed, never smaller). */
-    {
-        int idx32 = r->idx32;
-        if ((res = build_gl(r)) != VDI_GLES2_OK) {
-            delete_gl(r);
-            forget_gl(r);
-            r->released = 1;
-            return res;
-        }
-        if (!idx32)
-            r->idx32 = 0;
+    if ((res = build_gl(r)) != VDI_GLES2_OK || (res = size_view(r)) != VDI_GLES2_OK) {
+        delete_gl(r);
+        forget_gl(r);
+        r->released = 1;
+        return res;
     }
     r->have_key = 0;
     if (r->have_view)

@@ -2,6 +2,8 @@
  * to glShaderSource and, through tests/gles2/dump_shaders, to
  * glslangValidator in make test. */
 #include "shaders.h"
+
+#include <stdio.h>
 #include "shaders_gen.h"   /* generated from shaders/ by runtime-gles2/module.mk */
 
 static const char *const *const sources[VDI__SH_COUNT] = {
@@ -14,7 +16,7 @@ static const char *const names[VDI__SH_COUNT] = {
 };
 
 size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
-                           const char **strs)
+                           vdi__shader_defs *defs, const char **strs)
 {
     size_t n = 0, i;
     const char *const *src;
@@ -28,6 +30,12 @@ size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
         strs[n++] = "#define NEW_ORTHO 1\n";
     if (variant & VDI__SH_GREY)
         strs[n++] = "#define GREY 1\n";
+    if ((variant & VDI__SH_WALK) && defs) {
+        snprintf(defs->text, sizeof defs->text,
+                 "#define WALK 1\n#define VDI_TILE %u\n#define VDI_MAXLIST %u\n",
+                 defs->tile, defs->maxlist);
+        strs[n++] = defs->text;
+    }
     for (i = 0; src[i] && n < VDI__SH_MAX_STRINGS; i++)
         strs[n++] = src[i];
     return n;

@@ -8,7 +8,10 @@
  * composites kappa = 1 - (1 - alpha)^(l / mu) (paper Eq. 6, Alg. 2) back to
  * front. The back-to-front order of the lists is found per view in O(L)
  * with no comparison sort (a sweep over the generating pixel grid from the
- * projection of the new eye, see order.c).
+ * projection of the new eye, see order.c). Where the fragment shader has
+ * highp, the default draws one box per tile of lists instead, whose
+ * fragments walk the ray through the tile's frustums with the same exact
+ * intersection and correction (options.path).
  *
  * How to use it (the caller owns the context and the framebuffer)
  *   1. Make a GLES2 context current (or desktop GL with
@@ -88,7 +91,26 @@ typedef struct vdi_gles2_options {
      * 16-bit indices can address, 8192). Default 0: 8192. Tests use small
      * values to exercise batching on small VDIs. */
     uint32_t batch_boxes;
+    /* How the VDI is drawn (docs/runtime-gles2.md):
+     *   VDI_GLES2_PATH_AUTO (0, default): the walk where the fragment
+     *     shader has highp floats and the textures fit the device's
+     *     GL_MAX_TEXTURE_SIZE, else the boxes;
+     *   VDI_GLES2_PATH_BOXES: one frustum per supersegment (the paper's
+     *     method; runs on every ES 2.0 device, mediump included);
+     *   VDI_GLES2_PATH_WALK: one box per tile of lists, whose fragments
+     *     walk the ray through the tile's pixel columns and composite the
+     *     supersegments from textures (VDI_GLES2_ERR_UNSUPPORTED where it
+     *     cannot run). Both give the same image up to rounding. */
+    int path;
+    /* Lists per tile side of the walk path. Default 0: 8. */
+    uint32_t tile;
 } vdi_gles2_options;
+
+enum {
+    VDI_GLES2_PATH_AUTO = 0,
+    VDI_GLES2_PATH_BOXES = 1,
+    VDI_GLES2_PATH_WALK = 2
+};
 
 typedef struct vdi_gles2 vdi_gles2;
 
@@ -131,9 +153,13 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
                                            uint64_t *covered_pixels);
 
 typedef struct vdi_gles2_stats {
-    uint64_t supersegments;     /* boxes of the VDI (empty lists make none) */
-    uint64_t gpu_bytes;         /* vertex + index + target bytes held on the GPU */
-    double gpu_bytes_per_supersegment; /* vertex + index bytes / supersegments */
+    uint64_t supersegments;     /* of the VDI */
+    int path;                   /* VDI_GLES2_PATH_BOXES or _WALK, as chosen */
+    uint32_t tile;              /* lists per tile side (walk), else 1 */
+    uint64_t boxes;             /* drawn: supersegments, or non-empty tiles */
+    uint64_t gpu_bytes;         /* vertex + index + texture + target bytes */
+    double gpu_bytes_per_supersegment; /* the same less the target, / supersegments */
+    uint64_t texture_bytes;     /* the walk's list and supersegment textures */
     uint32_t vertex_bytes;      /* per vertex (8 vertices per box) */
     int index_bits;             /* 16 or 32 */
     int half_float_target;      /* 1: RGBA16F accumulation, 0: direct */

@@ -3,6 +3,9 @@
 //   GEN_ORTHO  the generating camera is orthographic (else perspective)
 //   NEW_ORTHO  the new camera is orthographic (else perspective)
 //   GREY       L+A layout: a_col is (L, A) and r = g = b = L
+//   WALK       the box is a tile of VDI_TILE x VDI_TILE lists (the walk
+//              path, box.frag); it has no colour: v_col and v_aux.x carry
+//              what the walk needs instead
 // Q is the box-column space of the generating camera: Q = (x_c, y_c, d, h)
 // with x_c, y_c its clip coordinates, d the planar eye depth and h the
 // homogeneous coordinate of the world point (1 for points, 0 for
@@ -11,7 +14,9 @@
 // in Q, hence in world space, so interpolated varyings stay exact.
 attribute vec2 a_pix;    // cell x + 32768 cx, cell y + 32768 cy
 attribute vec2 a_depth;  // depth code of this corner, code of the other face
+#ifndef WALK
 attribute vec4 a_col;    // r, g, b, a as normalized bytes (GREY: L, a)
+#endif
 
 uniform mat4 u_clip;     // Q -> clip space of the new camera
 uniform mat4 u_eye;      // Q -> eye space of the new camera
@@ -26,8 +31,11 @@ uniform float u_near;    // near-plane depth of the new camera
 // sizes) at the eye (K): bounded magnitudes for mediump.
 varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
 varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction, / lv
-varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0)
-varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0),
+varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0);
+                             // WALK: the tile's first pixel x, y, its front
+                             // code, 1 / max(back - front, 1)
+varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0)
+                             // (WALK: mu / depth step of the box),
                              // 1 / lv, near / L (ortho: depth - near), lv;
                              // lv = L / mu (ortho: 1 / mu)
 varying vec3 v_pe;           // eye-space position / L (perspective new camera)
@@ -115,6 +123,10 @@ void main()
     v_klo = clamp(v_klo, -16384.0, 16384.0);
     v_khi = clamp(v_khi, -16384.0, 16384.0);
 #endif
+#ifdef WALK
+    v_col = vec4(cell * float(VDI_TILE), cf, 1.0 / max(cb - cf, 1.0));
+    float head = mu / u_grid.w;
+#else
 #ifdef GREY
     vec3 rgb = vec3(a_col.x);
     float alpha = a_col.y;
@@ -134,14 +146,16 @@ void main()
     // l > 0, which no finite exponent would give at a grazing corner).
     float thin = max(step(cb, cf), step(1.0, alpha));
     v_col = vec4(rgb, (1.0 - thin) * l2);
+    float head = thin * l2;
+#endif
     // 1 / lv scales the fragment's own constraint values into u' units;
     // lv scales the near-plane bound. lv = L / mu is large for a box cut by
     // a near plane far from the eye (near / far = 1 - 1e-6: 2e6), so it is
     // capped (fp16 range) only where the fragment shader has no highp: a
     // mediump-only device loses the near-plane cut of such boxes.
 #ifdef GL_FRAGMENT_PRECISION_HIGH
-    v_aux = vec4(thin * l2, 1.0 / lv, az, lv);
+    v_aux = vec4(head, 1.0 / lv, az, lv);
 #else
-    v_aux = vec4(thin * l2, 1.0 / lv, az, min(lv, 60000.0));
+    v_aux = vec4(head, 1.0 / lv, az, min(lv, 60000.0));
 #endif
 }

@@ -13,7 +13,9 @@
  *
  * VDI_GLES2_IGNORE in the environment is passed as the runtime's
  * ignore_extensions (e.g. "GL_OES_element_index_uint" for the 16-bit
- * index path). The first frame also counts fragments (a second, counting
+ * index path); VDI_GLES2_PATH ("boxes" or "walk") and VDI_GLES2_TILE (lists
+ * per tile side) set options.path and options.tile, for measurements of
+ * one path against the other. The first frame also counts fragments (a second, counting
  * draw after the timed one) for the fragments/covered_pixels report. */
 #include "render_backend.h"
 #include "cli.h"
@@ -192,6 +194,7 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
 {
     gl_ctx *c = (gl_ctx *)calloc(1, sizeof *c);
     vdi_gles2_options opt;
+    const char *env;
     vdi_gles2_stats st;
     vdi_gles2_result gr;
     vdi_error e;
@@ -236,6 +239,11 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
     opt.get_proc_address = osmesa ? osmesa_proc : egl_surfaceless_proc;
     opt.get_proc_user = c;
     opt.ignore_extensions = getenv("VDI_GLES2_IGNORE");
+    if ((env = getenv("VDI_GLES2_PATH")) != NULL)
+        opt.path = strcmp(env, "boxes") == 0 ? VDI_GLES2_PATH_BOXES
+                 : strcmp(env, "walk") == 0 ? VDI_GLES2_PATH_WALK : -1;
+    if ((env = getenv("VDI_GLES2_TILE")) != NULL)
+        opt.tile = (uint32_t)strtoul(env, NULL, 10);
     memset(&e, 0, sizeof e);
     gr = vdi_gles2_create_from_memory(data, size, NULL, &opt, &c->r, &e);
     if (gr != VDI_GLES2_OK) {

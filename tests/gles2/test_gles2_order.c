@@ -318,14 +318,14 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
 {
     vdi__order_key key;
     uint64_t n, j, nruns = 0, r, m, cap = s->n * VDI__MAX_INDICES_PER_BOX, p, i;
-    vdi__order_plan(k, s->gen_ortho, s->w, s->h, s->dnear, s->step, &key);
+    vdi__order_plan(k, s->gen_ortho, s->w, s->h, 1, s->dnear, s->step, &key);
     vdi__order_axis((int32_t)s->h, key.r0, key.reverse, rows_buf);
     vdi__order_axis((int32_t)s->w, key.c0, key.reverse, cols_buf);
     /* a too small array reports the size it needs */
-    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, 1, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          s->n ? 1 : 0, block_boxes, NULL, NULL);
     CHECK(n % 3u == 0, "%s: the size needed is not whole triangles", what);
-    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, 1, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          cap, block_boxes, NULL, NULL);
     for (j = 0; j < s->n; j++) {
         pos[j] = UINT64_MAX;
@@ -372,7 +372,7 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
                 pos[i] = 0;
         }
     /* 16-bit: the same stream, every index inside its 65536-vertex block */
-    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
+    n = vdi__order_write(s->w, s->h, 1, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
                          cap, block_boxes, runs, &nruns);
     CHECK(nruns <= vdi__order_max_runs(s->n, (uint64_t)s->w * s->h, block_boxes),
           "%s: %llu runs exceed the bound", what, (unsigned long long)nruns);
