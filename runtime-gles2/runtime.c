@@ -529,9 +529,11 @@ static vdi_gles2_result choose_path(vdi_gles2 *r)
 {
     int walk = 0, sized = r->index_cap != 0;
     vdi_gles2_result res;
-    if (r->path_opt != VDI_GLES2_PATH_BOXES) {
+    /* The walk is opt-in until its known defects are fixed
+     * (docs/runtime-gles2.md "The walk"): AUTO draws the boxes. */
+    if (r->path_opt == VDI_GLES2_PATH_WALK) {
         walk = walk_fits(r);
-        if (!walk && r->path_opt == VDI_GLES2_PATH_WALK)
+        if (!walk)
             return VDI_GLES2_ERR_UNSUPPORTED;
     }
     if (walk && !r->toffsets && (res = build_tiles(r)) != VDI_GLES2_OK)

@@ -98,12 +98,12 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
     // f is monotone, so its ends give the direction in which the cells
     // step as u' decreases: stp (0: the ray keeps its column, moving less
     // than VDI_CELL_TOL; the sign of df/du' itself is rounding for a ray
-    // nearly parallel to the column walls). The first cell is just inside
-    // the piece; VDI_CELL_TOL (pixels) gives a ray in a column boundary to
+    // nearly parallel to the column walls). The first cell is the one at
+    // uhi (one entered exactly at a boundary and leaving it at once is
+    // crossed at zero length below); VDI_CELL_TOL (pixels) gives a ray in a column boundary to
     // the column right of / below it (a pixel owns its left and top lines,
     // as in the box path and cpu.c).
-    float us = uhi - 1.0e-3 * (uhi - ulo);
-    vec2 Ls = L0 + us * L1, Rs = R0 + us * R1;
+    vec2 Ls = L0 + uhi * L1, Rs = R0 + uhi * R1;
     vec2 Le = L0 + ulo * L1, Re = R0 + ulo * R1;
     vec2 fs = Ls / max(Ls + Rs, VDI_EPS), fe = Le / max(Le + Re, VDI_EPS);
     vec2 stp = sign(fe - fs) * step(VDI_CELL_TOL, abs(fe - fs) * T);
@@ -118,17 +118,21 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
 #else
     float lenv = length(v_pe);
 #endif
-    float ucur = uhi, ueps = 1.0e-5 * (uhi - ulo);
+    float ucur = uhi;
     for (int k = 0; k < 2 * VDI_TILE; k++) {
-        vec2 sb = (cell + step(0.5, stp)) / T;    // the boundaries ahead
-        vec2 den = (1.0 - sb) * L1 - sb * R1;
-        vec2 ok = abs(stp) * step(VDI_EPS, abs(den));
-        vec2 ub = ok * (((1.0 - sb) * L0 - sb * R0) / -(den + (1.0 - ok)));
-        // A solution behind ucur is the line's far branch (through w = 0):
-        // that boundary is not met in the piece. One within rounding of
-        // ucur is met there (the ray passes a corner).
-        ok *= 1.0 - step(ucur + ueps, ub);
-        ub = ok * ub - (1.0 - ok) * VDI_BIG;
+        // The boundary ahead on each axis, G = (1 - s) L - s R = (L + R)(f - s),
+        // linear in u': its values at both ends of what is left of the
+        // piece give the crossing by interpolation (well conditioned: they
+        // have opposite signs), or none; a ray already on or past it by
+        // rounding (a corner) crosses it here, at zero length.
+        vec2 sb = (cell + step(0.5, stp)) / T;
+        vec2 Ga = (1.0 - sb) * (L0 + ucur * L1) - sb * (R0 + ucur * R1);
+        vec2 Gb = (1.0 - sb) * Le - sb * Re;
+        vec2 past = abs(stp) * step(0.0, Ga * stp);
+        vec2 meets = abs(stp) * step(0.0, Gb * stp) * (1.0 - past);
+        vec2 t = Ga / (Ga - Gb + (1.0 - meets));
+        vec2 ub = past * ucur + meets * (ucur + (ulo - ucur) * t)
+                - (1.0 - past - meets) * VDI_BIG;
         float un = min(max(max(ub.x, ub.y), ulo), ucur);
         vec2 pix = tile + cell;
         vec2 ltc = (pix + 0.5) * u_grid.xy * (0.5 / T);
@@ -145,8 +149,8 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
             float zc = z0 + ucur * z1, zn = z0 + un * z1;
             float zmax = max(zc, zn) + VDI_TOL;
             vec4 cc = vec4(0.0);
-            for (int s = 0; s < VDI_MAXLIST; s++) {
-                vec2 tc = seg_coord(n + float(s));
+            for (int j = 0; j < VDI_MAXLIST; j++) {
+                vec2 tc = seg_coord(n + float(j));
                 vec4 dp = texture2D(u_segdep, tc);
                 vec2 code = floor(vec2(dot(dp.xy, vec2(65280.0, 255.0)),
                                        dot(dp.zw, vec2(65280.0, 255.0))) + 0.5);

@@ -36,6 +36,7 @@ typedef struct config {
     const char *ignore;     /* VDI_GLES2_IGNORE */
     const char *name;
     int rgba8;
+    const char *path;       /* VDI_GLES2_PATH, NULL: the default */
 } config;
 
 static float *cpu_images(const vdi_image *img, uint32_t w, uint32_t h, int poses)
@@ -93,6 +94,10 @@ static int run_config(const config *c, const char *vdi_name, const unsigned char
         setenv("VDI_GLES2_IGNORE", c->ignore, 1);
     else
         unsetenv("VDI_GLES2_IGNORE");
+    if (c->path)
+        setenv("VDI_GLES2_PATH", c->path, 1);
+    else
+        unsetenv("VDI_GLES2_PATH");
     memset(&li, 0, sizeof li);
     if (c->be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
         printf("%s: cannot open (%s)\n", c->name, err);
@@ -140,6 +145,10 @@ static void check_generating_view(const config *c, const vdi_image *vdi, const f
         setenv("VDI_GLES2_IGNORE", c->ignore, 1);
     else
         unsetenv("VDI_GLES2_IGNORE");
+    if (c->path)
+        setenv("VDI_GLES2_PATH", c->path, 1);
+    else
+        unsetenv("VDI_GLES2_PATH");
     if (c->be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
         free(img);
         return;
@@ -225,12 +234,13 @@ static vdi_image *phantom(float **raycast)
 int main(int argc, char **argv)
 {
     static const config all[] = {
-        { &render_backend_gles2, NULL, "gles2 32-bit RGBA16F", 0 },
-        { &render_backend_gles2, "GL_EXT_color_buffer_half_float", "gles2 32-bit RGBA8", 1 },
-        { &render_backend_gles2, "GL_OES_element_index_uint", "gles2 16-bit RGBA16F", 0 },
-        { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F", 0 },
+        { &render_backend_gles2, NULL, "gles2 32-bit RGBA16F", 0, NULL },
+        { &render_backend_gles2, "GL_EXT_color_buffer_half_float", "gles2 32-bit RGBA8", 1, NULL },
+        { &render_backend_gles2, "GL_OES_element_index_uint", "gles2 16-bit RGBA16F", 0, NULL },
+        { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F", 0, NULL },
         { &render_backend_osmesa, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
-          "osmesa 16-bit RGBA8", 1 },
+          "osmesa 16-bit RGBA8", 1, NULL },
+        { &render_backend_gles2, NULL, "gles2 walk RGBA16F", 0, "walk" },
     };
     int softpipe = argc > 1 && strcmp(argv[1], "softpipe") == 0;
     int ran = 0, v;
@@ -265,6 +275,11 @@ int main(int argc, char **argv)
             /* every configuration on the phantom and the RGBA one; the grey
              * one on the EGL paths (time goes to the 2 shared cores) */
             if (v == 1 && !softpipe && all[c].be == &render_backend_osmesa)
+                continue;
+            /* the experimental walk path on the phantom only: on the
+             * synthetic scenes it is known wrong at some poses
+             * (docs/runtime-gles2.md "The walk", issue 5) */
+            if (all[c].path && v != 2)
                 continue;
             ran += run_config(&all[c], name, bytes, size, &img->h, w, h, ref, poses);
         }
