@@ -224,6 +224,55 @@ int main(void)
     printf("context loss: release, new EGL context, restore: same image\n");
     vdi_gles2_destroy(b);   /* released and never restored: frees CPU memory only */
 
+    /* the walk path (options.path): its statistics, the image of the box
+     * path at the generating view within 2/255 (both match the CPU
+     * reference, test_gles2_render), the same image after a context loss,
+     * and bad options */
+    {
+        vdi_gles2_options ow = opt, bad = opt;
+        vdi_gles2 *w = NULL, *x = NULL;
+        unsigned char *pw = malloc((size_t)W * H * 4);
+        size_t i, worst = 0;
+        ow.path = VDI_GLES2_PATH_WALK;
+        CHECK(pw && vdi_gles2_create_from_memory(bytes, size, NULL, &ow, &w, NULL) == VDI_GLES2_OK,
+              "create the walk");
+        if (!w || !pw)
+            return 1;
+        vdi_gles2_get_stats(w, &st);
+        CHECK(st.path == VDI_GLES2_PATH_WALK && st.tile == 8 && st.texture_bytes > 0 &&
+                  st.boxes < st.supersegments && st.gpu_bytes_per_supersegment < 32.0,
+              "walk stats: path %d, tile %u, %llu boxes, %.1f B/supersegment", st.path,
+              st.tile, (unsigned long long)st.boxes, st.gpu_bytes_per_supersegment);
+        CHECK(draw(a, &img->h, 0, pa) == VDI_GLES2_OK && draw(w, &img->h, 0, pw) == VDI_GLES2_OK,
+              "draw both paths");
+        for (i = 0; i < (size_t)W * H * 4; i++) {
+            size_t d = pa[i] > pw[i] ? (size_t)(pa[i] - pw[i]) : (size_t)(pw[i] - pa[i]);
+            worst = d > worst ? d : worst;
+        }
+        CHECK(worst <= 2, "walk against boxes at the generating view: %zu/255", worst);
+        vdi_gles2_release(w, 1);
+        context_lost();
+        CHECK(context_up(), "a new context for the walk");
+        CHECK(vdi_gles2_restore(w) == VDI_GLES2_OK, "restore the walk");
+        CHECK(draw(w, &img->h, 0, pb) == VDI_GLES2_OK && memcmp(pw, pb, (size_t)W * H * 4) == 0,
+              "the restored walk draws differently");
+        vdi_gles2_destroy(w);
+        bad.path = 3;
+        CHECK(vdi_gles2_create(img, &bad, &x) == VDI_GLES2_ERR_ARG && !x, "path 3: ERR_ARG");
+        bad.path = VDI_GLES2_PATH_WALK;
+        bad.tile = 65;
+        CHECK(vdi_gles2_create(img, &bad, &x) == VDI_GLES2_ERR_ARG && !x, "tile 65: ERR_ARG");
+        free(pw);
+        printf("walk path: %.1f GPU B/supersegment, within %zu/255 of the boxes, restored\n",
+               st.gpu_bytes_per_supersegment, worst);
+        /* a and c were made on the first context: rebuild them here */
+        vdi_gles2_release(a, 1);
+        vdi_gles2_release(c, 1);
+        CHECK(vdi_gles2_restore(a) == VDI_GLES2_OK && vdi_gles2_restore(c) == VDI_GLES2_OK,
+              "restore a and c on the walk's context");
+        CHECK(draw(a, &img->h, 4, pa) == VDI_GLES2_OK, "pose 4 again");
+    }
+
     /* GL_OUT_OF_MEMORY at load and at restore: a result code */
     {
         vdi_gles2_options oo = opt;
