@@ -62,7 +62,7 @@ enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
 
 typedef struct box_program {
     GLuint prog;
-    GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near;
+    GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near, u_far;
     GLint u_lists, u_segdep, u_segcol, u_texdim;   /* walk only, else -1 */
 } box_program;
 
@@ -127,7 +127,7 @@ struct vdi_gles2 {
     double view[16], proj[16];
     int32_t vx, vy;
     uint32_t vw, vh;
-    GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near;
+    GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near, u_far;
 
     vdi_gles2_stats st;
 };
@@ -242,6 +242,7 @@ static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
     bp->u_k = r->gl.GetUniformLocation(bp->prog, "u_k");
     bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
     bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
+    bp->u_far = r->gl.GetUniformLocation(bp->prog, "u_far");
     bp->u_lists = r->gl.GetUniformLocation(bp->prog, "u_lists");
     bp->u_segdep = r->gl.GetUniformLocation(bp->prog, "u_segdep");
     bp->u_segcol = r->gl.GetUniformLocation(bp->prog, "u_segcol");
@@ -506,13 +507,14 @@ static uint64_t walk_texels(const vdi_gles2 *r)
 }
 
 /* Whether this context can run the walk: highp fragments (24-bit texel
- * indices and 16-bit depth codes must be exact) and textures within
+ * indices and 16-bit depth codes must be exact), lists of at most 65535
+ * (R-0213; a loop index within highp int) and textures within
  * GL_MAX_TEXTURE_SIZE. Sets the supersegment texture size. */
 static int walk_fits(vdi_gles2 *r)
 {
     uint64_t n = walk_texels(r), rows;
     uint32_t w = VDI__SEG_ROW;
-    if (!r->highp || r->max_tex < 1 || r->width > (uint32_t)r->max_tex ||
+    if (!r->highp || r->max_tex < 1 || r->maxlist > 65535u || r->width > (uint32_t)r->max_tex ||
         r->height > (uint32_t)r->max_tex || n >= (UINT64_C(1) << 24))
         return 0;
     while (w > (uint32_t)r->max_tex)
@@ -529,11 +531,9 @@ static vdi_gles2_result choose_path(vdi_gles2 *r)
 {
     int walk = 0, sized = r->index_cap != 0;
     vdi_gles2_result res;
-    /* The walk is opt-in until its known defects are fixed
-     * (docs/runtime-gles2.md "The walk"): AUTO draws the boxes. */
-    if (r->path_opt == VDI_GLES2_PATH_WALK) {
+    if (r->path_opt != VDI_GLES2_PATH_BOXES) {
         walk = walk_fits(r);
-        if (!walk)
+        if (!walk && r->path_opt == VDI_GLES2_PATH_WALK)
             return VDI_GLES2_ERR_UNSUPPORTED;
     }
     if (walk && !r->toffsets && (res = build_tiles(r)) != VDI_GLES2_OK)
@@ -549,7 +549,7 @@ static vdi_gles2_result choose_path(vdi_gles2 *r)
     r->gqs = walk ? r->tqs : r->qs;
     r->gtotal = walk ? r->ttotal : r->total;
     r->defs.tile = r->tile_opt;
-    r->defs.maxlist = r->maxlist + 1u;
+    r->defs.maxlist = r->maxlist;
     if (!sized)
         r->index_cap = r->gtotal * VDI__TYPICAL_INDICES_PER_BOX;
     return VDI_GLES2_OK;
@@ -1103,31 +1103,38 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     q_maps(&r->h, r->gen_ortho, qeye, qworld);
     vdi_mat4_mul(view, qworld, m);
     to_float16(m, r->u_eye);
-    /* The rasterizer clips at a plane nearer than the near plane (the far
-     * plane stays): a box drawn as its silhouette hexagon (order.c) has
-     * fragments inside it, which for a box cut by the near plane may lie
-     * in front of that plane while the ray's piece beyond it is seen
-     * (fov 179.9, tests/stability: a hole). box.frag cuts every piece at
-     * the near plane itself (umax); the depth buffer is not used. Nearer
-     * plane: near / 1024 (perspective: clipping stays away from w = 0),
-     * or, orthographic, near less the scene's extent. */
+    /* The rasterizer clips at planes beyond the near and far planes: the
+     * fragment of a box is on its back face or, for a box drawn as its
+     * silhouette hexagon (order.c), inside it, and may lie in front of the
+     * near or beyond the far plane while part of the ray's piece in the box
+     * is between them (fov 179.9, tests/stability: a hole; a walk tile
+     * reaching beyond the far plane lost all its lists). box.frag cuts
+     * every piece at the true near and far planes itself (umax, umin); the
+     * depth buffer is not used. Clip planes: near / 1024 (perspective:
+     * clipping stays away from w = 0) and far plus the scene's diagonal,
+     * or, orthographic, near and far moved out by the scene's diagonal. */
     zn = ortho ? (proj[14] + 1.0) / proj[10] : proj[14] / (proj[10] - 1.0);
     zf = ortho ? (proj[14] - 1.0) / proj[10] : proj[14] / (proj[10] + 1.0);
     memcpy(pz, proj, sizeof pz);
-    if (ortho) {
-        double ext = 0.0;
+    {
+        double ext = 0.0, zg;
         for (i = 0; i < 3; i++)
             ext += (r->h.bounds_max[i] - r->h.bounds_min[i]) * (r->h.bounds_max[i] - r->h.bounds_min[i]);
-        zc = zn - fmax(sqrt(ext), zf - zn);
-        pz[10] = -2.0 / (zf - zc);
-        pz[14] = -(zf + zc) / (zf - zc);
-    } else {
-        zc = zn / 1024.0;
-        pz[10] = -(zf + zc) / (zf - zc);
-        pz[14] = -2.0 * zf * zc / (zf - zc);
+        ext = sqrt(ext);
+        if (ortho) {
+            zc = zn - fmax(ext, zf - zn);
+            zg = zf + fmax(ext, zf - zn);
+            pz[10] = -2.0 / (zg - zc);
+            pz[14] = -(zg + zc) / (zg - zc);
+        } else {
+            zc = zn / 1024.0;
+            zg = zf + ext;
+            pz[10] = -(zg + zc) / (zg - zc);
+            pz[14] = -2.0 * zg * zc / (zg - zc);
+        }
+        if (!(zf > zn && zc < zn && zg > zf && isfinite(pz[10]) && isfinite(pz[14])))
+            memcpy(pz, proj, sizeof pz);   /* not a standard projection: as given */
     }
-    if (!(zf > zn && zc < zn && isfinite(pz[10]) && isfinite(pz[14])))
-        memcpy(pz, proj, sizeof pz);   /* not a standard projection: as given */
     vdi_mat4_mul(pz, m, pv);
     to_float16(pv, r->u_clip);
     to_float16(qeye, r->u_geye);
@@ -1160,8 +1167,11 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     r->u_grid[1] = (GLfloat)(2.0 * r->span / r->height);
     r->u_grid[2] = (GLfloat)r->h.depth_near;
     r->u_grid[3] = (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0);
-    /* Near plane: NDC z = -1 (the CPU reference starts its rays there). */
+    /* Near plane: NDC z = -1 (the CPU reference starts its rays there);
+     * the far plane NDC z = +1, as far / near (perspective) or far - near
+     * (orthographic), the form box.frag scales by. */
     r->u_near = (GLfloat)zn;
+    r->u_far = (GLfloat)(ortho ? zf - zn : zf / zn);
     vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->span, r->h.depth_near,
                     (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
     r->have_view = 1;
@@ -1192,6 +1202,8 @@ static void bind_box_program(vdi_gles2 *r, const box_program *bp)
     r->gl.Uniform4f(bp->u_grid, r->u_grid[0], r->u_grid[1], r->u_grid[2], r->u_grid[3]);
     if (bp->u_near >= 0)
         r->gl.Uniform1f(bp->u_near, r->u_near);
+    if (bp->u_far >= 0)
+        r->gl.Uniform1f(bp->u_far, r->u_far);
     if (r->walk) {
         static const GLenum units[3] = { GL_TEXTURE0, GL_TEXTURE1, GL_TEXTURE2 };
         const GLuint tex[3] = { r->tex_lists, r->tex_segdep, r->tex_segcol };

@@ -16,7 +16,7 @@ enum {
 /* The numbers a walk variant is compiled with (unused otherwise). */
 typedef struct vdi__shader_defs {
     unsigned tile;       /* VDI_TILE: lists per tile side */
-    unsigned maxlist;    /* VDI_MAXLIST: the longest list + 1 (its sentinel) */
+    unsigned maxlist;    /* VDI_MAXLIST: the longest list */
     char text[96];       /* filled by vdi__shader_strings */
 } vdi__shader_defs;
 

@@ -15,6 +15,10 @@
 // (never pow()); a thin box (mu = 0) composites kappa = alpha.
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 precision highp float;
+// The walk's loop indices reach 65534 (a list of 65535): highp int holds
+// (-2^16, 2^16); the mediump default need not (Mesa: 16-bit, which wrapped
+// at 32768).
+precision highp int;
 #define VDI_EPS 1.0e-30
 #define VDI_BIG 1.0e30
 #define VDI_TOL 1.0e-5
@@ -37,6 +41,7 @@ varying vec3 v_klo, v_khi;
 varying vec4 v_col;
 varying vec4 v_aux;
 varying vec3 v_pe;
+uniform float u_far;     // far / near (perspective), far - near (orthographic)
 
 #if defined(WALK) && !defined(GL_FRAGMENT_PRECISION_HIGH)
 #error "the walk path needs highp fragment floats (runtime.c: walk_fits)"
@@ -50,7 +55,9 @@ varying vec3 v_pe;
 //   u_segdep  per texel: front code (hi, lo bytes), back code (hi, lo);
 //             each list is followed by a sentinel texel, front > back
 //   u_segcol  per texel: r, g, b, opacity code (GREY: L, L, L, A)
-// VDI_MAXLIST (the longest list + 1) bounds the loop over a column.
+// VDI_MAXLIST (the longest list, at most 65535 as R-0213 bounds it: within
+// highp int's range) bounds the loop over a column; a shorter list ends at
+// its sentinel.
 // Samplers are highp: their default in a fragment shader is lowp, whose
 // results a driver may round to fp16 (Mesa does), and a 16-bit code or a
 // 24-bit index needs every bit of the bytes.
@@ -172,7 +179,7 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
                 // plane in (un, ucur]; opaque: alpha = 1 wherever it meets
                 float thin = step(code.y, code.x);
                 float crosses = thin * (1.0 - zpar) * step(un, uz.x - VDI_EPS) * step(uz.x, ucur)
-                              + (1.0 - thin) * step(lo, hi);
+                              + (1.0 - thin) * mix(step(lo, hi), inpar, zpar);
                 float opaque = step(254.5, ca);
                 float lmu = min(max(hi - lo, 0.0) * scale / max(code.y - code.x, 1.0), 2048.0);
                 float e = max(thin, opaque) * crosses + (1.0 - max(thin, opaque)) * lmu;
@@ -197,14 +204,20 @@ void main()
 {
     // In u' = u lv (box.vert): g(V) / lv is v_k - v_p / lv (perspective)
     // or v_k (orthographic: V is a direction).
+    // The near plane bounds u from above, the far plane from below: the
+    // eye-space depth along the ray is -pe.z (1 - u) (perspective) or
+    // -pe.z - u (orthographic), in world units before the lv scaling.
 #ifdef NEW_ORTHO
     vec3 vlo = v_klo;
     vec3 vhi = v_khi;
     float umax = min(v_aux.z * v_aux.w, VDI_BIG);
+    float umin = max((v_aux.z - u_far) * v_aux.w, -VDI_BIG);
 #else
     vec3 vlo = v_klo - v_plo * v_aux.y;
     vec3 vhi = v_khi - v_phi * v_aux.y;
     float umax = min((1.0 - v_aux.z / max(-v_pe.z, VDI_EPS)) * v_aux.w, VDI_BIG);
+    float umin = max((1.0 - min(v_aux.z * u_far / max(-v_pe.z, VDI_EPS), VDI_BIG)) * v_aux.w,
+                     -VDI_BIG);
 #endif
     // Slab test of the exact box: g(u) = g(P) + u g(V) >= 0 holds for
     // u <= r = g(P) / -g(V) when g(V) < 0 (an upper bound) and for
@@ -240,7 +253,7 @@ void main()
     // No lower bound at P: a fragment of a silhouette triangle (order.c)
     // lies inside the box, and the ray's piece beyond it (u < 0) counts.
     // Some pair of constraints always bounds u from below (V != 0).
-    float ulo = max(max(lo3.x, lo3.y), lo3.z);
+    float ulo = max(max(max(lo3.x, lo3.y), lo3.z), umin);
 #ifdef WALK
     gl_FragColor = walk(ulo, uhi, wlo, whi);
 #else

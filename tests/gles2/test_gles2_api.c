@@ -157,6 +157,9 @@ int main(void)
     pc = malloc((size_t)W * H * 4);
     memset(&opt, 0, sizeof opt);
     opt.get_proc_address = get_proc;
+    /* the box path, whose boxes, batches and fragments are counted below;
+     * the walk, the default here, has its own block */
+    opt.path = VDI_GLES2_PATH_BOXES;
     o16 = opt;
     o16.ignore_extensions = "GL_OES_element_index_uint";
     o16.batch_boxes = 7;
@@ -229,11 +232,20 @@ int main(void)
      * reference, test_gles2_render), the same image after a context loss,
      * and bad options */
     {
-        vdi_gles2_options ow = opt, bad = opt;
+        vdi_gles2_options ow = opt, bad = opt, od = opt;
         vdi_gles2 *w = NULL, *x = NULL;
         unsigned char *pw = malloc((size_t)W * H * 4);
         size_t i, worst = 0;
         ow.path = VDI_GLES2_PATH_WALK;
+        od.path = VDI_GLES2_PATH_AUTO;
+        CHECK(vdi_gles2_create(img, &od, &x) == VDI_GLES2_OK && x, "create with the default path");
+        if (x) {
+            vdi_gles2_get_stats(x, &st);
+            CHECK(st.path == VDI_GLES2_PATH_WALK, "the default path on llvmpipe (highp): %d",
+                  st.path);
+            vdi_gles2_destroy(x);
+            x = NULL;
+        }
         CHECK(pw && vdi_gles2_create_from_memory(bytes, size, NULL, &ow, &w, NULL) == VDI_GLES2_OK,
               "create the walk");
         if (!w || !pw)

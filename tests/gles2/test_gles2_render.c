@@ -6,7 +6,8 @@
  * volume, orthographic, grazing, far): PSNR >= 45 dB over premultiplied
  * RGBA and no NaN, on both index paths (32-bit, and 16-bit batches by
  * ignoring GL_OES_element_index_uint) and both targets (RGBA16F, and RGBA8
- * by ignoring GL_EXT_color_buffer_half_float).
+ * by ignoring GL_EXT_color_buffer_half_float), on the default walk path
+ * and on the box path (VDI_GLES2_PATH=boxes).
  *
  * VDIs: a synthetic RGBA one (perspective generation, thin and contiguous
  * boxes), a synthetic grey one (orthographic generation, the L+A shader
@@ -240,7 +241,10 @@ int main(int argc, char **argv)
         { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F", 0, NULL },
         { &render_backend_osmesa, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
           "osmesa 16-bit RGBA8", 1, NULL },
-        { &render_backend_gles2, NULL, "gles2 walk RGBA16F", 0, "walk" },
+        { &render_backend_gles2, NULL, "gles2 boxes 32-bit RGBA16F", 0, "boxes" },
+        { &render_backend_gles2, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
+          "gles2 boxes 16-bit RGBA8", 1, "boxes" },
+        { &render_backend_osmesa, NULL, "osmesa boxes 32-bit RGBA16F", 0, "boxes" },
     };
     int softpipe = argc > 1 && strcmp(argv[1], "softpipe") == 0;
     int ran = 0, v;
@@ -276,11 +280,7 @@ int main(int argc, char **argv)
              * one on the EGL paths (time goes to the 2 shared cores) */
             if (v == 1 && !softpipe && all[c].be == &render_backend_osmesa)
                 continue;
-            /* the experimental walk path on the phantom only: on the
-             * synthetic scenes it is known wrong at some poses
-             * (docs/runtime-gles2.md "The walk", issue 5) */
-            if (all[c].path && v != 2)
-                continue;
+
             ran += run_config(&all[c], name, bytes, size, &img->h, w, h, ref, poses);
         }
         if (raycast) {
@@ -288,6 +288,7 @@ int main(int argc, char **argv)
                 return 1;
             check_generating_view(&all[0], img, raycast, bytes, size, 1);
             check_generating_view(&all[1], img, raycast, bytes, size, 0);
+            check_generating_view(&all[5], img, raycast, bytes, size, 1);
             free(raycast);
         }
         free(ref);

@@ -2,7 +2,8 @@
  * suite (README): the cases that the GLES2 runtime applies to, written to
  * .vdi bytes, drawn through the gles2 and osmesa backends of `vdi render`
  * (EGL surfaceless Mesa, and OSMesa's desktop GL with ES2 compatibility:
- * samples/vdi/render_gl.c) and compared per pixel with
+ * samples/vdi/render_gl.c) on the default walk path, and through gles2 on
+ * the box path (VDI_GLES2_PATH=boxes), and compared per pixel with
  * the long-double model on the same quantized codes (stab_model_ray_n).
  * Bound per pixel: the accumulation target rounds each blend (RGBA16F:
  * 2^-11 relative to a value <= 1; RGBA8, the fallback: 1/510 absolute),
@@ -34,8 +35,10 @@ static const double PERSP_CENTRE[3] = { 0.0, 0.0, -4.0 };
 
 static int no_gl;
 /* The backend of this pass: gles2 (EGL surfaceless), then osmesa (desktop
- * GL with ES2 compatibility, Mesa's other front end). */
+ * GL with ES2 compatibility, Mesa's other front end), then gles2 on the box
+ * path; NAME names the pass in the table. */
 static const render_backend *BE;
+static const char *NAME;
 
 static void die(const char *what)
 {
@@ -60,6 +63,7 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
                              uint32_t rows)
 {
     const render_backend *be = BE;
+    const char *be_name = NAME;
     char stage[64];
     vdi_image *codes = NULL;
     size_t size;
@@ -76,14 +80,14 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
     if (be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
         if (!ctx && (strstr(err, "EGL") || strstr(err, "OSMesa"))) {
             no_gl = 1;
-            printf("| %-30s | %-22s | %10s | %10s | skipped |\n", name, be->name, err, "");
+            printf("| %-30s | %-22s | %10s | %10s | skipped |\n", name, be_name, err, "");
         } else {
-            stab_check(name, be->name, 0, err);
+            stab_check(name, be_name, 0, err);
         }
         goto done;
     }
     if (be->frame(ctx, view, proj, out, &fi, err, sizeof err) != 0) {
-        stab_check(name, be->name, 0, err);
+        stab_check(name, be_name, 0, err);
         be->close(ctx);
         goto done;
     }
@@ -121,7 +125,7 @@ static void gl_vs_model_edge(const char *name, const vdi_image *img, const doubl
                 wbound = bound;
             }
         }
-    snprintf(stage, sizeof stage, "%s vs model (codes)", be->name);
+    snprintf(stage, sizeof stage, "%s vs model (codes)", be_name);
     stab_row(name, stage, werr, wbound,
              stab_nonfinite(out, (uint64_t)w * h * 4));
 done:
@@ -396,7 +400,7 @@ static void case_4096(void)
     vdi_mat4_ortho(-32.0, 32.0, -32.0, 32.0, 0.5, 4.0, p);
     if (BE->open(&ctx, bytes, size, 64, 64, &li, err, sizeof err) != 0 ||
         BE->frame(ctx, g.view, p, out, &fi, err, sizeof err) != 0) {
-        stab_check(name, BE->name, 0, err);
+        stab_check(name, NAME, 0, err);
     } else {
         for (y = 0; y < 64; y++)
             for (x = 0; x < 64; x++) {
@@ -415,7 +419,7 @@ static void case_4096(void)
             }
         /* B8 with one fragment: 1/510 (blend) + 1/510 (readback) + 1e-6 */
         char stage[64];
-        snprintf(stage, sizeof stage, "%s crop (gen rays)", BE->name);
+        snprintf(stage, sizeof stage, "%s crop (gen rays)", NAME);
         stab_row(name, stage, e, 2.0 / 510.0 + 1e-6,
                  stab_nonfinite(out, 64 * 64 * 4));
     }
@@ -429,16 +433,27 @@ static void case_4096(void)
 
 int main(void)
 {
-    static const render_backend *const backends[2] = { &render_backend_gles2,
-                                                        &render_backend_osmesa };
+    static const struct {
+        const render_backend *be;
+        const char *path, *name;   /* VDI_GLES2_PATH (NULL: the default) */
+    } passes[3] = {
+        { &render_backend_gles2, NULL, "gles2" },
+        { &render_backend_osmesa, NULL, "osmesa" },
+        { &render_backend_gles2, "boxes", "gles2 boxes" },
+    };
     int b, ran = 0;
     printf("| case | stage | error | bound | |\n|---|---|---|---|---|\n");
-    for (b = 0; b < 2; b++) {
-        BE = backends[b];
+    for (b = 0; b < 3; b++) {
+        BE = passes[b].be;
+        NAME = passes[b].name;
+        if (passes[b].path)
+            setenv("VDI_GLES2_PATH", passes[b].path, 1);
+        else
+            unsetenv("VDI_GLES2_PATH");
         no_gl = 0;
         case_opacity();
         if (no_gl) {
-            printf("| %s: no context here | skipped | | | |\n", BE->name);
+            printf("| %s: no context here | skipped | | | |\n", NAME);
             continue;
         }
         ran++;
