@@ -654,7 +654,7 @@ static vdi_gles2_result upload_textures(vdi_gles2 *r)
         lt[4 * p] = (uint8_t)(first >> 16);
         lt[4 * p + 1] = (uint8_t)((first >> 8) & 255u);
         lt[4 * p + 2] = (uint8_t)(first & 255u);
-        lt[4 * p + 3] = 0u;
+        lt[4 * p + 3] = (uint8_t)(e - b < 255u ? e - b : 255u);
         if (b == e)
             continue;
         for (i = b; i < e; i++)

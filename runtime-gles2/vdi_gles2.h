@@ -8,10 +8,10 @@
  * composites kappa = 1 - (1 - alpha)^(l / mu) (paper Eq. 6, Alg. 2) back to
  * front. The back-to-front order of the lists is found per view in O(L)
  * with no comparison sort (a sweep over the generating pixel grid from the
- * projection of the new eye, see order.c). An experimental path
- * (options.path) draws one box per tile of lists instead, whose fragments
- * walk the ray through the tile's frustums with the same exact
- * intersection and correction.
+ * projection of the new eye, see order.c). Where the fragment shader has
+ * highp floats, the default (options.path) draws one box per tile of
+ * lists instead, whose fragments walk the ray through the tile's frustums
+ * with the same exact intersection and correction.
  *
  * How to use it (the caller owns the context and the framebuffer)
  *   1. Make a GLES2 context current (or desktop GL with
@@ -92,17 +92,16 @@ typedef struct vdi_gles2_options {
      * values to exercise batching on small VDIs. */
     uint32_t batch_boxes;
     /* How the VDI is drawn (docs/runtime-gles2.md):
-     *   VDI_GLES2_PATH_AUTO (0, default): the boxes, for now;
+     *   VDI_GLES2_PATH_AUTO (0, default): the walk where it can run, else
+     *     the boxes;
      *   VDI_GLES2_PATH_BOXES: one frustum per supersegment (the paper's
      *     method; runs on every ES 2.0 device, mediump included);
-     *   VDI_GLES2_PATH_WALK (experimental): one box per tile of lists,
-     *     whose fragments walk the ray through the tile's pixel columns
-     *     and composite the supersegments from textures; needs highp
-     *     fragment floats and textures within GL_MAX_TEXTURE_SIZE
-     *     (VDI_GLES2_ERR_UNSUPPORTED otherwise). 6-12x faster frames on
-     *     llvmpipe, 8 GPU bytes per supersegment; known to be wrong for
-     *     orthographic new cameras and for orthographic generating cameras
-     *     seen from 60-100 degrees (see the docs). */
+     *   VDI_GLES2_PATH_WALK: one box per tile of lists, whose fragments
+     *     walk the ray through the tile's pixel columns and composite the
+     *     supersegments from textures, with the same exact intersection
+     *     and correction; needs highp fragment floats, lists of at most
+     *     65535 and textures within GL_MAX_TEXTURE_SIZE
+     *     (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
     int path;
     /* Lists per tile side of the walk path. Default 0: 8. */
     uint32_t tile;

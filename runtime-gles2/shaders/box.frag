@@ -154,7 +154,24 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
 #endif
             float scale = lenv * v_aux.x / icos;   // l / mu = du' scale / (back - front)
             float zc = z0 + ucur * z1, zn = z0 + un * z1;
-            float zmax = max(zc, zn) + VDI_TOL;
+            float zmax = max(zc, zn) + VDI_TOL, zmin = min(zc, zn) - VDI_TOL;
+            // Skip the supersegments wholly before the piece by bisection
+            // on their backs (ascending, R-0302) over the first
+            // min(length, 255) (the texel's alpha); a longer list goes on
+            // linearly from there.
+            float lo = 0.0, hi = floor(lt.a * 255.0 + 0.5);
+            for (int b = 0; b < 8; b++) {
+                if (lo >= hi)
+                    break;
+                float mid = floor(0.5 * (lo + hi));
+                vec4 dm = texture2D(u_segdep, seg_coord(n + mid));
+                float back = (floor(dot(dm.zw, vec2(65280.0, 255.0)) + 0.5) - v_col.z) * v_col.w;
+                if (back < zmin)
+                    lo = mid + 1.0;
+                else
+                    hi = mid;
+            }
+            n += lo;
             vec4 cc = vec4(0.0);
             for (int j = 0; j < VDI_MAXLIST; j++) {
                 vec2 tc = seg_coord(n + float(j));
@@ -167,11 +184,11 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
                 vec4 c = texture2D(u_segcol, tc);
                 // u' interval in the supersegment, within the column's piece
                 vec2 uz = (zs - z0) * iz;
-                float lo = max(min(uz.x, uz.y), un), hi = min(max(uz.x, uz.y), ucur);
+                float ua = max(min(uz.x, uz.y), un), ub2 = min(max(uz.x, uz.y), ucur);
                 // a ray at constant depth: inside when front <= z < back
                 float inpar = step(zs.x, z0) * (1.0 - step(zs.y, z0));
-                lo = lo * (1.0 - zpar) + un * zpar;
-                hi = hi * (1.0 - zpar) + (un + (ucur - un) * inpar) * zpar;
+                ua = ua * (1.0 - zpar) + un * zpar;
+                ub2 = ub2 * (1.0 - zpar) + (un + (ucur - un) * inpar) * zpar;
                 float ca = floor(c.a * 255.0 + 0.5);   // spec 7.2, as box.vert
                 float l2 = ca < 0.5 ? 0.0
                          : (ca > 254.5 ? -24.0 : -exp2(-12.0 + (ca - 1.0) * 0.06160064));
@@ -179,9 +196,9 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
                 // plane in (un, ucur]; opaque: alpha = 1 wherever it meets
                 float thin = step(code.y, code.x);
                 float crosses = thin * (1.0 - zpar) * step(un, uz.x - VDI_EPS) * step(uz.x, ucur)
-                              + (1.0 - thin) * mix(step(lo, hi), inpar, zpar);
+                              + (1.0 - thin) * mix(step(ua, ub2), inpar, zpar);
                 float opaque = step(254.5, ca);
-                float lmu = min(max(hi - lo, 0.0) * scale / max(code.y - code.x, 1.0), 2048.0);
+                float lmu = min(max(ub2 - ua, 0.0) * scale / max(code.y - code.x, 1.0), 2048.0);
                 float e = max(thin, opaque) * crosses + (1.0 - max(thin, opaque)) * lmu;
                 float kappa = 1.0 - exp2(l2 * e);
                 vec4 sc = vec4(c.rgb, 1.0) * kappa;
