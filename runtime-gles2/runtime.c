@@ -92,7 +92,9 @@ struct vdi_gles2 {
     uint64_t ttotal;
 
     /* Capabilities of the context. */
-    int desktop, idx32, half, highp;
+    int desktop, idx32, half, half_linear, highp;
+    uint32_t scale;                /* draw at 1 / scale of the viewport (set_scale) */
+    int target_half;               /* the offscreen target is RGBA16F */
     GLint max_tex, max_viewport[2];
     uint32_t stride, block_boxes;
 
@@ -269,10 +271,12 @@ static vdi_gles2_result probe(vdi_gles2 *r)
         r->idx32 = !ignored(r, "GL_OES_element_index_uint");
         r->half = atoi(ver) >= 3 && !ignored(r, "GL_OES_texture_half_float") &&
                   !ignored(r, "GL_EXT_color_buffer_half_float");
+        r->half_linear = !ignored(r, "GL_OES_texture_half_float_linear");
     } else {
         r->idx32 = has_ext(r, exts, "GL_OES_element_index_uint");
         r->half = has_ext(r, exts, "GL_OES_texture_half_float") &&
                   has_ext(r, exts, "GL_EXT_color_buffer_half_float");
+        r->half_linear = has_ext(r, exts, "GL_OES_texture_half_float_linear");
     }
     if (r->direct_opt)
         r->half = 0;
@@ -384,31 +388,49 @@ static void delete_target(vdi_gles2 *r)
         r->gl.DeleteTextures(1, &r->acc_tex);
     r->acc_fbo = r->acc_tex = 0;
     r->acc_w = r->acc_h = 0;
+    r->target_half = 0;
 }
 
-/* (Re)allocates the RGBA16F target when the viewport size changes (never
- * per frame). Falls back to direct drawing when it is not renderable. */
-static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t w, uint32_t h)
+/* (Re)allocates the offscreen target when the viewport size or the draw
+ * scale changes (never per frame): RGBA16F where it is renderable (and,
+ * drawn at a scale, filterable: OES_texture_half_float_linear), else at a
+ * scale RGBA8; at scale 1 without RGBA16F there is none (direct drawing).
+ * Viewport w x h at scale s: ceil(w / s) x ceil(h / s), upsampled by the
+ * resolve pass with GL_LINEAR (bilinear). Falls back to RGBA8, then to
+ * direct drawing at scale 1, when a format is not renderable. */
+static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t vw, uint32_t vh)
 {
     GLint prev = 0;
     GLenum status;
     vdi_gles2_result res;
-    if (!r->half || (r->acc_tex && r->acc_w == w && r->acc_h == h))
+    uint32_t w = (vw + r->scale - 1) / r->scale, h = (vh + r->scale - 1) / r->scale;
+    int fhalf = r->half && (r->scale == 1 || r->half_linear);
+    if (!fhalf && r->scale == 1) {
+        delete_target(r);
+        return VDI_GLES2_OK;
+    }
+    if (r->acc_tex && r->acc_w == w && r->acc_h == h && r->target_half == fhalf)
         return VDI_GLES2_OK;
     delete_target(r);
     if (w > (uint32_t)r->max_tex || h > (uint32_t)r->max_tex) {
         r->half = 0;
+        r->scale = 1;
         return VDI_GLES2_OK;
     }
     r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
     r->gl.GenTextures(1, &r->acc_tex);
     r->gl.ActiveTexture(GL_TEXTURE0);
     r->gl.BindTexture(GL_TEXTURE_2D, r->acc_tex);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                        r->scale > 1 ? GL_LINEAR : GL_NEAREST);
+    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
+                        r->scale > 1 ? GL_LINEAR : GL_NEAREST);
     r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    if (r->desktop)
+    if (!fhalf)
+        r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)w, (GLsizei)h, 0, GL_RGBA,
+                         GL_UNSIGNED_BYTE, NULL);
+    else if (r->desktop)
         r->gl.TexImage2D(GL_TEXTURE_2D, 0, VDI__GL_RGBA16F, (GLsizei)w, (GLsizei)h, 0,
                          GL_RGBA, VDI__GL_HALF_FLOAT, NULL);
     else
@@ -419,8 +441,11 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t w, uint32_t h)
         r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
         if (res == VDI_GLES2_ERR_GL_OUT_OF_MEMORY)
             return res;
-        r->half = 0;
-        return VDI_GLES2_OK;
+        if (fhalf)
+            r->half = 0;
+        else
+            r->scale = 1;
+        return ensure_target(r, vw, vh);
     }
     r->gl.GenFramebuffers(1, &r->acc_fbo);
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
@@ -430,11 +455,17 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t w, uint32_t h)
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
         delete_target(r);
-        r->half = 0;   /* the tested RGBA8 fallback: draw directly */
-    } else {
-        r->acc_w = w;
-        r->acc_h = h;
+        /* the tested fallbacks: RGBA8 at a scale, else direct drawing */
+        if (fhalf)
+            r->half = 0;
+        else
+            r->scale = 1;
+        (void)gl_result(r);
+        return ensure_target(r, vw, vh);
     }
+    r->acc_w = w;
+    r->acc_h = h;
+    r->target_half = fhalf;
     return gl_result(r);
 }
 
@@ -838,6 +869,7 @@ static vdi_gles2 *alloc_renderer(const vdi_header *h, uint64_t total)
     if (!r)
         return NULL;
     r->h = *h;
+    r->scale = 1;
     r->width = h->width;
     r->height = h->height;
     lists = (uint64_t)h->width * h->height;
@@ -1302,9 +1334,9 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
         return VDI_GLES2_ERR_ARG;
     r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
     common_state(r);
-    if (r->half && r->acc_fbo) {
+    if (r->acc_fbo) {
         r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
-        r->gl.Viewport(0, 0, (GLsizei)r->vw, (GLsizei)r->vh);
+        r->gl.Viewport(0, 0, (GLsizei)r->acc_w, (GLsizei)r->acc_h);
         r->gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
         r->gl.Clear(GL_COLOR_BUFFER_BIT);
     } else {
@@ -1315,7 +1347,7 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
     r->gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     bind_box_program(r, &r->box[r->new_ortho]);
     draw_boxes(r);
-    if (r->half && r->acc_fbo) {
+    if (r->acc_fbo) {
         uint32_t calls = r->st.draw_calls;
         r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
         r->gl.Viewport(r->vx, r->vy, (GLsizei)r->vw, (GLsizei)r->vh);
@@ -1341,16 +1373,16 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
         return VDI_GLES2_ERR_RELEASED;
     if (!r->have_view)
         return VDI_GLES2_ERR_ARG;
-    if (!r->half || !r->acc_fbo)
+    if (!r->acc_fbo || !r->target_half)
         return VDI_GLES2_ERR_UNSUPPORTED;
-    n = (uint64_t)r->vw * r->vh;
+    n = (uint64_t)r->acc_w * r->acc_h;
     px = (uint8_t *)malloc((size_t)(n * 4));
     if (!px)
         return VDI_GLES2_ERR_NOMEM;
     r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
     common_state(r);
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
-    r->gl.Viewport(0, 0, (GLsizei)r->vw, (GLsizei)r->vh);
+    r->gl.Viewport(0, 0, (GLsizei)r->acc_w, (GLsizei)r->acc_h);
     r->gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     r->gl.Clear(GL_COLOR_BUFFER_BIT);
     r->gl.BlendFunc(GL_ONE, GL_ONE);
@@ -1361,7 +1393,7 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     r->gl.BindTexture(GL_TEXTURE_2D, tex8);
     r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)r->vw, (GLsizei)r->vh, 0, GL_RGBA,
+    r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)r->acc_w, (GLsizei)r->acc_h, 0, GL_RGBA,
                      GL_UNSIGNED_BYTE, NULL);
     r->gl.GenFramebuffers(1, &fbo8);
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, fbo8);
@@ -1369,7 +1401,7 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     r->gl.Disable(GL_BLEND);
     fullscreen(r, r->countres, r->countres_tex, r->acc_tex);
     r->gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-    r->gl.ReadPixels(0, 0, (GLsizei)r->vw, (GLsizei)r->vh, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    r->gl.ReadPixels(0, 0, (GLsizei)r->acc_w, (GLsizei)r->acc_h, GL_RGBA, GL_UNSIGNED_BYTE, px);
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
     r->gl.DeleteFramebuffers(1, &fbo8);
     r->gl.DeleteTextures(1, &tex8);
@@ -1384,6 +1416,16 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     *covered_pixels = cov;
     res = gl_result(r);
     return res;
+}
+
+vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor)
+{
+    if (!r || divisor < 1 || divisor > VDI_GLES2_MAX_SCALE)
+        return VDI_GLES2_ERR_ARG;
+    if (r->released)
+        return VDI_GLES2_ERR_RELEASED;
+    r->scale = divisor;
+    return r->have_view ? ensure_target(r, r->vw, r->vh) : VDI_GLES2_OK;
 }
 
 vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
@@ -1405,7 +1447,8 @@ vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
     st->gpu_bytes_per_supersegment = r->total ? (double)(vb + ib + tb) / (double)r->total : 0.0;
     st->vertex_bytes = r->stride;
     st->index_bits = r->idx32 ? 32 : 16;
-    st->half_float_target = r->half && r->acc_fbo;
+    st->half_float_target = r->acc_fbo && r->target_half;
+    st->scale = r->scale;
     st->highp_fragment = r->highp;
     st->desktop_gl = r->desktop;
     return VDI_GLES2_OK;

@@ -146,10 +146,24 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
  * restores the framebuffer binding. No allocation. */
 vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r);
 
+/* Draws at 1 / divisor of the viewport's width and height (rounded up)
+ * into an offscreen target and upsamples it bilinearly (GL_LINEAR) over the
+ * framebuffer: divisor^2 fewer fragments, for a coarser level during
+ * interaction (the error it costs: docs/runtime-gles2.md). divisor 1 (the
+ * default) draws at full size; at most VDI_GLES2_MAX_SCALE. The target is
+ * RGBA16F where it is renderable and filterable
+ * (OES_texture_half_float_linear), else RGBA8. Changing the divisor
+ * reallocates the target: call it when interaction starts and stops, not
+ * per frame. stats.scale is the divisor in effect (1 where no target could
+ * be made). */
+#define VDI_GLES2_MAX_SCALE 8u
+vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor);
+
 /* Draws the current view with a counting shader into an internal target
- * and reads it back: fragments produced and pixels with at least one
- * fragment. For statistics only (slow: a readback). Needs the half-float
- * target (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
+ * and reads it back: fragments produced and pixels (of the drawn size, see
+ * vdi_gles2_set_scale) with at least one fragment. For statistics only
+ * (slow: a readback). Needs the half-float target
+ * (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
 vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
                                            uint64_t *covered_pixels);
 
@@ -163,7 +177,8 @@ typedef struct vdi_gles2_stats {
     uint64_t texture_bytes;     /* the walk's list and supersegment textures */
     uint32_t vertex_bytes;      /* per vertex (8 vertices per box) */
     int index_bits;             /* 16 or 32 */
-    int half_float_target;      /* 1: RGBA16F accumulation, 0: direct */
+    int half_float_target;      /* 1: RGBA16F accumulation, 0: direct or RGBA8 */
+    uint32_t scale;             /* vdi_gles2_set_scale's divisor in effect */
     int highp_fragment;         /* GL_FRAGMENT_PRECISION_HIGH in the FS */
     int desktop_gl;             /* 1: desktop GL with ES2 compatibility */
     uint32_t draw_calls;        /* of the last draw (16-bit batches) */

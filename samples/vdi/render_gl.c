@@ -14,8 +14,9 @@
  * VDI_GLES2_IGNORE in the environment is passed as the runtime's
  * ignore_extensions (e.g. "GL_OES_element_index_uint" for the 16-bit
  * index path); VDI_GLES2_PATH ("boxes" or "walk") and VDI_GLES2_TILE (lists
- * per tile side) set options.path and options.tile, for measurements of
- * one path against the other. The first frame also counts fragments (a second, counting
+ * per tile side) set options.path and options.tile, and VDI_GLES2_SCALE
+ * calls vdi_gles2_set_scale, for measurements of one path or level against
+ * the other. The first frame also counts fragments (a second, counting
  * draw after the timed one) for the fragments/covered_pixels report. */
 #include "render_backend.h"
 #include "cli.h"
@@ -252,6 +253,12 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
                      e.message[0] ? e.message : vdi_gles2_result_string(gr));
         else
             snprintf(err, errlen, "%s", vdi_gles2_result_string(gr));
+        gl_close(c);
+        return -1;
+    }
+    if ((env = getenv("VDI_GLES2_SCALE")) != NULL &&
+        (gr = vdi_gles2_set_scale(c->r, (uint32_t)strtoul(env, NULL, 10))) != VDI_GLES2_OK) {
+        snprintf(err, errlen, "VDI_GLES2_SCALE: %s", vdi_gles2_result_string(gr));
         gl_close(c);
         return -1;
     }

@@ -108,12 +108,15 @@ static void context_lost(void)
     ctx = EGL_NO_CONTEXT;
 }
 
-static vdi_gles2_result draw(vdi_gles2 *r, const vdi_header *g, int pose, unsigned char *px)
+/* Pose `pose` of a W x H view drawn into a vw x vh viewport (the same
+ * rays at another pixel count) and read back, rows from the bottom. */
+static vdi_gles2_result draw_at(vdi_gles2 *r, const vdi_header *g, int pose, uint32_t vw,
+                                uint32_t vh, unsigned char *px)
 {
     double view[16], proj[16];
     vdi_gles2_result res;
     scene_pose(g, pose, W, H, view, proj);
-    if ((res = vdi_gles2_set_view(r, view, proj, 0, 0, W, H)) != VDI_GLES2_OK)
+    if ((res = vdi_gles2_set_view(r, view, proj, 0, 0, vw, vh)) != VDI_GLES2_OK)
         return res;
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     glViewport(0, 0, (GLsizei)W, (GLsizei)H);
@@ -122,8 +125,13 @@ static vdi_gles2_result draw(vdi_gles2 *r, const vdi_header *g, int pose, unsign
     if ((res = vdi_gles2_draw(r)) != VDI_GLES2_OK)
         return res;
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, (GLsizei)W, (GLsizei)H, GL_RGBA, GL_UNSIGNED_BYTE, px);
+    glReadPixels(0, 0, (GLsizei)vw, (GLsizei)vh, GL_RGBA, GL_UNSIGNED_BYTE, px);
     return VDI_GLES2_OK;
+}
+
+static vdi_gles2_result draw(vdi_gles2 *r, const vdi_header *g, int pose, unsigned char *px)
+{
+    return draw_at(r, g, pose, W, H, px);
 }
 
 static size_t nonzero(const unsigned char *px)
@@ -277,6 +285,56 @@ int main(void)
         free(pw);
         printf("walk path: %.1f GPU B/supersegment, within %zu/255 of the boxes, restored\n",
                st.gpu_bytes_per_supersegment, worst);
+        /* vdi_gles2_set_scale(2): the half-size image of the same rays,
+         * upsampled as GL_LINEAR does (texel (x + 0.5) / 2 - 0.5, clamped);
+         * the 8-bit rounding of the half-size readback is the difference */
+        {
+            vdi_gles2 *sr = NULL;
+            unsigned char *ph = malloc((size_t)W * H * 4), *ps = malloc((size_t)W * H * 4);
+            double se = 0.0, mx = 0.0, ps_db;
+            uint32_t x, y, k, hw = W / 2, hh = H / 2;
+            vdi_gles2_stats ss;
+            CHECK(ph && ps && vdi_gles2_create(img, &od, &sr) == VDI_GLES2_OK, "create for scale");
+            if (!sr || !ph || !ps)
+                return 1;
+            CHECK(vdi_gles2_set_scale(sr, 0) == VDI_GLES2_ERR_ARG &&
+                      vdi_gles2_set_scale(sr, VDI_GLES2_MAX_SCALE + 1) == VDI_GLES2_ERR_ARG,
+                  "set_scale outside 1..%u: ERR_ARG", VDI_GLES2_MAX_SCALE);
+            CHECK(draw(sr, &img->h, 4, pa) == VDI_GLES2_OK, "full size");
+            CHECK(draw_at(sr, &img->h, 4, hw, hh, ph) == VDI_GLES2_OK, "half size");
+            CHECK(vdi_gles2_set_scale(sr, 2) == VDI_GLES2_OK && draw(sr, &img->h, 4, ps) == VDI_GLES2_OK,
+                  "scale 2");
+            vdi_gles2_get_stats(sr, &ss);
+            CHECK(ss.scale == 2, "stats.scale %u", ss.scale);
+            for (y = 0; y < H; y++)
+                for (x = 0; x < W; x++) {
+                    double fx = (x + 0.5) / 2.0 - 0.5, fy = (y + 0.5) / 2.0 - 0.5;
+                    int x0 = (int)floor(fx), y0 = (int)floor(fy);
+                    double ax = fx - x0, ay = fy - y0;
+                    int xa = x0 < 0 ? 0 : x0, xb = x0 + 1 > (int)hw - 1 ? (int)hw - 1 : x0 + 1;
+                    int ya = y0 < 0 ? 0 : y0, yb = y0 + 1 > (int)hh - 1 ? (int)hh - 1 : y0 + 1;
+                    for (k = 0; k < 4; k++) {
+                        double v = (1 - ay) * ((1 - ax) * ph[(ya * hw + xa) * 4 + k] +
+                                               ax * ph[(ya * hw + xb) * 4 + k]) +
+                                   ay * ((1 - ax) * ph[(yb * hw + xa) * 4 + k] +
+                                         ax * ph[(yb * hw + xb) * 4 + k]);
+                        double d = v - ps[(y * W + x) * 4 + k];
+                        se += d * d;
+                        mx = fmax(mx, fabs(d));
+                    }
+                }
+            ps_db = 10.0 * log10(255.0 * 255.0 / fmax(se / (W * H * 4.0), 1e-12));
+            CHECK(ps_db >= 45.0, "scale 2 against the upsampled half-size image: %.1f dB, max %.1f",
+                  ps_db, mx);
+            CHECK(vdi_gles2_set_scale(sr, 1) == VDI_GLES2_OK && draw(sr, &img->h, 4, ps) == VDI_GLES2_OK &&
+                      memcmp(pa, ps, (size_t)W * H * 4) == 0,
+                  "back to scale 1: not the full-size image");
+            printf("set_scale(2): %.1f dB (max %.1f/255) from the half-size image upsampled; "
+                   "back to 1: the same image\n", ps_db, mx);
+            vdi_gles2_destroy(sr);
+            free(ph);
+            free(ps);
+        }
         /* a and c were made on the first context: rebuild them here */
         vdi_gles2_release(a, 1);
         vdi_gles2_release(c, 1);

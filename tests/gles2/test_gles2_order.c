@@ -18,7 +18,8 @@
  * Also: every box is drawn exactly once with exactly its back faces
  * (g_f(K) > 0), as their silhouette hexagon when they are one face of each
  * pair (a triangulation of it, checked edge by edge), and the 16-bit runs give the same stream as the 32-bit
- * one with every index inside its block. */
+ * one with every index inside its block. The same on the coarser grids of
+ * the walk path (cells of span x span pixels, one box per tile). */
 #include "order.h"
 
 #include <math.h>
@@ -38,8 +39,11 @@ static double rnd(void)   /* [0, 1) */
 }
 static double rnd_in(double a, double b) { return a + (b - a) * rnd(); }
 
+/* Boxes on a grid of nc x nr cells of span x span pixels of a w x h image
+ * (span 1: the box path's lists; span > 1: the walk's tiles, the last row
+ * and column reaching beyond the image). */
 typedef struct scene {
-    uint32_t w, h;
+    uint32_t w, h, span, nc, nr;
     int gen_ortho;
     double dnear, step;       /* depth of code 0, depth per code */
     uint64_t *offsets;
@@ -47,19 +51,24 @@ typedef struct scene {
     uint64_t n;
 } scene;
 
-static void make_scene(scene *s, uint32_t w, uint32_t h, int gen_ortho)
+static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_ortho)
 {
-    uint64_t p, cap = (uint64_t)w * h * 5 + 1;
+    uint64_t p, cells, cap;
     s->w = w;
     s->h = h;
+    s->span = span;
+    s->nc = vdi__grid_cells(w, span);
+    s->nr = vdi__grid_cells(h, span);
+    cells = (uint64_t)s->nc * s->nr;
+    cap = cells * 5 + 1;
     s->gen_ortho = gen_ortho;
     s->dnear = 2.0;
     s->step = 4.0 / 65535.0;
-    s->offsets = calloc((size_t)w * h + 1, sizeof *s->offsets);
+    s->offsets = calloc((size_t)cells + 1, sizeof *s->offsets);
     s->qs = calloc((size_t)cap, sizeof *s->qs);
     s->n = 0;
-    for (p = 0; p < (uint64_t)w * h; p++) {
-        int k, m = w * h == 1 ? 4 : (int)(rnd() * 5.0);   /* 0..4 boxes, some lists empty */
+    for (p = 0; p < cells; p++) {
+        int k, m = cells == 1 ? 4 : (int)(rnd() * 5.0);   /* 0..4 boxes, some lists empty */
         int code = (int)(rnd() * 6000.0);
         s->offsets[p] = s->n;
         for (k = 0; k < m; k++) {
@@ -81,15 +90,17 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, int gen_ortho)
             q->a = (uint8_t)(1 + rnd() * 255);
         }
     }
-    s->offsets[(uint64_t)w * h] = s->n;
+    s->offsets[cells] = s->n;
 }
 
 /* The 6 constraints of box i of list p at Q, each >= 0 inside (the same
  * functions as shaders/box.vert, undivided). */
 static void constraints(const scene *s, uint64_t p, uint64_t i, const double q[4], double g[6])
 {
-    double x0 = -1.0 + 2.0 * (double)(p % s->w) / s->w, x1 = x0 + 2.0 / s->w;
-    double y1 = 1.0 - 2.0 * (double)(p / s->w) / s->h, y0 = y1 - 2.0 / s->h;
+    double x0 = -1.0 + 2.0 * (double)(p % s->nc) * s->span / s->w;
+    double x1 = -1.0 + 2.0 * (double)(p % s->nc + 1) * s->span / s->w;
+    double y1 = 1.0 - 2.0 * (double)(p / s->nc) * s->span / s->h;
+    double y0 = 1.0 - 2.0 * (double)(p / s->nc + 1) * s->span / s->h;
     double df = s->dnear + s->qs[i].front * s->step, db = s->dnear + s->qs[i].back * s->step;
     double w = s->gen_ortho ? q[3] : q[2];
     g[0] = q[0] - x0 * w;
@@ -154,7 +165,7 @@ static int check_ray(const scene *s, const double o[4], const double dir[4], dou
     uint64_t p, i;
     int n = 0, a, b;
     double cb[4] = { 0, 0, 0, 0 }, cf[4] = { 0, 0, 0, 0 }, T = 1.0;
-    for (p = 0; p < (uint64_t)s->w * s->h; p++)
+    for (p = 0; p < (uint64_t)s->nc * s->nr; p++)
         for (i = s->offsets[p]; i < s->offsets[p + 1]; i++) {
             double ta, tb;
             /* A point eye exactly on a box's surface touches it at t = 0
@@ -318,14 +329,14 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
 {
     vdi__order_key key;
     uint64_t n, j, nruns = 0, r, m, cap = s->n * VDI__MAX_INDICES_PER_BOX, p, i;
-    vdi__order_plan(k, s->gen_ortho, s->w, s->h, 1, s->dnear, s->step, &key);
-    vdi__order_axis((int32_t)s->h, key.r0, key.reverse, rows_buf);
-    vdi__order_axis((int32_t)s->w, key.c0, key.reverse, cols_buf);
+    vdi__order_plan(k, s->gen_ortho, s->w, s->h, s->span, s->dnear, s->step, &key);
+    vdi__order_axis((int32_t)s->nr, key.r0, key.reverse, rows_buf);
+    vdi__order_axis((int32_t)s->nc, key.c0, key.reverse, cols_buf);
     /* a too small array reports the size it needs */
-    n = vdi__order_write(s->w, s->h, 1, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          s->n ? 1 : 0, block_boxes, NULL, NULL);
     CHECK(n % 3u == 0, "%s: the size needed is not whole triangles", what);
-    n = vdi__order_write(s->w, s->h, 1, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          cap, block_boxes, NULL, NULL);
     for (j = 0; j < s->n; j++) {
         pos[j] = UINT64_MAX;
@@ -339,7 +350,7 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
         if (seq_buf[j] < s->n)
             pos[seq_buf[j]] = j;
     }
-    for (p = 0; p < (uint64_t)s->w * s->h; p++)
+    for (p = 0; p < (uint64_t)s->nc * s->nr; p++)
         for (i = s->offsets[p]; i < s->offsets[p + 1]; i++) {
             double g[6];
             unsigned want = 0, edge = 0, f;
@@ -372,9 +383,9 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
                 pos[i] = 0;
         }
     /* 16-bit: the same stream, every index inside its 65536-vertex block */
-    n = vdi__order_write(s->w, s->h, 1, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
+    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
                          cap, block_boxes, runs, &nruns);
-    CHECK(nruns <= vdi__order_max_runs(s->n, (uint64_t)s->w * s->h, block_boxes),
+    CHECK(nruns <= vdi__order_max_runs(s->n, (uint64_t)s->nc * s->nr, block_boxes),
           "%s: %llu runs exceed the bound", what, (unsigned long long)nruns);
     {
         uint64_t seen = 0;
@@ -401,10 +412,10 @@ static void random_target(const scene *s, double q[4])
     uint64_t p, i;
     double xn, yn, d;
     do {
-        p = (uint64_t)(rnd() * s->w * s->h);
+        p = (uint64_t)(rnd() * s->nc * s->nr);
     } while (s->offsets[p] == s->offsets[p + 1] && rnd() < 0.9);
-    xn = -1.0 + 2.0 * ((double)(p % s->w) + rnd()) / s->w;
-    yn = 1.0 - 2.0 * ((double)(p / s->w) + rnd()) / s->h;
+    xn = -1.0 + 2.0 * ((double)(p % s->nc) + rnd()) * s->span / s->w;
+    yn = 1.0 - 2.0 * ((double)(p / s->nc) + rnd()) * s->span / s->h;
     if (s->offsets[p] != s->offsets[p + 1]) {
         i = s->offsets[p] + (uint64_t)(rnd() * (double)(s->offsets[p + 1] - s->offsets[p]));
         d = s->dnear + (s->qs[i].front + rnd() * (s->qs[i].back - s->qs[i].front)) * s->step;
@@ -437,8 +448,8 @@ static void random_eye(const scene *s, int kind, double k[4])
     case 5: {
         uint64_t i = (uint64_t)(rnd() * (double)s->n);
         d = s->dnear + (rnd() < 0.5 ? s->qs[i].front : s->qs[i].back) * s->step;
-        xn = -1.0 + 2.0 * floor(rnd() * (s->w + 1)) / s->w;
-        yn = 1.0 - 2.0 * floor(rnd() * (s->h + 1)) / s->h;
+        xn = -1.0 + 2.0 * floor(rnd() * (s->nc + 1)) * s->span / s->w;
+        yn = 1.0 - 2.0 * floor(rnd() * (s->nr + 1)) * s->span / s->h;
         break;
     }
     default: break;
@@ -464,22 +475,22 @@ static void random_eye(const scene *s, int kind, double k[4])
     k[3] = 1.0;
 }
 
-static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
+static int run_scene(uint32_t w, uint32_t h, uint32_t span, int gen_ortho, int poses, int rays)
 {
     scene s;
     int pose, total = 0, multi = 0;
-    make_scene(&s, w, h, gen_ortho);
+    make_scene(&s, w, h, span, gen_ortho);
     hits = calloc((size_t)s.n + 1, sizeof *hits);
     pos = calloc((size_t)s.n + 1, sizeof *pos);
     list_of = NULL;
-    rows_buf = calloc(h, sizeof *rows_buf);
-    cols_buf = calloc(w, sizeof *cols_buf);
+    rows_buf = calloc(s.nr, sizeof *rows_buf);
+    cols_buf = calloc(s.nc, sizeof *cols_buf);
     idx32 = calloc((size_t)s.n * VDI__MAX_INDICES_PER_BOX + 1, sizeof *idx32);
     idx16 = calloc((size_t)s.n * VDI__MAX_INDICES_PER_BOX + 1, sizeof *idx16);
     seq_buf = calloc((size_t)s.n + 1, sizeof *seq_buf);
     mask_buf = calloc((size_t)s.n + 1, sizeof *mask_buf);
     hex_buf = calloc((size_t)s.n + 1, sizeof *hex_buf);
-    runs = calloc((size_t)vdi__order_max_runs(s.n, (uint64_t)w * h, 3) + 1, sizeof *runs);
+    runs = calloc((size_t)vdi__order_max_runs(s.n, (uint64_t)s.nc * s.nr, 3) + 1, sizeof *runs);
     for (pose = 0; pose < poses; pose++) {
         int kind = pose % 7, r;
         double k[4];
@@ -507,9 +518,9 @@ static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
             multi += n > 1;
         }
     }
-    printf("%ux%u %s generating camera: %llu boxes, %d poses, %d rays (%d crossing 2+ boxes)\n",
-           w, h, gen_ortho ? "orthographic" : "perspective", (unsigned long long)s.n, poses,
-           total, multi);
+    printf("%ux%u, cells of %u: %s generating camera: %llu boxes, %d poses, %d rays "
+           "(%d crossing 2+ boxes)\n", w, h, span, gen_ortho ? "orthographic" : "perspective",
+           (unsigned long long)s.n, poses, total, multi);
     free(s.offsets);
     free(s.qs);
     free(hits);
@@ -544,9 +555,13 @@ int main(void)
 {
     int multi = 0;
     test_axis();
-    multi += run_scene(9, 7, 0, 350, 60);
-    multi += run_scene(6, 11, 1, 210, 60);
-    multi += run_scene(1, 1, 0, 28, 20);
+    multi += run_scene(9, 7, 1, 0, 350, 60);
+    multi += run_scene(6, 11, 1, 1, 210, 60);
+    multi += run_scene(1, 1, 1, 0, 28, 20);
+    /* the walk's tile grid: cells of 4 and 3 pixels, the last ones
+     * reaching beyond the image */
+    multi += run_scene(30, 22, 4, 0, 210, 60);
+    multi += run_scene(17, 25, 3, 1, 140, 60);
     CHECK(multi > 1000, "too few rays crossed several boxes (%d): the test is weak", multi);
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
