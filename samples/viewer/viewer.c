@@ -4,7 +4,9 @@
  *   vdi-viewer [FILE.vdi] [--size WxH] [--orbit DEG] [--screenshot OUT.png]
  *
  * Left drag orbits, the wheel zooms, right drag pans, R resets to the
- * generating view, F toggles fullscreen, Esc or Q quits. A file comes from
+ * generating view, F toggles fullscreen, Esc or Q quits. While a button is
+ * held it draws at half size (vdi_gles2_set_scale(2), the coarser level),
+ * and at full size again on release. A file comes from
  * the argument or by drag and drop. The title shows the file, its
  * supersegments and the last frame's time (set_view + draw to glFinish).
  * It draws only when something changed (input, resize, a new file, an
@@ -118,8 +120,14 @@ static void on_button(GLFWwindow *w, int button, int action, int mods)
                                  button == GLFW_MOUSE_BUTTON_RIGHT)) {
         v->button = button;
         glfwGetCursorPos(w, &v->mx, &v->my);
+        /* the coarser level while dragging: a quarter of the fragments */
+        if (v->sc.r)
+            vdi_gles2_set_scale(v->sc.r, 2);
     } else if (action == GLFW_RELEASE && button == v->button) {
         v->button = -1;
+        if (v->sc.r)
+            vdi_gles2_set_scale(v->sc.r, 1);
+        v->dirty = 1;   /* the full-size image of where the drag ended */
     }
 }
 
