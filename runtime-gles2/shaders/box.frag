@@ -193,10 +193,12 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
                 float l2 = ca < 0.5 ? 0.0
                          : (ca > 254.5 ? -24.0 : -exp2(-12.0 + (ca - 1.0) * 0.06160064));
                 // thin (front == back): alpha where the ray crosses its
-                // plane in (un, ucur]; opaque: alpha = 1 wherever it meets
+                // plane in (un, ucur]; opaque: alpha = 1 where the piece in
+                // it has a length (a touch at a column's end is the
+                // neighbour's, as in cpu.c)
                 float thin = step(code.y, code.x);
                 float crosses = thin * (1.0 - zpar) * step(un, uz.x - VDI_EPS) * step(uz.x, ucur)
-                              + (1.0 - thin) * mix(step(ua, ub2), inpar, zpar);
+                              + (1.0 - thin) * mix(1.0 - step(ub2, ua), inpar, zpar);
                 float opaque = step(254.5, ca);
                 float lmu = min(max(ub2 - ua, 0.0) * scale / max(code.y - code.x, 1.0), 2048.0);
                 float e = max(thin, opaque) * crosses + (1.0 - max(thin, opaque)) * lmu;
