@@ -51,3 +51,11 @@ $(TBIN)/test_gles2_f16: $(OBJ)/tests/gles2/test_gles2_f16.o $(FORMAT_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_gles2_f16
+
+# The walk path's fragment math on the CPU, in float, against the exact
+# composite (test_gles2_walk.c).
+$(TBIN)/test_gles2_walk: $(OBJ)/tests/gles2/test_gles2_walk.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS) -lm
+
+UNIT_TESTS += $(TBIN)/test_gles2_walk
