@@ -106,7 +106,7 @@ struct vdi_gles2 {
     const vdi_qsegment *gqs;
     uint64_t gtotal, glists;
     uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
-    vdi__shader_defs defs;         /* walk: tile side, longest list + 1 */
+    vdi__shader_defs defs;         /* walk: tile side, longest list */
 
     /* GL objects. */
     int released;

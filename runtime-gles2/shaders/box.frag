@@ -51,7 +51,8 @@ uniform float u_far;     // far / near (perspective), far - near (orthographic)
 // is a tile of VDI_TILE x VDI_TILE lists, and the fragment walks its ray
 // through the tile's pixel columns front to back, compositing the
 // supersegments of each column it crosses from textures:
-//   u_lists   W x H, RGB = index n of the list's first texel (24 bits)
+//   u_lists   W x H, RGB = index n of the list's first texel (24 bits),
+//             A = its length (at most 255: the bisection's range)
 //   u_segdep  per texel: front code (hi, lo bytes), back code (hi, lo);
 //             each list is followed by a sentinel texel, front > back
 //   u_segcol  per texel: r, g, b, opacity code (GREY: L, L, L, A)
@@ -76,9 +77,7 @@ vec2 seg_coord(float n)
     float y = floor((n + 0.5) * u_texdim.y);
     return vec2((n - y * u_texdim.x + 0.5) * u_texdim.y, (y + 0.5) * u_texdim.z);
 }
-#endif
 
-#ifdef WALK
 // The piece [ulo, uhi] of the ray inside the tile (in u' units, u' = uhi
 // nearest the eye) crosses the tile's pixel columns in a sequence that a
 // 2D DDA finds: the ray's position across the tile, f = L / (L + R) per
@@ -107,9 +106,9 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
     // than VDI_CELL_TOL; the sign of df/du' itself is rounding for a ray
     // nearly parallel to the column walls). The first cell is the one at
     // uhi (one entered exactly at a boundary and leaving it at once is
-    // crossed at zero length below); VDI_CELL_TOL (pixels) gives a ray in a column boundary to
-    // the column right of / below it (a pixel owns its left and top lines,
-    // as in the box path and cpu.c).
+    // crossed at zero length below); VDI_CELL_TOL (pixels) gives a ray in
+    // a column boundary to the column right of / below it (a pixel owns
+    // its left and top lines, as in the box path and cpu.c).
     vec2 Ls = L0 + uhi * L1, Rs = R0 + uhi * R1;
     vec2 Le = L0 + ulo * L1, Re = R0 + ulo * R1;
     vec2 fs = Ls / max(Ls + Rs, VDI_EPS), fe = Le / max(Le + Re, VDI_EPS);
