@@ -63,8 +63,10 @@ enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
 typedef struct box_program {
     GLuint prog;
     GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near, u_far;
-    GLint u_lists, u_segdep, u_segcol, u_texdim;   /* walk only, else -1 */
 } box_program;
+
+/* The walk's texture units (box.frag's samplers, set once per program). */
+enum { UNIT_LISTS = 0, UNIT_SEGDEP = 1, UNIT_SEGCOL = 2 };
 
 struct vdi_gles2 {
     vdi__gl gl;
@@ -82,6 +84,7 @@ struct vdi_gles2 {
     int grey, gen_ortho;
 
     uint32_t maxlist;             /* the longest list */
+    uint64_t nonempty;            /* lists with a supersegment */
     int path_opt;
     uint32_t tile_opt;
 
@@ -245,10 +248,21 @@ static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
     bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
     bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
     bp->u_far = r->gl.GetUniformLocation(bp->prog, "u_far");
-    bp->u_lists = r->gl.GetUniformLocation(bp->prog, "u_lists");
-    bp->u_segdep = r->gl.GetUniformLocation(bp->prog, "u_segdep");
-    bp->u_segcol = r->gl.GetUniformLocation(bp->prog, "u_segcol");
-    bp->u_texdim = r->gl.GetUniformLocation(bp->prog, "u_texdim");
+    if (r->walk) {
+        /* what does not change per view: the samplers' units and the
+         * supersegment texture's size */
+        GLint loc;
+        r->gl.UseProgram(bp->prog);
+        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_lists")) >= 0)
+            r->gl.Uniform1i(loc, UNIT_LISTS);
+        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_segdep")) >= 0)
+            r->gl.Uniform1i(loc, UNIT_SEGDEP);
+        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_segcol")) >= 0)
+            r->gl.Uniform1i(loc, UNIT_SEGCOL);
+        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_texdim")) >= 0)
+            r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
+                            1.0f / (GLfloat)r->seg_h);
+    }
     return 1;
 }
 
@@ -469,8 +483,6 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t vw, uint32_t vh)
     return gl_result(r);
 }
 
-/* ---- creation ---------------------------------------------------------------- */
-
 /* ---- the walk path's tiles and textures ------------------------------------ */
 
 /* One box per non-empty tile of span x span lists, from the front of its
@@ -531,10 +543,7 @@ static vdi_gles2_result build_tiles(vdi_gles2 *r)
  * list of every empty pixel), then each non-empty list and its sentinel. */
 static uint64_t walk_texels(const vdi_gles2 *r)
 {
-    uint64_t p, n = 1 + r->total;
-    for (p = 0; p < r->lists; p++)
-        n += r->offsets[p + 1] > r->offsets[p];
-    return n;
+    return 1 + r->total + r->nonempty;
 }
 
 /* Whether this context can run the walk: highp fragments (24-bit texel
@@ -702,6 +711,8 @@ done:
     return res;
 }
 
+/* ---- creation ---------------------------------------------------------------- */
+
 static vdi_gles2_result build_gl(vdi_gles2 *r)
 {
     unsigned variant;
@@ -832,9 +843,12 @@ static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt
     if (r->path_opt < VDI_GLES2_PATH_AUTO || r->path_opt > VDI_GLES2_PATH_WALK ||
         r->tile_opt > VDI__MAX_TILE)
         return VDI_GLES2_ERR_ARG;
-    for (p = 0; p < r->lists; p++)
-        if (r->offsets[p + 1] - r->offsets[p] > r->maxlist)
-            r->maxlist = (uint32_t)(r->offsets[p + 1] - r->offsets[p]);
+    for (p = 0; p < r->lists; p++) {
+        uint64_t n = r->offsets[p + 1] - r->offsets[p];
+        if (n > r->maxlist)
+            r->maxlist = (uint32_t)n;
+        r->nonempty += n > 0;
+    }
     if (opt && opt->ignore_extensions) {
         size_t n = strlen(opt->ignore_extensions);
         r->ignore = (char *)malloc(n + 1);
@@ -1237,20 +1251,13 @@ static void bind_box_program(vdi_gles2 *r, const box_program *bp)
     if (bp->u_far >= 0)
         r->gl.Uniform1f(bp->u_far, r->u_far);
     if (r->walk) {
-        static const GLenum units[3] = { GL_TEXTURE0, GL_TEXTURE1, GL_TEXTURE2 };
-        const GLuint tex[3] = { r->tex_lists, r->tex_segdep, r->tex_segcol };
-        const GLint loc[3] = { bp->u_lists, bp->u_segdep, bp->u_segcol };
-        int i;
-        for (i = 0; i < 3; i++) {
-            r->gl.ActiveTexture(units[i]);
-            r->gl.BindTexture(GL_TEXTURE_2D, tex[i]);
-            if (loc[i] >= 0)
-                r->gl.Uniform1i(loc[i], i);
-        }
-        r->gl.ActiveTexture(GL_TEXTURE0);
-        if (bp->u_texdim >= 0)
-            r->gl.Uniform3f(bp->u_texdim, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
-                            1.0f / (GLfloat)r->seg_h);
+        /* bound per draw: the caller may have changed the units between */
+        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGCOL);
+        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
+        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGDEP);
+        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
+        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_LISTS);
+        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_lists);
     }
 }
 

@@ -80,6 +80,19 @@ static double psnr(const float *a, const float *b, size_t n, double *maxabs, int
     return se <= 0.0 ? 100.0 : fmin(100.0, 10.0 * log10(255.0 * 255.0 / se));
 }
 
+/* The environment the backends of `vdi render` read for a configuration. */
+static void use_config(const config *c)
+{
+    if (c->ignore)
+        setenv("VDI_GLES2_IGNORE", c->ignore, 1);
+    else
+        unsetenv("VDI_GLES2_IGNORE");
+    if (c->path)
+        setenv("VDI_GLES2_PATH", c->path, 1);
+    else
+        unsetenv("VDI_GLES2_PATH");
+}
+
 /* Returns 0 when the backend cannot run here (skip), 1 otherwise. */
 static int run_config(const config *c, const char *vdi_name, const unsigned char *bytes,
                       size_t size, const vdi_header *gh, uint32_t w, uint32_t h,
@@ -91,14 +104,7 @@ static int run_config(const config *c, const char *vdi_name, const unsigned char
     float *img = malloc((size_t)w * h * 4 * sizeof *img);
     double worst = 100.0, worst_max = 0.0;
     int i;
-    if (c->ignore)
-        setenv("VDI_GLES2_IGNORE", c->ignore, 1);
-    else
-        unsetenv("VDI_GLES2_IGNORE");
-    if (c->path)
-        setenv("VDI_GLES2_PATH", c->path, 1);
-    else
-        unsetenv("VDI_GLES2_PATH");
+    use_config(c);
     memset(&li, 0, sizeof li);
     if (c->be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
         printf("%s: cannot open (%s)\n", c->name, err);
@@ -142,14 +148,7 @@ static void check_generating_view(const config *c, const vdi_image *vdi, const f
     double view[16], proj[16], worst = 0.0;
     float *img = malloc((size_t)w * h * 4 * sizeof *img);
     uint32_t bad = 0;
-    if (c->ignore)
-        setenv("VDI_GLES2_IGNORE", c->ignore, 1);
-    else
-        unsetenv("VDI_GLES2_IGNORE");
-    if (c->path)
-        setenv("VDI_GLES2_PATH", c->path, 1);
-    else
-        unsetenv("VDI_GLES2_PATH");
+    use_config(c);
     if (c->be->open(&ctx, bytes, size, w, h, &li, err, sizeof err) != 0) {
         free(img);
         return;

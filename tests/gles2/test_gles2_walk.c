@@ -494,7 +494,7 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
         W.near = 0.01 * r;
         W.far = 20.0 * r;
         if (W.new_ortho) {
-            double e[4], q[4], dir[4];
+            double dir[4];
             vdi_mat4_ortho(-r, r, -r, r, W.near, W.far, W.proj);
             dir[0] = W.view[2];
             dir[1] = W.view[6];
@@ -505,8 +505,6 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
             for (k = 0; k < 4; k++)
                 V[k] = W.K[k];
             vlen = 1.0;
-            (void)e;
-            (void)q;
         } else {
             double ew[4] = { eyew[0], eyew[1], eyew[2], 1.0 };
             vdi_mat4_perspective(50.0, 1.0, W.near, W.far, W.proj);
