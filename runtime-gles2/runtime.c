@@ -3,16 +3,18 @@
  * release/restore.
  *
  * Boxes live on a grid of cells (order.h): the box path draws one box per
- * supersegment on the pixel grid; the walk path one box per non-empty tile
- * of span x span lists, whose supersegments the fragment shader reads from
- * textures. Per box: 8 vertices (its corners) of 12 bytes (RGBA layout), 10
- * (grey) or 8 (walk: no colour): the cell and corner bits (2 x u16), the
- * corner's depth code and the other face's code (2 x u16; front and back
- * are their min and max), the colour bytes (4 or 2 x u8). Without vertex
+ * supersegment on the pixel grid; the walk path one box per brick (a depth
+ * range of a tile of span x span lists, bricks.h), whose supersegments the
+ * fragment shader reads from textures. Per box: 8 vertices (its corners)
+ * of 12 bytes (RGBA layout and walk), 10 (grey): the cell and corner bits
+ * (2 x u16), the corner's depth code and the other face's code (2 x u16;
+ * front and back are their min and max), the colour bytes (4 or 2 x u8;
+ * walk: the brick's block in the brick texture, 2 x u16). Without vertex
  * texture fetch (optional in ES 2.0) every corner must carry its box's
  * data. The index stream, rewritten per view in back-to-front order, has
  * 12 indices for the usual box (its silhouette hexagon). */
 #include "vdi_gles2.h"
+#include "bricks.h"
 #include "gl.h"
 #include "order.h"
 #include "shaders.h"
@@ -51,7 +53,7 @@ const char *vdi_gles2_result_string(vdi_gles2_result r)
 #define VDI__MAX_BLOCK_BOXES 8192u   /* 8192 boxes x 8 corners = 65536 */
 #define VDI__STAGING_BOXES 16384u
 
-#define VDI__DEFAULT_TILE 8u
+#define VDI__DEFAULT_TILE 16u
 #define VDI__MAX_TILE 64u
 /* Texels per row of the walk's supersegment textures (a power of two, so
  * that the shader's texel addressing is exact). */
@@ -88,11 +90,9 @@ struct vdi_gles2 {
     int path_opt;
     uint32_t tile_opt;
 
-    /* Tiles of the walk path (built once, when first needed): one box per
-     * non-empty tile, spanning its lists' depth range. */
-    uint64_t *toffsets;
-    vdi_qsegment *tqs;
-    uint64_t ttotal;
+    /* Bricks of the walk path (built once, when first needed). */
+    vdi__bricks bricks;
+    int have_bricks;
 
     /* Capabilities of the context. */
     int desktop, idx32, half, half_linear, highp;
@@ -109,6 +109,7 @@ struct vdi_gles2 {
     const vdi_qsegment *gqs;
     uint64_t gtotal, glists;
     uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
+    uint32_t brick_bw, brick_bh;   /* walk: brick texture size in blocks of span^2 */
     vdi__shader_defs defs;         /* walk: tile side, longest list */
 
     /* GL objects. */
@@ -219,7 +220,8 @@ static GLuint link(vdi_gles2 *r, vdi__shader_id vs_id, vdi__shader_id fs_id,
         } else {
             r->gl.BindAttribLocation(p, ATTR_PIX, "a_pix");
             r->gl.BindAttribLocation(p, ATTR_DEPTH, "a_depth");
-            r->gl.BindAttribLocation(p, ATTR_COL, "a_col");
+            r->gl.BindAttribLocation(p, ATTR_COL, "a_col");   /* walk: a_brk */
+            r->gl.BindAttribLocation(p, ATTR_COL, "a_brk");
         }
         r->gl.LinkProgram(p);
         r->gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
@@ -262,6 +264,9 @@ static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
         if ((loc = r->gl.GetUniformLocation(bp->prog, "u_texdim")) >= 0)
             r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
                             1.0f / (GLfloat)r->seg_h);
+        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_bdim")) >= 0)
+            r->gl.Uniform2f(loc, 1.0f / (GLfloat)(r->brick_bw * r->span),
+                            1.0f / (GLfloat)(r->brick_bh * r->span));
     }
     return 1;
 }
@@ -324,7 +329,12 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
                 v[2] = (c & 4u) ? q->back : q->front;
                 v[3] = (c & 4u) ? q->front : q->back;
                 memcpy(out, v, sizeof v);
-                if (!r->walk) {
+                if (r->walk) {
+                    uint16_t blk[2];
+                    blk[0] = (uint16_t)(i % r->brick_bw);
+                    blk[1] = (uint16_t)(i / r->brick_bw);
+                    memcpy(out + 8, blk, sizeof blk);
+                } else {
                     out[8] = q->r;   /* grey: L == r == g == b */
                     out[9] = r->grey ? q->a : q->g;
                 }
@@ -485,60 +495,6 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t vw, uint32_t vh)
 
 /* ---- the walk path's tiles and textures ------------------------------------ */
 
-/* One box per non-empty tile of span x span lists, from the front of its
- * nearest to the back of its farthest supersegment, one code more on each
- * side (clamped) so that a thin supersegment on the tile's front or back
- * plane is inside the box's open interval of the walk, not on its end. */
-static vdi_gles2_result build_tiles(vdi_gles2 *r)
-{
-    uint32_t span = r->tile_opt, tw = vdi__grid_cells(r->width, span);
-    uint32_t th = vdi__grid_cells(r->height, span);
-    uint64_t nt = (uint64_t)tw * th, t, n = 0, p;
-    uint16_t *lo = (uint16_t *)malloc(sizeof(uint16_t) * (size_t)nt);
-    uint16_t *hi = (uint16_t *)malloc(sizeof(uint16_t) * (size_t)nt);
-    r->toffsets = (uint64_t *)malloc(sizeof(uint64_t) * (size_t)(nt + 1));
-    if (!lo || !hi || !r->toffsets) {
-        free(lo);
-        free(hi);
-        return VDI_GLES2_ERR_NOMEM;
-    }
-    for (t = 0; t < nt; t++) {
-        lo[t] = 65535u;
-        hi[t] = 0u;
-    }
-    for (p = 0; p < r->lists; p++) {
-        uint64_t b = r->offsets[p], e = r->offsets[p + 1];
-        if (b == e)
-            continue;
-        t = (uint64_t)((p / r->width) / span) * tw + (p % r->width) / span;
-        if (r->qs[b].front < lo[t])   /* sorted lists (R-0302) */
-            lo[t] = r->qs[b].front;
-        if (r->qs[e - 1].back > hi[t])
-            hi[t] = r->qs[e - 1].back;
-    }
-    for (n = 0, t = 0; t < nt; t++)
-        n += lo[t] <= hi[t];
-    r->tqs = (vdi_qsegment *)calloc((size_t)(n ? n : 1), sizeof(vdi_qsegment));
-    if (!r->tqs) {
-        free(lo);
-        free(hi);
-        return VDI_GLES2_ERR_NOMEM;
-    }
-    for (n = 0, t = 0; t < nt; t++) {
-        r->toffsets[t] = n;
-        if (lo[t] > hi[t])
-            continue;
-        r->tqs[n].front = (uint16_t)(lo[t] - (lo[t] > 0u));
-        r->tqs[n].back = (uint16_t)(hi[t] + (hi[t] < 65535u));
-        n++;
-    }
-    r->toffsets[nt] = n;
-    r->ttotal = n;
-    free(lo);
-    free(hi);
-    return VDI_GLES2_OK;
-}
-
 /* Texels of the supersegment textures: a shared sentinel (texel 0, the
  * list of every empty pixel), then each non-empty list and its sentinel. */
 static uint64_t walk_texels(const vdi_gles2 *r)
@@ -554,8 +510,7 @@ static int walk_fits(vdi_gles2 *r)
 {
     uint64_t n = walk_texels(r), rows;
     uint32_t w = VDI__SEG_ROW;
-    if (!r->highp || r->max_tex < 1 || r->maxlist > 65535u || r->width > (uint32_t)r->max_tex ||
-        r->height > (uint32_t)r->max_tex || n >= (UINT64_C(1) << 24))
+    if (!r->highp || r->max_tex < 1 || r->maxlist > 65535u || n >= (UINT64_C(1) << 24))
         return 0;
     while (w > (uint32_t)r->max_tex)
         w /= 2u;
@@ -567,17 +522,40 @@ static int walk_fits(vdi_gles2 *r)
     return 1;
 }
 
+/* Whether the brick texture (a block of span x span texels per brick)
+ * fits GL_MAX_TEXTURE_SIZE; sets its size. */
+static int bricks_fit(vdi_gles2 *r)
+{
+    uint64_t per_row = (uint64_t)r->max_tex / r->tile_opt, rows;
+    if (per_row == 0)
+        return 0;
+    if (per_row > VDI__SEG_ROW / r->tile_opt)
+        per_row = VDI__SEG_ROW / r->tile_opt;
+    if (per_row > r->bricks.count)
+        per_row = r->bricks.count ? r->bricks.count : 1u;
+    rows = (r->bricks.count + per_row - 1) / per_row;
+    if (rows * r->tile_opt > (uint64_t)r->max_tex || per_row > 65535u || rows > 65535u)
+        return 0;
+    r->brick_bw = (uint32_t)per_row;
+    r->brick_bh = rows ? (uint32_t)rows : 1u;
+    return 1;
+}
+
 static vdi_gles2_result choose_path(vdi_gles2 *r)
 {
     int walk = 0, sized = r->index_cap != 0;
-    vdi_gles2_result res;
     if (r->path_opt != VDI_GLES2_PATH_BOXES) {
         walk = walk_fits(r);
+        if (walk && !r->have_bricks) {
+            if (vdi__bricks_build(r->width, r->height, r->tile_opt, r->offsets, r->qs,
+                                  &r->bricks) != 0)
+                return VDI_GLES2_ERR_NOMEM;
+            r->have_bricks = 1;
+        }
+        walk = walk && bricks_fit(r);
         if (!walk && r->path_opt == VDI_GLES2_PATH_WALK)
             return VDI_GLES2_ERR_UNSUPPORTED;
     }
-    if (walk && !r->toffsets && (res = build_tiles(r)) != VDI_GLES2_OK)
-        return res;
     if (sized && walk != r->walk)
         sized = 0;   /* a restored context that took the other path */
     r->walk = walk;
@@ -585,11 +563,14 @@ static vdi_gles2_result choose_path(vdi_gles2 *r)
     r->gw = vdi__grid_cells(r->width, r->span);
     r->gh = vdi__grid_cells(r->height, r->span);
     r->glists = (uint64_t)r->gw * r->gh;
-    r->goffsets = walk ? r->toffsets : r->offsets;
-    r->gqs = walk ? r->tqs : r->qs;
-    r->gtotal = walk ? r->ttotal : r->total;
+    r->goffsets = walk ? r->bricks.offsets : r->offsets;
+    r->gqs = walk ? r->bricks.box : r->qs;
+    r->gtotal = walk ? r->bricks.count : r->total;
     r->defs.tile = r->tile_opt;
-    r->defs.maxlist = r->maxlist;
+    /* the loop bound of a column in a brick: its largest count, or a whole
+     * list where a column reads on to its end */
+    r->defs.maxlist = r->bricks.max_count == VDI__BRICK_OPEN ? r->maxlist
+                      : (r->bricks.max_count ? r->bricks.max_count : 1u);
     if (!sized)
         r->index_cap = r->gtotal * VDI__TYPICAL_INDICES_PER_BOX;
     return VDI_GLES2_OK;
@@ -660,26 +641,28 @@ static void put_texel(texel_writer *w, const vdi_qsegment *q)
         flush_texels(w);
 }
 
-/* The walk's textures (shaders/box.frag): per pixel the index of its
- * list's first texel; per texel a supersegment's depth codes and colour
- * (grey layout: L, A), each list followed by its sentinel. 4 + 8 (grey: 6)
- * bytes per supersegment, 4 bytes per pixel, 8 per non-empty list. */
+/* The walk's textures (shaders/box.frag): per brick a block of span x span
+ * texels, each its column's first texel and count (bricks.h); per texel a
+ * supersegment's depth codes and colour (grey layout: L, A), each list
+ * followed by its sentinel. 4 + 8 (grey: 6) bytes per supersegment, 8 per
+ * non-empty list, 4 span^2 per brick. */
 static vdi_gles2_result upload_textures(vdi_gles2 *r)
 {
     texel_writer w;
-    uint8_t *lt = (uint8_t *)malloc((size_t)r->lists * 4u);
-    uint64_t p, i;
+    const vdi__bricks *bk = &r->bricks;
+    uint32_t span = r->span, tw = r->gw, bw = r->brick_bw * span, bh = r->brick_bh * span;
+    uint32_t *lf = (uint32_t *)malloc((size_t)r->lists * sizeof *lf);
+    uint8_t *bt = (uint8_t *)calloc((size_t)bw * bh, 4u);
+    uint64_t p, i, t;
     vdi_gles2_result res;
     w.r = r;
     w.cb = r->grey ? 2u : 4u;
     w.base = w.n = 0;
     w.dep = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, 4u);
     w.col = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, w.cb);
-    if (!lt || !w.dep || !w.col) {
-        free(lt);
-        free(w.dep);
-        free(w.col);
-        return VDI_GLES2_ERR_NOMEM;
+    if (!lf || !bt || !w.dep || !w.col) {
+        res = VDI_GLES2_ERR_NOMEM;
+        goto done;
     }
     r->gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     r->gl.ActiveTexture(GL_TEXTURE0);
@@ -690,11 +673,8 @@ static vdi_gles2_result upload_textures(vdi_gles2 *r)
         goto done;
     put_texel(&w, NULL);
     for (p = 0; p < r->lists; p++) {
-        uint64_t b = r->offsets[p], e = r->offsets[p + 1], first = b == e ? 0 : w.n;
-        lt[4 * p] = (uint8_t)(first >> 16);
-        lt[4 * p + 1] = (uint8_t)((first >> 8) & 255u);
-        lt[4 * p + 2] = (uint8_t)(first & 255u);
-        lt[4 * p + 3] = (uint8_t)(e - b < 255u ? e - b : 255u);
+        uint64_t b = r->offsets[p], e = r->offsets[p + 1];
+        lf[p] = (uint32_t)w.n;   /* < 2^24: walk_fits */
         if (b == e)
             continue;
         for (i = b; i < e; i++)
@@ -702,10 +682,29 @@ static vdi_gles2_result upload_textures(vdi_gles2 *r)
         put_texel(&w, NULL);
     }
     flush_texels(&w);
-    r->tex_lists = new_texture(r, GL_RGBA, r->width, r->height, lt);
+    for (t = 0; t < r->glists; t++) {
+        uint32_t x0 = (uint32_t)(t % tw) * span, y0 = (uint32_t)(t / tw) * span, k;
+        for (i = bk->offsets[t]; i < bk->offsets[t + 1]; i++) {
+            const uint32_t *cols = bk->cols + i * span * span;
+            uint64_t bx = (i % r->brick_bw) * span, by = (i / r->brick_bw) * span;
+            for (k = 0; k < span * span; k++) {
+                uint8_t *o = bt + 4u * ((by + k / span) * bw + bx + k % span);
+                uint32_t n = cols[k] & 255u, first;
+                if (!n)
+                    continue;   /* a count of 0: the texel stays 0 */
+                first = lf[(uint64_t)(y0 + k / span) * r->width + x0 + k % span] + (cols[k] >> 8);
+                o[0] = (uint8_t)(first >> 16);
+                o[1] = (uint8_t)((first >> 8) & 255u);
+                o[2] = (uint8_t)(first & 255u);
+                o[3] = (uint8_t)n;
+            }
+        }
+    }
+    r->tex_lists = new_texture(r, GL_RGBA, bw, bh, bt);
     res = gl_result(r);
 done:
-    free(lt);
+    free(lf);
+    free(bt);
     free(w.dep);
     free(w.col);
     return res;
@@ -722,7 +721,7 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
         return res;
     variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) |
               (r->walk ? VDI__SH_WALK : (r->grey ? VDI__SH_GREY : 0u));
-    r->stride = r->walk ? 8u : (r->grey ? 10u : 12u);
+    r->stride = r->grey && !r->walk ? 10u : 12u;
     for (i = 0; i < 2; i++) {
         unsigned v = variant | (i ? VDI__SH_NEW_ORTHO : 0u);
         if (!make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
@@ -905,8 +904,7 @@ static void free_cpu(vdi_gles2 *r)
     free(r->ignore);
     free(r->offsets);
     free(r->qs);
-    free(r->toffsets);
-    free(r->tqs);
+    vdi__bricks_free(&r->bricks);
     free(r->rows);
     free(r->cols);
     free(r->indices);
@@ -1268,7 +1266,10 @@ static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
     r->gl.VertexAttribPointer(ATTR_PIX, 2, GL_UNSIGNED_SHORT, GL_FALSE, s, (const void *)base);
     r->gl.VertexAttribPointer(ATTR_DEPTH, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
                               (const void *)(base + 4));
-    if (!r->walk)
+    if (r->walk)
+        r->gl.VertexAttribPointer(ATTR_COL, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
+                                  (const void *)(base + 8));
+    else
         r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
                                   (const void *)(base + 8));
 }
@@ -1280,8 +1281,7 @@ static void draw_boxes(vdi_gles2 *r)
     r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
     r->gl.EnableVertexAttribArray(ATTR_PIX);
     r->gl.EnableVertexAttribArray(ATTR_DEPTH);
-    if (!r->walk)
-        r->gl.EnableVertexAttribArray(ATTR_COL);
+    r->gl.EnableVertexAttribArray(ATTR_COL);
     r->st.draw_calls = 0;
     if (r->nindices == 0) {
         /* nothing */
@@ -1444,7 +1444,8 @@ vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
     vb = r->gtotal * VDI__VERTICES_PER_BOX * r->stride;
     ib = r->index_cap * (r->idx32 ? 4u : 2u);
     if (r->walk)
-        tb = r->lists * 4u + (uint64_t)r->seg_w * r->seg_h * (4u + (r->grey ? 2u : 4u));
+        tb = (uint64_t)r->brick_bw * r->brick_bh * r->span * r->span * 4u +
+             (uint64_t)r->seg_w * r->seg_h * (4u + (r->grey ? 2u : 4u));
     st->supersegments = r->total;
     st->path = r->walk ? VDI_GLES2_PATH_WALK : VDI_GLES2_PATH_BOXES;
     st->tile = r->span;

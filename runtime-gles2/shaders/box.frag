@@ -48,17 +48,19 @@ uniform float u_far;     // far / near (perspective), far - near (orthographic)
 #endif
 #ifdef WALK
 // The walk path (highp only; docs/runtime-gles2.md "The walk"): the box
-// is a tile of VDI_TILE x VDI_TILE lists, and the fragment walks its ray
-// through the tile's pixel columns front to back, compositing the
-// supersegments of each column it crosses from textures:
-//   u_lists   W x H, RGB = index n of the list's first texel (24 bits),
-//             A = its length (at most 255: the bisection's range)
+// is a brick, a depth range of a tile of VDI_TILE x VDI_TILE lists
+// (bricks.h), and the fragment walks its ray through the tile's pixel
+// columns front to back, compositing the supersegments of each column
+// that reach into the brick, from textures:
+//   u_lists   per brick a block of VDI_TILE^2 texels from v_brk: RGB =
+//             index n of the column's first texel in the brick (24 bits),
+//             A = count (255: read on to the list's sentinel)
 //   u_segdep  per texel: front code (hi, lo bytes), back code (hi, lo);
 //             each list is followed by a sentinel texel, front > back
 //   u_segcol  per texel: r, g, b, opacity code (GREY: L, L, L, A)
-// VDI_MAXLIST (the longest list, at most 65535 as R-0213 bounds it: within
-// highp int's range) bounds the loop over a column; a shorter list ends at
-// its sentinel.
+// VDI_MAXLIST (the largest count, or the longest list where a count is
+// 255: at most 65535 as R-0213 bounds it, within highp int's range)
+// bounds the loop over a column.
 // Samplers are highp: their default in a fragment shader is lowp, whose
 // results a driver may round to fp16 (Mesa does), and a 16-bit code or a
 // 24-bit index needs every bit of the bytes.
@@ -66,6 +68,8 @@ uniform highp sampler2D u_lists;
 uniform highp sampler2D u_segdep;
 uniform highp sampler2D u_segcol;
 uniform vec3 u_texdim;     // texels per row TW (a power of two), 1 / TW, 1 / rows
+uniform vec2 u_bdim;       // 1 / the brick texture's width, height
+varying vec2 v_brk;
 uniform mat4 u_geye;       // as in box.vert
 uniform vec4 u_grid;       // as in box.vert: 2 VDI_TILE / W, 2 VDI_TILE / H, ...
 #define VDI_CELL_TOL 1.0e-4
@@ -115,6 +119,7 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
     vec2 stp = sign(fe - fs) * step(VDI_CELL_TOL, abs(fe - fs) * T);
     vec2 cell = clamp(floor(fs * T + VDI_CELL_TOL), 0.0, T - 1.0);
     vec2 tile = floor(v_col.xy + 0.5);
+    vec2 brk = floor(v_brk + 0.5);
     float z0 = v_plo.z, z1 = wlo.z;            // z(u') = z0 + u' z1
     float zpar = 1.0 - step(VDI_PAR, abs(z1)); // 1: the ray keeps its depth
     float iz = 1.0 / (z1 + zpar);
@@ -141,10 +146,11 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
                 - (1.0 - past - meets) * VDI_BIG;
         float un = min(max(max(ub.x, ub.y), ulo), ucur);
         vec2 pix = tile + cell;
-        vec2 ltc = (pix + 0.5) * u_grid.xy * (0.5 / T);
-        if (ltc.x < 1.0 && ltc.y < 1.0) {
-            vec4 lt = texture2D(u_lists, ltc);
+        vec4 lt = texture2D(u_lists, (brk + cell + 0.5) * u_bdim);
+        float cnt = floor(lt.a * 255.0 + 0.5);
+        if (cnt > 0.5) {
             float n = dot(floor(lt.rgb * 255.0 + 0.5), vec3(65536.0, 256.0, 1.0));
+            float lim = cnt > 254.5 ? 65536.0 : cnt;
 #ifdef GEN_ORTHO
             float icos = length(u_geye[2].xyz);
 #else
@@ -153,26 +159,13 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
 #endif
             float scale = lenv * v_aux.x / icos;   // l / mu = du' scale / (back - front)
             float zc = z0 + ucur * z1, zn = z0 + un * z1;
-            float zmax = max(zc, zn) + VDI_TOL, zmin = min(zc, zn) - VDI_TOL;
-            // Skip the supersegments wholly before the piece by bisection
-            // on their backs (ascending, R-0302) over the first
-            // min(length, 255) (the texel's alpha); a longer list goes on
-            // linearly from there.
-            float lo = 0.0, hi = floor(lt.a * 255.0 + 0.5);
-            for (int b = 0; b < 8; b++) {
-                if (lo >= hi)
-                    break;
-                float mid = floor(0.5 * (lo + hi));
-                vec4 dm = texture2D(u_segdep, seg_coord(n + mid));
-                float back = (floor(dot(dm.zw, vec2(65280.0, 255.0)) + 0.5) - v_col.z) * v_col.w;
-                if (back < zmin)
-                    lo = mid + 1.0;
-                else
-                    hi = mid;
-            }
-            n += lo;
+            float zmax = max(zc, zn) + VDI_TOL;
             vec4 cc = vec4(0.0);
+            // the column's supersegments in the brick, in list order; one
+            // before the piece composites a zero length (it ends before)
             for (int j = 0; j < VDI_MAXLIST; j++) {
+                if (float(j) >= lim)
+                    break;
                 vec2 tc = seg_coord(n + float(j));
                 vec4 dp = texture2D(u_segdep, tc);
                 vec2 code = floor(vec2(dot(dp.xy, vec2(65280.0, 255.0)),

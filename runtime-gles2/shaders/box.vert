@@ -14,7 +14,10 @@
 // in Q, hence in world space, so interpolated varyings stay exact.
 attribute vec2 a_pix;    // cell x + 32768 cx, cell y + 32768 cy
 attribute vec2 a_depth;  // depth code of this corner, code of the other face
-#ifndef WALK
+#ifdef WALK
+attribute vec2 a_brk;    // the brick's block in the brick texture (runtime.c)
+varying vec2 v_brk;      // its first texel
+#else
 attribute vec4 a_col;    // r, g, b, a as normalized bytes (GREY: L, a)
 #endif
 
@@ -125,6 +128,7 @@ void main()
 #endif
 #ifdef WALK
     v_col = vec4(cell * float(VDI_TILE), cf, 1.0 / max(cb - cf, 1.0));
+    v_brk = a_brk * float(VDI_TILE);
     float head = mu / u_grid.w;
 #else
 #ifdef GREY

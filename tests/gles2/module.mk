@@ -9,6 +9,13 @@ $(TBIN)/test_gles2_order: $(OBJ)/tests/gles2/test_gles2_order.o $(GLES2_LIB) $(F
 
 UNIT_TESTS += $(TBIN)/test_gles2_order
 
+# The walk path's bricks (bricks.h), on the CPU.
+$(TBIN)/test_gles2_bricks: $(OBJ)/tests/gles2/test_gles2_bricks.o $(GLES2_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_gles2_bricks
+
 # Golden images through the backends of `vdi render` (EGL and OSMesa).
 GLES2_TEST_GL_OBJ := $(OBJ)/samples/vdi/render_gl.o $(OBJ)/samples/vdi/egl_surfaceless.o \
                      $(OBJ)/samples/vdi/cli.o
@@ -54,7 +61,7 @@ UNIT_TESTS += $(TBIN)/test_gles2_f16
 
 # The walk path's fragment math on the CPU, in float, against the exact
 # composite (test_gles2_walk.c).
-$(TBIN)/test_gles2_walk: $(OBJ)/tests/gles2/test_gles2_walk.o $(FORMAT_LIB)
+$(TBIN)/test_gles2_walk: $(OBJ)/tests/gles2/test_gles2_walk.o $(GLES2_LIB) $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS) -lm
 

@@ -1,18 +1,21 @@
 /* test_gles2_walk.c — a CPU model of the walk path's fragment math
  * (shaders/box.frag with WALK, its varyings as shaders/box.vert makes them)
  * in float, operation for operation, against the exact composite in double
- * of the supersegments the ray crosses in the tile's lists.
+ * of the supersegments the ray crosses in a brick of a tile (bricks.h: the
+ * runtime's bricks, whose column entries the model reads).
  *
  * Tiles of 8 x 8 lists of the synthetic VDIs of scenes.h (perspective RGBA
  * and orthographic grey generation: gaps, contiguous neighbours, thin and
  * opaque supersegments), random new cameras: perspective at 1.5 to 4 radii,
  * inside the volume (0.3 to 0.8 radii), behind the generating eye, and
- * orthographic; the fragment at a random point of the tile box on the ray
- * (a silhouette triangle's fragment lies anywhere in the box).
+ * orthographic; the fragment at a random point of a random supersegment's
+ * piece in a random brick of the tile (a silhouette triangle's fragment lies
+ * anywhere in the box).
  *
  * The exact reference: per supersegment of every list of the tile, the
- * piece of the ray in its frustum (the six linear constraints of
- * box.vert, in double, closed; ties are of measure zero for random rays),
+ * piece of the ray in its frustum cut to the brick's depth range (the six
+ * linear constraints of box.vert and the brick's two, in double, closed;
+ * ties are of measure zero for random rays),
  * cut at the near and far planes, l / mu with mu = (back - front) / cos of
  * the pixel's generating ray (spec §5.3), kappa = 1 - (1 - alpha)^(l / mu)
  * (log1p form), thin: alpha where the ray crosses its plane, opaque:
@@ -23,6 +26,7 @@
  * adds a few 1e-6; measured values are printed. */
 #include "scenes.h"
 
+#include "bricks.h"
 #include "check.h"
 
 #define T 8
@@ -41,7 +45,9 @@ typedef struct world {
     double K[4];                  /* the new eye (point) or direction, in Q */
     double near, far, step;
     uint32_t tx, ty;              /* the tile's cell */
-    double cf, cb;                /* the tile box's codes */
+    const vdi__bricks *bk;
+    uint64_t brick;               /* the brick drawn */
+    double cf, cb;                /* its codes */
 } world;
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -72,7 +78,7 @@ static void gfun(int gen_ortho, double x0, double x1, double y0, double y1, doub
     g[5] = db * q[3] - q[2];
 }
 
-/* box.vert (WALK) at the fragment point P of the tile box. */
+/* box.vert (WALK) at the fragment point P of the brick. */
 static void vertex(const world *W, const double P[4], varyings *v)
 {
     const vdi_header *g = &W->img->h;
@@ -132,7 +138,7 @@ static float signf(float x) { return x > 0.0f ? 1.0f : (x < 0.0f ? -1.0f : 0.0f)
 static float minf(float a, float b) { return a < b ? a : b; }
 static float maxf(float a, float b) { return a > b ? a : b; }
 
-/* box.frag: the slab test of the tile, then walk(), in float. */
+/* box.frag: the slab test of the brick, then walk(), in float. */
 static void fragment(const world *W, const varyings *v, float out[4])
 {
     const vdi_image *img = W->img;
@@ -214,11 +220,16 @@ static void fragment(const world *W, const varyings *v, float out[4])
         un = minf(maxf(maxf(ub[0], ub[1]), ulo), ucur);
         pix[0] = floorf(v->col[0] + 0.5f) + cell[0];
         pix[1] = floorf(v->col[1] + 0.5f) + cell[1];
-        if (pix[0] < (float)img->h.width && pix[1] < (float)img->h.height) {
+        {
+            uint32_t ent = W->bk->cols[W->brick * T * T + (uint32_t)cell[1] * T + (uint32_t)cell[0]];
+            uint32_t cnt = ent & 255u;
             uint64_t p = (uint64_t)pix[1] * img->h.width + (uint64_t)pix[0];
-            uint64_t b = img->offsets[p], e = img->offsets[p + 1], j, lo = 0, hi;
+            uint64_t b = cnt ? img->offsets[p] + (ent >> 8) : 0, e, j;
             double ndc[4], de[4];
-            float icos, scale, zc, zn, zmax, zmin, cc[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+            float icos, scale, zc, zn, zmax, cc[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
+            /* the column's entries in the brick (the texel of u_lists);
+             * the sentinel ends an open one */
+            e = !cnt ? 0 : (cnt == VDI__BRICK_OPEN ? img->offsets[p + 1] : b + cnt);
             ndc[0] = W->gen_ortho ? 0.0 : -1.0 + (pix[0] + 0.5) * 2.0 / img->h.width;
             ndc[1] = W->gen_ortho ? 0.0 : 1.0 - (pix[1] + 0.5) * 2.0 / img->h.height;
             ndc[2] = 1.0;
@@ -229,18 +240,7 @@ static void fragment(const world *W, const varyings *v, float out[4])
             zc = z0 + ucur * z1;
             zn = z0 + un * z1;
             zmax = maxf(zc, zn) + TOL;
-            zmin = minf(zc, zn) - TOL;
-            /* the bisection over the first min(length, 255) */
-            hi = e - b < 255 ? e - b : 255;
-            while (lo < hi) {
-                uint64_t mid = (lo + hi) / 2;
-                float back = ((float)img->qseg[b + mid].back - v->col[2]) * v->col[3];
-                if (back < zmin)
-                    lo = mid + 1;
-                else
-                    hi = mid;
-            }
-            for (j = b + lo; j < e; j++) {
+            for (j = b; j < e; j++) {
                 const vdi_qsegment *q = &img->qseg[j];
                 float code0 = q->front, code1 = q->back, zs0, zs1, uz0, uz1, ua, ub2, inpar;
                 float ca = q->a, l2, thin, crosses, opaque, lmu, ex, kappa, sc[4], c[3];
@@ -343,10 +343,16 @@ static void exact(const world *W, const double P[4], const double V[4], double v
             for (j = img->offsets[p]; j < img->offsets[p + 1]; j++) {
                 const vdi_qsegment *q = &img->qseg[j];
                 double df = g->depth_near + q->front * W->step, db = g->depth_near + q->back * W->step;
-                double gp[6], gv[6], lo = umin, hi = umax;
+                double gp[6], gv[6], lo = umin, hi = umax, cdf, cdb;
                 int k, ok = 1;
-                gfun(W->gen_ortho, x0, x1, y0, y1, df, db, P, gp);
-                gfun(W->gen_ortho, x0, x1, y0, y1, df, db, V, gv);
+                /* the part of it in the brick (mu stays the whole one's) */
+                if (q->front == q->back ? q->front < W->cf || q->front > W->cb
+                                        : q->back <= W->cf || q->front >= W->cb)
+                    continue;
+                cdf = fmax(df, g->depth_near + W->cf * W->step);
+                cdb = fmin(db, g->depth_near + W->cb * W->step);
+                gfun(W->gen_ortho, x0, x1, y0, y1, cdf, cdb, P, gp);
+                gfun(W->gen_ortho, x0, x1, y0, y1, cdf, cdb, V, gv);
                 /* V is a direction (h = 0): its constraint values are g(V) */
                 for (k = 0; k < 6 && ok; k++) {
                     if (k == 2 || k == 5) {
@@ -402,6 +408,7 @@ static void exact(const world *W, const double P[4], const double V[4], double v
 
 static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, int *opaque_out)
 {
+    vdi__bricks bk;
     const vdi_header *g = &img->h;
     world W;
     double a[16], pinv[16], vinv[16], worst = 0.0, sum = 0.0, c[3], r = 0.0;
@@ -409,6 +416,12 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
     uint32_t ntx = (g->width + T - 1) / T, nty = (g->height + T - 1) / T;
     int t, done = 0, k, deep = 0;
     memset(&W, 0, sizeof W);
+    if (vdi__bricks_build(g->width, g->height, T, img->offsets, img->qseg, &bk) != 0) {
+        CHECK(0, "vdi__bricks_build: out of memory");
+        free(pc);
+        return 1.0;
+    }
+    W.bk = &bk;
     W.img = img;
     W.gen_ortho = gen_ortho;
     W.step = (g->depth_far - g->depth_near) / 65535.0;
@@ -435,36 +448,40 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
         double B[4], Bw[4], eyew[3], P[4], V[4], vlen, exact_out[4];
         float model[4];
         varyings v;
-        int kind = t % 4, lo = 65535, hi = 0;
-        /* a random tile with data, its box codes as runtime.c builds them */
+        int kind = t % 4;
+        uint64_t nb;
+        uint32_t ent, f0, f1;
+        /* a random tile with data, a random brick of it */
         W.tx = (uint32_t)(scene_rnd() * ntx);
         W.ty = (uint32_t)(scene_rnd() * nty);
-        for (py = W.ty * T; py < (W.ty + 1) * T && py < g->height; py++)
-            for (px = W.tx * T; px < (W.tx + 1) * T && px < g->width; px++) {
-                tp = (uint64_t)py * g->width + px;
-                if (img->offsets[tp] == img->offsets[tp + 1])
-                    continue;
-                lo = img->qseg[img->offsets[tp]].front < lo ? img->qseg[img->offsets[tp]].front : lo;
-                hi = img->qseg[img->offsets[tp + 1] - 1].back > hi ? img->qseg[img->offsets[tp + 1] - 1].back : hi;
-            }
-        if (lo > hi)
+        tp = (uint64_t)W.ty * ntx + W.tx;
+        nb = bk.offsets[tp + 1] - bk.offsets[tp];
+        if (nb == 0)
             continue;
-        W.cf = lo - (lo > 0);
-        W.cb = hi + (hi < 65535);
-        /* a point in a random supersegment of the tile */
-        px = W.tx * T + (uint32_t)(scene_rnd() * T);
-        py = W.ty * T + (uint32_t)(scene_rnd() * T);
-        if (px >= g->width || py >= g->height)
+        W.brick = bk.offsets[tp] + (uint64_t)(scene_rnd() * (double)nb);
+        W.cf = bk.box[W.brick].front;
+        W.cb = bk.box[W.brick].back;
+        /* a point in a random supersegment of a column of the brick, in
+         * the brick */
+        px = (uint32_t)(scene_rnd() * T);
+        py = (uint32_t)(scene_rnd() * T);
+        ent = bk.cols[W.brick * T * T + py * T + px];
+        px += W.tx * T;
+        py += W.ty * T;
+        if ((ent & 255u) == 0)
             continue;
         p = (uint64_t)py * g->width + px;
-        if (img->offsets[p] == img->offsets[p + 1])
-            continue;
-        i = img->offsets[p] + (uint64_t)(scene_rnd() * (double)(img->offsets[p + 1] - img->offsets[p]));
+        i = img->offsets[p] + (ent >> 8) +
+            (uint64_t)(scene_rnd() * (double)((ent & 255u) == VDI__BRICK_OPEN
+                                                  ? 1u : (ent & 255u)));
+        f0 = img->qseg[i].front > W.cf ? img->qseg[i].front : (uint32_t)W.cf;
+        f1 = img->qseg[i].back < W.cb ? img->qseg[i].back : (uint32_t)W.cb;
+        if (f0 > f1 || (f0 == f1 && img->qseg[i].front != img->qseg[i].back))
+            continue;   /* it only touches the brick */
         {
             double xn = -1.0 + 2.0 * (px + scene_rnd()) / g->width;
             double yn = 1.0 - 2.0 * (py + scene_rnd()) / g->height;
-            double d = g->depth_near + (img->qseg[i].front + scene_rnd() *
-                                        (img->qseg[i].back - img->qseg[i].front)) * W.step;
+            double d = g->depth_near + (f0 + scene_rnd() * (f1 - f0)) * W.step;
             B[0] = xn * (gen_ortho ? 1.0 : d);
             B[1] = yn * (gen_ortho ? 1.0 : d);
             B[2] = d;
@@ -524,8 +541,9 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
             for (k = 0; k < 4; k++)
                 e = fmax(e, fabs((double)model[k] - exact_out[k]));
             CHECK(e <= BOUND && model[3] == model[3],
-                  "%s gen, kind %d, tile (%u, %u): model %.6f %.6f %.6f %.6f, exact %.6f %.6f "
-                  "%.6f %.6f", gen_ortho ? "ortho" : "persp", kind, W.tx, W.ty, model[0],
+                  "%s gen, kind %d, tile (%u, %u), brick %llu: model %.6f %.6f %.6f %.6f, exact %.6f %.6f "
+                  "%.6f %.6f", gen_ortho ? "ortho" : "persp", kind, W.tx, W.ty,
+                  (unsigned long long)W.brick, model[0],
                   model[1], model[2], model[3], exact_out[0], exact_out[1], exact_out[2],
                   exact_out[3]);
             worst = fmax(worst, e);
@@ -535,6 +553,7 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
         done++;
     }
     free(pc);
+    vdi__bricks_free(&bk);
     CHECK(done == trials, "only %d of %d trials found a tile with data", done, trials);
     *mean_out = done ? sum / done : 0.0;
     *opaque_out = deep;
