@@ -72,7 +72,7 @@ uniform vec2 u_bdim;       // 1 / the brick texture's width, height
 varying vec2 v_brk;
 uniform mat4 u_geye;       // as in box.vert
 uniform vec4 u_grid;       // as in box.vert: 2 VDI_TILE / W, 2 VDI_TILE / H, ...
-#define VDI_CELL_TOL 1.0e-4
+#define VDI_CELL_TOL 1.0e-5
 #define VDI_OPAQUE 0.99975586
 
 // Texel n of the segment textures (exact: n < 2^24, TW a power of two).

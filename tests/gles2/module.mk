@@ -61,8 +61,9 @@ UNIT_TESTS += $(TBIN)/test_gles2_f16
 
 # The walk path's fragment math on the CPU, in float, against the exact
 # composite (test_gles2_walk.c).
-$(TBIN)/test_gles2_walk: $(OBJ)/tests/gles2/test_gles2_walk.o $(GLES2_LIB) $(FORMAT_LIB)
+$(TBIN)/test_gles2_walk: $(OBJ)/tests/gles2/test_gles2_walk.o $(GLES2_LIB) $(CPU_LIB) \
+                         $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS) -lm
+	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(FORMAT_LDLIBS) -lm
 
 UNIT_TESTS += $(TBIN)/test_gles2_walk

@@ -7,7 +7,8 @@
  * RGBA and no NaN, on both index paths (32-bit, and 16-bit batches by
  * ignoring GL_OES_element_index_uint) and both targets (RGBA16F, and RGBA8
  * by ignoring GL_EXT_color_buffer_half_float), on the default walk path
- * and on the box path (VDI_GLES2_PATH=boxes).
+ * (and its tiles of 5 and 1 lists, VDI_GLES2_TILE) and on the box path
+ * (VDI_GLES2_PATH=boxes).
  *
  * VDIs: a synthetic RGBA one (perspective generation, thin and contiguous
  * boxes), a synthetic grey one (orthographic generation, the L+A shader
@@ -19,6 +20,7 @@
  *
  * Argument "softpipe": one small case only (run by test_gles2_softpipe.sh
  * with GALLIUM_DRIVER=softpipe, Mesa's second, independent rasterizer). */
+#include "references.h"
 #include "render_backend.h"
 #include "scenes.h"
 #include "vdi_cpu.h"
@@ -38,13 +40,14 @@ typedef struct config {
     const char *name;
     int rgba8;
     const char *path;       /* VDI_GLES2_PATH, NULL: the default */
+    const char *tile;       /* VDI_GLES2_TILE, NULL: the default */
 } config;
 
 static float *cpu_images(const vdi_image *img, uint32_t w, uint32_t h, int poses)
 {
     vdi_cpu_options o;
     vdi_cpu_renderer *r;
-    float *out = malloc((size_t)w * h * 4 * sizeof *out * (size_t)poses);
+    float *out = malloc((size_t)w * h * 4 * sizeof *out * (size_t)poses * SCENE_REFS);
     int i;
     memset(&o, 0, sizeof o);
     o.use_quantized = 1;
@@ -53,30 +56,49 @@ static float *cpu_images(const vdi_image *img, uint32_t w, uint32_t h, int poses
     for (i = 0; i < poses; i++) {
         double view[16], proj[16];
         scene_pose(&img->h, i, w, h, view, proj);
-        if (vdi_cpu_set_view(r, view, proj, w, h) != VDI_CPU_OK ||
-            vdi_cpu_render(r, out + (size_t)i * w * h * 4, NULL) != VDI_CPU_OK)
+        if (scene_references(r, view, proj, w, h, out + (size_t)i * w * h * 4 * SCENE_REFS) != 0)
             return NULL;
     }
     vdi_cpu_destroy(r);
     return out;
 }
 
-static double psnr(const float *a, const float *b, size_t n, double *maxabs, int *nan)
+/* PSNR of n pixels of a against refs (references.h: per pixel the nearest
+ * of SCENE_REFS references, which settles rays that lie exactly on a
+ * frustum's face, edge or corner). */
+static double psnr(const float *a, const float *refs, size_t n, double *maxabs, int *nan)
 {
     double se = 0.0, m = 0.0;
     size_t i;
+    int k, r;
     *nan = 0;
     for (i = 0; i < n; i++) {
-        double d = 255.0 * ((double)a[i] - b[i]);
-        if (a[i] != a[i] || b[i] != b[i]) {
+        double px[4], e;
+        const float *b;
+        for (k = 0; k < 4; k++)
+            px[k] = a[4 * i + (size_t)k];
+        if (px[0] != px[0] || px[1] != px[1] || px[2] != px[2] || px[3] != px[3]) {
             *nan = 1;
             continue;
         }
-        se += d * d;
-        m = fmax(m, fabs(d));
+        e = scene_ref_error(px, refs, n, i);
+        for (r = 0; r < SCENE_REFS; r++) {
+            double er = 0.0;
+            b = refs + ((size_t)r * n + i) * 4;
+            for (k = 0; k < 4; k++)
+                er = fmax(er, fabs(px[k] - b[k]));
+            if (er == e)
+                break;
+        }
+        b = refs + ((size_t)(r < SCENE_REFS ? r : 0) * n + i) * 4;
+        for (k = 0; k < 4; k++) {
+            double d = 255.0 * (px[k] - b[k]);
+            se += d * d;
+        }
+        m = fmax(m, 255.0 * e);
     }
     *maxabs = m;
-    se /= (double)n;
+    se /= 4.0 * (double)n;
     return se <= 0.0 ? 100.0 : fmin(100.0, 10.0 * log10(255.0 * 255.0 / se));
 }
 
@@ -91,6 +113,10 @@ static void use_config(const config *c)
         setenv("VDI_GLES2_PATH", c->path, 1);
     else
         unsetenv("VDI_GLES2_PATH");
+    if (c->tile)
+        setenv("VDI_GLES2_TILE", c->tile, 1);
+    else
+        unsetenv("VDI_GLES2_TILE");
 }
 
 /* Returns 0 when the backend cannot run here (skip), 1 otherwise. */
@@ -121,7 +147,7 @@ static int run_config(const config *c, const char *vdi_name, const unsigned char
             CHECK(0, "%s %s pose %d: %s", c->name, vdi_name, i, err);
             continue;
         }
-        p = psnr(img, ref + (size_t)i * w * h * 4, (size_t)w * h * 4, &mx, &nan);
+        p = psnr(img, ref + (size_t)i * w * h * 4 * SCENE_REFS, (size_t)w * h, &mx, &nan);
         CHECK(p >= (c->rgba8 ? MIN_PSNR_RGBA8 : MIN_PSNR) && !nan, "%s %s pose %d (%s): PSNR %.2f dB, max %.1f/255%s",
               c->name, vdi_name, i, pose, p, mx, nan ? ", NaN" : "");
         worst = fmin(worst, p);
@@ -234,16 +260,21 @@ static vdi_image *phantom(float **raycast)
 int main(int argc, char **argv)
 {
     static const config all[] = {
-        { &render_backend_gles2, NULL, "gles2 32-bit RGBA16F", 0, NULL },
-        { &render_backend_gles2, "GL_EXT_color_buffer_half_float", "gles2 32-bit RGBA8", 1, NULL },
-        { &render_backend_gles2, "GL_OES_element_index_uint", "gles2 16-bit RGBA16F", 0, NULL },
-        { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F", 0, NULL },
+        { &render_backend_gles2, NULL, "gles2 32-bit RGBA16F", 0, NULL, NULL },
+        { &render_backend_gles2, "GL_EXT_color_buffer_half_float", "gles2 32-bit RGBA8", 1, NULL,
+          NULL },
+        { &render_backend_gles2, "GL_OES_element_index_uint", "gles2 16-bit RGBA16F", 0, NULL,
+          NULL },
+        { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F", 0, NULL, NULL },
         { &render_backend_osmesa, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
-          "osmesa 16-bit RGBA8", 1, NULL },
-        { &render_backend_gles2, NULL, "gles2 boxes 32-bit RGBA16F", 0, "boxes" },
+          "osmesa 16-bit RGBA8", 1, NULL, NULL },
+        { &render_backend_gles2, NULL, "gles2 boxes 32-bit RGBA16F", 0, "boxes", NULL },
         { &render_backend_gles2, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
-          "gles2 boxes 16-bit RGBA8", 1, "boxes" },
-        { &render_backend_osmesa, NULL, "osmesa boxes 32-bit RGBA16F", 0, "boxes" },
+          "gles2 boxes 16-bit RGBA8", 1, "boxes", NULL },
+        { &render_backend_osmesa, NULL, "osmesa boxes 32-bit RGBA16F", 0, "boxes", NULL },
+        /* walk tiles other than the default: partial tiles (5), one list (1) */
+        { &render_backend_gles2, NULL, "gles2 tile 5 RGBA16F", 0, NULL, "5" },
+        { &render_backend_gles2, NULL, "gles2 tile 1 RGBA16F", 0, NULL, "1" },
     };
     int softpipe = argc > 1 && strcmp(argv[1], "softpipe") == 0;
     int ran = 0, v;

@@ -28,10 +28,12 @@
 
 #include "bricks.h"
 #include "check.h"
+#include "references.h"
 
-#define T 8
 #define OPAQUE_AT 0.99975586f
 #define BOUND 4e-4
+
+static uint32_t T = 8;   /* lists per tile side */
 
 typedef struct varyings {
     float plo[3], phi[3], klo[3], khi[3], col[4], aux[4], pe[3];
@@ -142,7 +144,7 @@ static float maxf(float a, float b) { return a > b ? a : b; }
 static void fragment(const world *W, const varyings *v, float out[4])
 {
     const vdi_image *img = W->img;
-    const float EPS = 1.0e-30f, BIG = 1.0e30f, TOL = 1.0e-5f, PAR = 1.0e-6f, CELL_TOL = 1.0e-4f;
+    const float EPS = 1.0e-30f, BIG = 1.0e30f, TOL = 1.0e-5f, PAR = 1.0e-6f, CELL_TOL = 1.0e-5f;
     float vlo[3], vhi[3], wlo[3], whi[3], plo[3], phi[3], umax, umin, uhi = BIG, ulo = -BIG;
     float L0[2], R0[2], L1[2], R1[2], Ls[2], Rs[2], Le[2], Re[2], fs[2], fe[2], stp[2], cell[2];
     float acc[4] = { 0.0f, 0.0f, 0.0f, 0.0f }, ucur, z0, z1, zpar, iz, fwd, lenv, far_ = 0.0f;
@@ -203,7 +205,7 @@ static void fragment(const world *W, const varyings *v, float out[4])
     lenv = W->new_ortho ? 1.0f
                         : sqrtf(v->pe[0] * v->pe[0] + v->pe[1] * v->pe[1] + v->pe[2] * v->pe[2]);
     ucur = uhi;
-    for (k = 0; k < 2 * T; k++) {
+    for (k = 0; k < 2 * (int)T; k++) {
         float sb[2], Ga[2], Gb[2], past[2], meets[2], ub[2], un;
         float pix[2];
         for (i = 0; i < 2; i++) {
@@ -560,6 +562,200 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
     return worst;
 }
 
+/* The walk along whole rays, as GL draws it: for the pixel centres of the
+ * golden poses (scenes.h), every brick whose dilated box (box.vert's
+ * margin) the visible ray meets gets a fragment at the middle of that
+ * piece, as the rasterizer gives it one; the fragments composite front to
+ * back in the ray's order, and the pixel is compared with the CPU reference
+ * renderer (runtime-cpu, the truth of the golden images). The golden poses
+ * put some pixel rays exactly on frustum edges and corners (ties: a ray
+ * through a column corner, through an opaque edge), which float and double
+ * settle differently; so the walk must match the reference for the ray or
+ * for the ray moved by 1e-5 pixel along x or y (scene_references), the
+ * error of a pixel being the smallest of those five. Returns the worst
+ * error; *n_out counts the pixels with data, *ties those where the five
+ * references differ. */
+static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
+{
+    const vdi_header *g = &img->h;
+    uint32_t w = g->width, h = g->height, ntx = (w + T - 1) / T, nty = (h + T - 1) / T;
+    vdi__bricks bk;
+    vdi_cpu_options co;
+    vdi_cpu_renderer *cr = NULL;
+    world W;
+    double a[16], pinv[16], vinv[16], worst = 0.0;
+    float *ref = malloc(sizeof *ref * 4 * (size_t)w * h * SCENE_REFS), *frag = NULL;
+    double *fu = NULL;
+    uint64_t cap = 0;
+    int pose, k, m;
+    long n = 0, nt = 0;
+    memset(&W, 0, sizeof W);
+    memset(&co, 0, sizeof co);
+    co.use_quantized = 1;
+    if (!ref || vdi__bricks_build(w, h, T, img->offsets, img->qseg, &bk) != 0) {
+        CHECK(0, "pose rays: out of memory");
+        free(ref);
+        return 1.0;
+    }
+    cap = bk.count + 1;
+    frag = malloc(sizeof *frag * 4 * (size_t)cap);
+    fu = malloc(sizeof *fu * (size_t)cap);
+    if (!frag || !fu || vdi_cpu_create(img, &co, &cr) != VDI_CPU_OK) {
+        CHECK(0, "pose rays: out of memory");
+        goto done;
+    }
+    W.bk = &bk;
+    W.img = img;
+    W.gen_ortho = gen_ortho;
+    W.step = (g->depth_far - g->depth_near) / 65535.0;
+    memset(a, 0, sizeof a);
+    a[0] = a[5] = 1.0;
+    a[10] = -g->proj[10];
+    a[14] = g->proj[14];
+    if (gen_ortho)
+        a[15] = 1.0;
+    else
+        a[11] = 1.0;
+    vdi_mat4_invert(g->proj, pinv);
+    vdi_mat4_invert(g->view, vinv);
+    vdi_mat4_mul(pinv, a, W.qeye);
+    vdi_mat4_mul(vinv, W.qeye, W.qworld);
+    for (pose = 0; pose < SCENE_POSES; pose++) {
+        double pv[16], inv[16], eyew[3];
+        uint32_t px, py;
+        const char *name = scene_pose(g, pose, w, h, W.view, W.proj);
+        if (scene_references(cr, W.view, W.proj, w, h, ref) != 0) {
+            CHECK(0, "pose %d: the CPU reference failed", pose);
+            continue;
+        }
+        W.new_ortho = W.proj[15] == 1.0;
+        /* near and far from the projection (vdi_mat4_perspective, _ortho) */
+        if (W.new_ortho) {
+            W.near = (W.proj[14] + 1.0) / W.proj[10];
+            W.far = (W.proj[14] - 1.0) / W.proj[10];
+        } else {
+            W.near = W.proj[14] / (W.proj[10] - 1.0);
+            W.far = W.proj[14] / (W.proj[10] + 1.0);
+        }
+        vdi_mat4_mul(W.proj, W.view, pv);
+        vdi_mat4_invert(pv, inv);
+        vdi_view_eye(W.view, eyew);
+        if (W.new_ortho) {
+            double dir[4];
+            dir[0] = W.view[2];
+            dir[1] = W.view[6];
+            dir[2] = W.view[10];
+            dir[3] = 0.0;
+            world_to_q(g, dir, W.K);
+        } else {
+            double ew[4];
+            ew[0] = eyew[0];
+            ew[1] = eyew[1];
+            ew[2] = eyew[2];
+            ew[3] = 1.0;
+            world_to_q(g, ew, W.K);
+        }
+        for (py = 0; py < h; py++)
+            for (px = 0; px < w; px++) {
+                double ndc[4], Xw[4], Xq[4], V[4], xe[4], un, uf, e, acc[4] = { 0, 0, 0, 0 };
+                uint64_t t, i, nf = 0, f;
+                size_t pix = (size_t)py * w + px;
+                const float *R = ref + 4 * pix;
+                ndc[0] = -1.0 + (px + 0.5) * 2.0 / w;
+                ndc[1] = 1.0 - (py + 0.5) * 2.0 / h;
+                ndc[2] = 0.0;
+                ndc[3] = 1.0;
+                vdi_mat4_transform(inv, ndc, Xw);
+                for (k = 0; k < 3; k++)
+                    Xw[k] /= Xw[3];
+                Xw[3] = 1.0;
+                world_to_q(g, Xw, Xq);
+                for (k = 0; k < 4; k++)
+                    V[k] = W.new_ortho ? W.K[k] : W.K[k] - Xq[k];
+                /* the visible ray X(u) = Xq + u V: eye depth a (1 - u)
+                 * (perspective) or a - u (orthographic) in [near, far] */
+                vdi_mat4_transform(W.view, Xw, xe);
+                un = W.new_ortho ? -xe[2] - W.near : 1.0 - W.near / -xe[2];
+                uf = W.new_ortho ? -xe[2] - W.far : 1.0 - W.far / -xe[2];
+                for (t = 0; t < (uint64_t)ntx * nty; t++)
+                    for (i = bk.offsets[t]; i < bk.offsets[t + 1]; i++) {
+                        double gx = 2.0 * T / w, gy = 2.0 * T / h, gp[6], gv[6], lo = uf, hi = un;
+                        double x0, x1, y0, y1, df, db, dm, P[4], key;
+                        varyings v;
+                        W.tx = (uint32_t)(t % ntx);
+                        W.ty = (uint32_t)(t / ntx);
+                        W.brick = i;
+                        W.cf = bk.box[i].front;
+                        W.cb = bk.box[i].back;
+                        /* the exact box's piece orders the fragments along the
+                         * ray (as order.c's order does); box.vert's dilated box
+                         * (VDI_MARGIN = 1/64) decides which bricks get one */
+                        key = -1e300;
+                        for (m = 0; m < 2; m++) {
+                            double mg = m ? 1.0 / 64.0 : 0.0;
+                            x0 = -1.0 + W.tx * gx - mg * gx;
+                            x1 = -1.0 + (W.tx + 1) * gx + mg * gx;
+                            y1 = 1.0 - W.ty * gy + mg * gy;
+                            y0 = 1.0 - (W.ty + 1) * gy - mg * gy;
+                            dm = mg * fmax(W.cb - W.cf, 1.0);
+                            df = g->depth_near + (W.cf - dm) * W.step;
+                            db = g->depth_near + (W.cb + dm) * W.step;
+                            gfun(gen_ortho, x0, x1, y0, y1, df, db, Xq, gp);
+                            gfun(gen_ortho, x0, x1, y0, y1, df, db, V, gv);
+                            lo = uf;
+                            hi = un;
+                            for (k = 0; k < 6; k++) {
+                                if (gv[k] > 0.0)
+                                    lo = fmax(lo, -gp[k] / gv[k]);
+                                else if (gv[k] < 0.0)
+                                    hi = fmin(hi, -gp[k] / gv[k]);
+                                else if (gp[k] < 0.0)
+                                    hi = -1e300;
+                            }
+                            if (m == 0 && hi > lo)
+                                key = hi;
+                        }
+                        if (!(hi > lo))
+                            continue;
+                        for (k = 0; k < 4; k++)
+                            P[k] = Xq[k] + 0.5 * (lo + hi) * V[k];
+                        vertex(&W, P, &v);
+                        fragment(&W, &v, frag + 4 * nf);
+                        fu[nf++] = key > -1e300 ? key : 0.5 * (lo + hi);
+                    }
+                /* front to back: the largest u (nearest the eye) first */
+                while (nf) {
+                    uint64_t best = 0;
+                    for (f = 1; f < nf; f++)
+                        if (fu[f] > fu[best])
+                            best = f;
+                    for (k = 0; k < 4; k++)
+                        acc[k] += (1.0 - acc[3]) * frag[4 * best + (uint64_t)k];
+                    fu[best] = fu[nf - 1];
+                    memcpy(frag + 4 * best, frag + 4 * (nf - 1), 4 * sizeof *frag);
+                    nf--;
+                }
+                e = scene_ref_error(acc, ref, (size_t)w * h, pix);
+                nt += scene_ref_tie(ref, (size_t)w * h, pix, BOUND);
+                CHECK(e <= BOUND && acc[3] == acc[3],
+                      "tile %u, pose %d (%s), pixel (%u, %u): walk %.6f %.6f %.6f %.6f, "
+                      "runtime-cpu %.6f %.6f %.6f %.6f", T, pose, name, px, py, acc[0], acc[1],
+                      acc[2], acc[3], R[0], R[1], R[2], R[3]);
+                worst = fmax(worst, e);
+                n += R[3] > 0.0f;
+            }
+    }
+done:
+    vdi_cpu_destroy(cr);
+    free(ref);
+    free(frag);
+    free(fu);
+    vdi__bricks_free(&bk);
+    *n_out = n;
+    *ties = nt;
+    return worst;
+}
+
 int main(void)
 {
     vdi_image *rgba = scene_synthetic(64, 48, 0, 0), *grey = scene_synthetic(48, 40, 1, 1);
@@ -574,6 +770,21 @@ int main(void)
     printf("walk model, orthographic generation: 20000 fragments, max error %.3g, mean %.3g "
            "(%d with opacity > 0.5)\n", w2, mean, deep2);
     CHECK(deep1 > 2000 && deep2 > 2000, "too few fragments crossed opaque parts: the test is weak");
+    {
+        static const uint32_t tiles[4] = { 16, 8, 5, 1 };
+        int i;
+        for (i = 0; i < 4; i++) {
+            long n1, n2, t1, t2;
+            double r1, r2;
+            T = tiles[i];
+            r1 = pose_rays(rgba, 0, &n1, &t1);
+            r2 = pose_rays(grey, 1, &n2, &t2);
+            printf("walk model, whole rays of the %d golden poses, tile %u: %ld + %ld pixels "
+                   "(%ld + %ld ties), max error %.3g / %.3g against runtime-cpu (bound %g)\n",
+                   SCENE_POSES, T, n1, n2, t1, t2, r1, r2, BOUND);
+        }
+        T = 8;
+    }
     vdi_image_destroy(rgba);
     vdi_image_destroy(grey);
     if (failures) {
