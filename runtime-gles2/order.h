@@ -41,7 +41,7 @@ typedef struct vdi__order_key {
 
 /* The boxes live on a grid of cells of span x span generating pixels
  * (span 1: the pixel grid, one column of boxes per list; span T: the tile
- * grid of the walk path, one box per tile). The last cell of a row or
+ * grid of the walk path, a column of bricks per tile). The last cell of a row or
  * column may reach beyond the image. Cells along an axis of `pixels`: */
 uint32_t vdi__grid_cells(uint32_t pixels, uint32_t span);
 

@@ -110,7 +110,7 @@ struct vdi_gles2 {
     uint64_t gtotal, glists;
     uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
     uint32_t brick_bw, brick_bh;   /* walk: brick texture size in blocks of span^2 */
-    vdi__shader_defs defs;         /* walk: tile side, longest list */
+    vdi__shader_defs defs;         /* walk: tile side, the loop bound of a column */
 
     /* GL objects. */
     int released;
@@ -355,9 +355,12 @@ static vdi_gles2_result upload_geometry(vdi_gles2 *r)
     uint64_t cap = VDI__STAGING_BOXES, p = 0, done = 0;
     uint8_t *staging;
     vdi_gles2_result res;
-    /* The staging buffer must hold the longest list (a tile: 1 box). */
-    if (r->maxlist > cap)
-        cap = r->maxlist;
+    /* The staging buffer must hold the boxes of the fullest cell (a list,
+     * or a tile's bricks). */
+    for (p = 0; p < r->glists; p++)
+        if (r->goffsets[p + 1] - r->goffsets[p] > cap)
+            cap = r->goffsets[p + 1] - r->goffsets[p];
+    p = 0;
     if (vbytes > 0x7fffffffu || ibytes > 0x7fffffffu)
         return VDI_GLES2_ERR_LIMIT;   /* GLsizeiptr of a 32-bit device */
     staging = (uint8_t *)malloc((size_t)(cap * VDI__VERTICES_PER_BOX * r->stride) + 1);

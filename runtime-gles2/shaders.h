@@ -9,14 +9,15 @@ enum {
     VDI__SH_GEN_ORTHO = 1u,   /* generating camera orthographic */
     VDI__SH_NEW_ORTHO = 2u,   /* new camera orthographic */
     VDI__SH_GREY = 4u,        /* L+A layout */
-    VDI__SH_WALK = 8u,        /* the walk path: tile boxes (box.vert/frag) */
+    VDI__SH_WALK = 8u,        /* the walk path: bricks of tiles (box.vert/frag) */
     VDI__SH_VARIANTS = 16u    /* every combination is a valid shader */
 };
 
 /* The numbers a walk variant is compiled with (unused otherwise). */
 typedef struct vdi__shader_defs {
     unsigned tile;       /* VDI_TILE: lists per tile side */
-    unsigned maxlist;    /* VDI_MAXLIST: the longest list */
+    unsigned maxlist;    /* VDI_MAXLIST: the largest count of a brick column, or
+                          * the longest list where a column reads on (bricks.h) */
     char text[96];       /* filled by vdi__shader_strings */
 } vdi__shader_defs;
 

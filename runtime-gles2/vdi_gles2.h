@@ -9,9 +9,10 @@
  * front. The back-to-front order of the lists is found per view in O(L)
  * with no comparison sort (a sweep over the generating pixel grid from the
  * projection of the new eye, see order.c). Where the fragment shader has
- * highp floats, the default (options.path) draws one box per tile of
- * lists instead, whose fragments walk the ray through the tile's frustums
- * with the same exact intersection and correction.
+ * highp floats, the default (options.path) draws one box per brick (a
+ * depth range of a tile of lists) instead, whose fragments walk the ray
+ * through the tile's frustums with the same exact intersection and
+ * correction.
  *
  * How to use it (the caller owns the context and the framebuffer)
  *   1. Make a GLES2 context current (or desktop GL with
@@ -96,14 +97,16 @@ typedef struct vdi_gles2_options {
      *     the boxes;
      *   VDI_GLES2_PATH_BOXES: one frustum per supersegment (the paper's
      *     method; runs on every ES 2.0 device, mediump included);
-     *   VDI_GLES2_PATH_WALK: one box per tile of lists, whose fragments
-     *     walk the ray through the tile's pixel columns and composite the
-     *     supersegments from textures, with the same exact intersection
+     *   VDI_GLES2_PATH_WALK: one box per brick of a tile of lists (its
+     *     depth range cut where a column holds more than 12 supersegments,
+     *     empty ranges left out), whose fragments walk the ray through the
+     *     tile's pixel columns and composite the supersegments from
+     *     textures, with the same exact intersection
      *     and correction; needs highp fragment floats, lists of at most
      *     65535 and textures within GL_MAX_TEXTURE_SIZE
      *     (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
     int path;
-    /* Lists per tile side of the walk path. Default 0: 8. */
+    /* Lists per tile side of the walk path (1..64). Default 0: 16. */
     uint32_t tile;
 } vdi_gles2_options;
 
@@ -171,10 +174,10 @@ typedef struct vdi_gles2_stats {
     uint64_t supersegments;     /* of the VDI */
     int path;                   /* VDI_GLES2_PATH_BOXES or _WALK, as chosen */
     uint32_t tile;              /* lists per tile side (walk), else 1 */
-    uint64_t boxes;             /* drawn: supersegments, or non-empty tiles */
+    uint64_t boxes;             /* drawn: supersegments, or the walk's bricks */
     uint64_t gpu_bytes;         /* vertex + index + texture + target bytes */
     double gpu_bytes_per_supersegment; /* the same less the target, / supersegments */
-    uint64_t texture_bytes;     /* the walk's list and supersegment textures */
+    uint64_t texture_bytes;     /* the walk's brick and supersegment textures */
     uint32_t vertex_bytes;      /* per vertex (8 vertices per box) */
     int index_bits;             /* 16 or 32 */
     int half_float_target;      /* 1: RGBA16F accumulation, 0: direct or RGBA8 */

@@ -3,9 +3,10 @@
 //   GEN_ORTHO  the generating camera is orthographic (else perspective)
 //   NEW_ORTHO  the new camera is orthographic (else perspective)
 //   GREY       L+A layout: a_col is (L, A) and r = g = b = L
-//   WALK       the box is a tile of VDI_TILE x VDI_TILE lists (the walk
-//              path, box.frag); it has no colour: v_col and v_aux.x carry
-//              what the walk needs instead
+//   WALK       the box is a brick, a depth range of a tile of VDI_TILE x
+//              VDI_TILE lists (the walk path, bricks.h, box.frag); it has
+//              no colour: a_brk, v_col, v_brk and v_aux.x carry what the
+//              walk needs instead
 // Q is the box-column space of the generating camera: Q = (x_c, y_c, d, h)
 // with x_c, y_c its clip coordinates, d the planar eye depth and h the
 // homogeneous coordinate of the world point (1 for points, 0 for
@@ -35,8 +36,8 @@ uniform float u_near;    // near-plane depth of the new camera
 varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
 varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction, / lv
 varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0);
-                             // WALK: the tile's first pixel x, y, its front
-                             // code, 1 / max(back - front, 1)
+                             // WALK: the tile's first pixel x, y, the brick's
+                             // front code, 1 / max(back - front, 1)
 varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0)
                              // (WALK: mu / depth step of the box),
                              // 1 / lv, near / L (ortho: depth - near), lv;

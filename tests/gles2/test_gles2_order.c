@@ -19,7 +19,7 @@
  * (g_f(K) > 0), as their silhouette hexagon when they are one face of each
  * pair (a triangulation of it, checked edge by edge), and the 16-bit runs give the same stream as the 32-bit
  * one with every index inside its block. The same on the coarser grids of
- * the walk path (cells of span x span pixels, one box per tile). */
+ * the walk path (cells of span x span pixels, a column of bricks per tile). */
 #include "order.h"
 
 #include <math.h>
