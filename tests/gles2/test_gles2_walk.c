@@ -408,25 +408,15 @@ static void exact(const world *W, const double P[4], const double V[4], double v
     out[3] = 1.0 - Tr;
 }
 
-static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, int *opaque_out)
+/* The generating camera's maps of W (Q -> generating eye, Q -> world). */
+static void world_init(world *W, const vdi_image *img, int gen_ortho, const vdi__bricks *bk)
 {
-    vdi__bricks bk;
     const vdi_header *g = &img->h;
-    world W;
-    double a[16], pinv[16], vinv[16], worst = 0.0, sum = 0.0, c[3], r = 0.0;
-    piece *pc = malloc(sizeof *pc * (size_t)(img->count + 1));
-    uint32_t ntx = (g->width + T - 1) / T, nty = (g->height + T - 1) / T;
-    int t, done = 0, k, deep = 0;
-    memset(&W, 0, sizeof W);
-    if (vdi__bricks_build(g->width, g->height, T, img->offsets, img->qseg, &bk) != 0) {
-        CHECK(0, "vdi__bricks_build: out of memory");
-        free(pc);
-        return 1.0;
-    }
-    W.bk = &bk;
-    W.img = img;
-    W.gen_ortho = gen_ortho;
-    W.step = (g->depth_far - g->depth_near) / 65535.0;
+    double a[16], pinv[16], vinv[16];
+    W->bk = bk;
+    W->img = img;
+    W->gen_ortho = gen_ortho;
+    W->step = (g->depth_far - g->depth_near) / 65535.0;
     memset(a, 0, sizeof a);   /* Q -> generating clip (runtime.c q_to_clip) */
     a[0] = a[5] = 1.0;
     a[10] = -g->proj[10];
@@ -437,8 +427,26 @@ static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, i
         a[11] = 1.0;
     vdi_mat4_invert(g->proj, pinv);
     vdi_mat4_invert(g->view, vinv);
-    vdi_mat4_mul(pinv, a, W.qeye);
-    vdi_mat4_mul(vinv, W.qeye, W.qworld);
+    vdi_mat4_mul(pinv, a, W->qeye);
+    vdi_mat4_mul(vinv, W->qeye, W->qworld);
+}
+
+static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, int *opaque_out)
+{
+    vdi__bricks bk;
+    const vdi_header *g = &img->h;
+    world W;
+    double worst = 0.0, sum = 0.0, c[3], r = 0.0;
+    piece *pc = malloc(sizeof *pc * (size_t)(img->count + 1));
+    uint32_t ntx = (g->width + T - 1) / T, nty = (g->height + T - 1) / T;
+    int t, done = 0, k, deep = 0;
+    memset(&W, 0, sizeof W);
+    if (vdi__bricks_build(g->width, g->height, T, img->offsets, img->qseg, &bk) != 0) {
+        CHECK(0, "vdi__bricks_build: out of memory");
+        free(pc);
+        return 1.0;
+    }
+    world_init(&W, img, gen_ortho, &bk);
     for (k = 0; k < 3; k++) {
         c[k] = 0.5 * (g->bounds_min[k] + g->bounds_max[k]);
         r += 0.25 * (g->bounds_max[k] - g->bounds_min[k]) * (g->bounds_max[k] - g->bounds_min[k]);
@@ -583,7 +591,7 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
     vdi_cpu_options co;
     vdi_cpu_renderer *cr = NULL;
     world W;
-    double a[16], pinv[16], vinv[16], worst = 0.0;
+    double worst = 0.0;
     float *ref = malloc(sizeof *ref * 4 * (size_t)w * h * SCENE_REFS), *frag = NULL;
     double *fu = NULL;
     uint64_t cap = 0;
@@ -604,22 +612,7 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
         CHECK(0, "pose rays: out of memory");
         goto done;
     }
-    W.bk = &bk;
-    W.img = img;
-    W.gen_ortho = gen_ortho;
-    W.step = (g->depth_far - g->depth_near) / 65535.0;
-    memset(a, 0, sizeof a);
-    a[0] = a[5] = 1.0;
-    a[10] = -g->proj[10];
-    a[14] = g->proj[14];
-    if (gen_ortho)
-        a[15] = 1.0;
-    else
-        a[11] = 1.0;
-    vdi_mat4_invert(g->proj, pinv);
-    vdi_mat4_invert(g->view, vinv);
-    vdi_mat4_mul(pinv, a, W.qeye);
-    vdi_mat4_mul(vinv, W.qeye, W.qworld);
+    world_init(&W, img, gen_ortho, &bk);
     for (pose = 0; pose < SCENE_POSES; pose++) {
         double pv[16], inv[16], eyew[3];
         uint32_t px, py;
