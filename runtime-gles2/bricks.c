@@ -112,12 +112,13 @@ static uint32_t look(builder *w, uint32_t x0, uint32_t y0, slab s)
 
 /* Appends the brick of slab s (its column entries in w->first, w->cnt),
  * trimmed to one code around what it holds. */
-static int emit(builder *w, uint32_t x0, uint32_t y0, slab s)
+static int emit(builder *w, uint32_t tx0, uint32_t ty0, slab s)
 {
     vdi__bricks *b = w->b;
     uint32_t span = w->span, k, lo = 65535u, hi = 0;
     uint64_t cap = w->cap;
-    uint32_t *cols;
+    uint32_t *cols, x0 = span, y0 = span, x1 = 0, y1 = 0;
+    uint8_t *rect;
     if (grow((void **)&b->box, &w->cap, b->count + 1u, sizeof *b->box) != 0)
         return -1;
     if (w->cap != cap) {
@@ -126,13 +127,16 @@ static int emit(builder *w, uint32_t x0, uint32_t y0, slab s)
             !(cols = (uint32_t *)realloc(b->cols, (size_t)w->cap * span * span * sizeof *cols)))
             return -1;
         b->cols = cols;
+        if (!(rect = (uint8_t *)realloc(b->rect, (size_t)w->cap * 4u)))
+            return -1;
+        b->rect = rect;
     }
     cols = b->cols + b->count * span * span;
     for (k = 0; k < span * span; k++) {
         uint32_t n = w->cnt[k];
         cols[k] = w->first[k] << 8 | n;
         if (n) {
-            uint64_t l = w->offsets[(uint64_t)(y0 + k / span) * w->width + x0 + k % span];
+            uint64_t l = w->offsets[(uint64_t)(ty0 + k / span) * w->width + tx0 + k % span];
             const vdi_qsegment *q = &w->qs[l + w->first[k]];
             if (q->front < lo)
                 lo = q->front;
@@ -143,8 +147,17 @@ static int emit(builder *w, uint32_t x0, uint32_t y0, slab s)
                 hi = q[n - 1].back;
             if (n > b->max_count)
                 b->max_count = n;
+            x0 = k % span < x0 ? k % span : x0;
+            x1 = k % span > x1 ? k % span : x1;
+            y0 = k / span < y0 ? k / span : y0;
+            y1 = k / span > y1 ? k / span : y1;
         }
     }
+    rect = b->rect + 4u * b->count;
+    rect[0] = (uint8_t)x0;
+    rect[1] = (uint8_t)y0;
+    rect[2] = (uint8_t)x1;
+    rect[3] = (uint8_t)y1;
     memset(&b->box[b->count], 0, sizeof b->box[b->count]);
     b->box[b->count].front = (uint16_t)(lo > s.s0 + 1u ? lo - 1u : s.s0);
     b->box[b->count].back = (uint16_t)(hi + 1u < s.s1 ? hi + 1u : s.s1);
@@ -249,5 +262,6 @@ void vdi__bricks_free(vdi__bricks *b)
     free(b->offsets);
     free(b->box);
     free(b->cols);
+    free(b->rect);
     memset(b, 0, sizeof *b);
 }

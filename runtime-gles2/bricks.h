@@ -20,6 +20,9 @@
  *   columns has more than VDI__BRICK_MAX_COUNT supersegments reaching into
  *   it, and halves with none are dropped: the bricks follow the occupied
  *   depth ranges of the tile.
+ * - A brick covers the rectangle of the tile's columns that have entries
+ *   (rect: its first and last column and row in the tile), not the whole
+ *   tile: a ray through its empty columns gets no fragment.
  * - Column entry: first = the index in its list of the first supersegment
  *   whose back >= the brick's front, count = how many from there have
  *   front <= the brick's back (closed: one that only touches a face is
@@ -41,6 +44,8 @@ typedef struct vdi__bricks {
     uint64_t *offsets;     /* tiles + 1: tile t has bricks [offsets[t], offsets[t + 1]) */
     vdi_qsegment *box;     /* per brick: front, back codes (colour fields 0) */
     uint32_t *cols;        /* per brick span * span, row-major: first << 8 | count */
+    uint8_t *rect;         /* per brick: first column, first row, last column, last
+                            * row with entries (in the tile, inclusive) */
     uint64_t count;        /* bricks */
     uint32_t max_count;    /* the largest column count stored (VDI__BRICK_OPEN: some
                             * column reads on to its list's end) */

@@ -224,14 +224,47 @@ static unsigned depth_faces(const vdi_qsegment *q, double ce, unsigned front_bac
     return front_back;
 }
 
+/* The lateral back faces (bits 0-3) of the pixel rectangle [px0, px1) x
+ * [py0, py1) for the eye k of weight wk. */
+static unsigned lateral_faces(const double *k, double wk, uint32_t width, uint32_t height,
+                              uint32_t px0, uint32_t px1, uint32_t py0, uint32_t py1)
+{
+    double x0 = -1.0 + 2.0 * (double)px0 / width, x1 = -1.0 + 2.0 * (double)px1 / width;
+    double y1 = 1.0 - 2.0 * (double)py0 / height, y0 = 1.0 - 2.0 * (double)py1 / height;
+    return (k[0] - x0 * wk > 0.0 ? 1u : 0u) | (x1 * wk - k[0] > 0.0 ? 2u : 0u) |
+           (k[1] - y0 * wk > 0.0 ? 4u : 0u) | (y1 * wk - k[1] > 0.0 ? 8u : 0u);
+}
+
+/* What the lateral back faces of a cell's boxes depend on: the eye, the
+ * cell's first pixel, the boxes' rectangles (NULL: each box is the cell). */
+typedef struct lateral {
+    const double *k;
+    double wk;
+    uint32_t width, height, cx, cy;
+    const uint8_t *rects;
+    unsigned cell;          /* the faces of the whole cell */
+} lateral;
+
+static unsigned box_lateral(const lateral *l, uint64_t i)
+{
+    const uint8_t *rc;
+    if (!l->rects)
+        return l->cell;
+    rc = l->rects + 4 * i;
+    return lateral_faces(l->k, l->wk, l->width, l->height, l->cx + rc[0], l->cx + rc[2] + 1u,
+                         l->cy + rc[1], l->cy + rc[3] + 1u);
+}
+
 uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
                           const uint64_t *offsets, const vdi_qsegment *qs,
+                          const uint8_t *rects,
                           const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
                           uint32_t *idx32, uint64_t cap, uint32_t block_boxes,
                           vdi__run *runs, uint64_t *nruns)
 {
     writer w;
+    lateral lc;
     uint32_t ri, ci, nc = vdi__grid_cells(width, span), nr = vdi__grid_cells(height, span);
     int32_t t = key->t;
     /* Back faces: g_f(K) > 0 (shaders/box.vert's constraints at the eye;
@@ -248,32 +281,34 @@ uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
     w.block_boxes = block_boxes ? block_boxes : 1;
     w.runs = runs;
     w.nruns = 0;
+    lc.k = k;
+    lc.wk = wk;
+    lc.width = width;
+    lc.height = height;
+    lc.rects = rects;
     for (ri = 0; ri < nr; ri++) {
         uint32_t row = rows[ri];
-        double y1 = 1.0 - 2.0 * (double)row * span / height;
-        double y0 = 1.0 - 2.0 * (double)(row + 1) * span / height;
-        unsigned ymask = (k[1] - y0 * wk > 0.0 ? 4u : 0u) | (y1 * wk - k[1] > 0.0 ? 8u : 0u);
         uint64_t rowbase = (uint64_t)row * nc;
         for (ci = 0; ci < nc; ci++) {
             uint32_t col = cols[ci];
             uint64_t p = rowbase + col;
             uint64_t b = offsets[p], e = offsets[p + 1];
             uint64_t i, j;
-            double x0, x1;
-            unsigned lat;
             if (b == e)
                 continue;
-            x0 = -1.0 + 2.0 * (double)col * span / width;
-            x1 = -1.0 + 2.0 * (double)(col + 1) * span / width;
-            lat = ymask | (k[0] - x0 * wk > 0.0 ? 1u : 0u) | (x1 * wk - k[0] > 0.0 ? 2u : 0u);
+            lc.cx = col * span;
+            lc.cy = row * span;
+            lc.cell = lateral_faces(k, wk, width, height, lc.cx, lc.cx + span, lc.cy,
+                                    lc.cy + span);
             /* The depth order within a column does not depend on the
              * side of the generating eye plane the eye is on. */
             for (i = b; i < e && (int32_t)qs[i].back <= t; i++)
-                emit(&w, i, lat | depth_faces(&qs[i], key->ce, front_back));
+                emit(&w, i, box_lateral(&lc, i) | depth_faces(&qs[i], key->ce, front_back));
             for (j = e; j > i && (int32_t)qs[j - 1].front > t; j--)
-                emit(&w, j - 1, lat | depth_faces(&qs[j - 1], key->ce, front_back));
+                emit(&w, j - 1, box_lateral(&lc, j - 1) | depth_faces(&qs[j - 1], key->ce,
+                                                                       front_back));
             for (; i < j; i++)
-                emit(&w, i, lat | depth_faces(&qs[i], key->ce, front_back));
+                emit(&w, i, box_lateral(&lc, i) | depth_faces(&qs[i], key->ce, front_back));
         }
     }
     if (nruns)

@@ -70,15 +70,19 @@ uint64_t vdi__order_max_runs(uint64_t boxes, uint64_t lists, uint32_t block_boxe
 
 /* Writes the index stream of every box in back-to-front order: lists
  * (one per cell, offsets[] over the cells in row-major order) by
- * rows[] then cols[] (vdi__order_axis over the cells), within a list by the depth threshold of key; per box
- * the triangles of its back faces. idx16 or idx32 (exactly one non-NULL)
+ * rows[] then cols[] (vdi__order_axis over the cells), within a list by the
+ * depth threshold of key; per box the triangles of its back faces. A box
+ * covers its whole cell, or with rects (4 bytes per box: first column,
+ * first row, last column, last row of pixels in the cell, inclusive; the
+ * walk's bricks) that rectangle: the order stands, since the boxes of a
+ * cell stay inside its column and disjoint in depth. idx16 or idx32 (exactly one non-NULL)
  * holds cap indices. For idx16, runs[] (vdi__order_max_runs entries)
  * receives the draws and *nruns their count. Returns the number of indices
  * the stream needs: when that exceeds cap, only a prefix was written and
  * the caller grows its arrays and writes again. */
 uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
                           const uint64_t *offsets, const vdi_qsegment *qs,
-                          const uint32_t *rows, const uint32_t *cols,
+                          const uint8_t *rects, const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
                           uint32_t *idx32, uint64_t cap, uint32_t block_boxes,
                           vdi__run *runs, uint64_t *nruns);

@@ -6,10 +6,11 @@
  * supersegment on the pixel grid; the walk path one box per brick (a depth
  * range of a tile of span x span lists, bricks.h), whose supersegments the
  * fragment shader reads from textures. Per box: 8 vertices (its corners)
- * of 12 bytes (RGBA layout and walk), 10 (grey): the cell and corner bits
+ * of 12 bytes (RGBA layout), 10 (grey) or 16 (walk): the cell and corner bits
  * (2 x u16), the corner's depth code and the other face's code (2 x u16;
  * front and back are their min and max), the colour bytes (4 or 2 x u8;
- * walk: the brick's block in the brick texture, 2 x u16). Without vertex
+ * walk: the brick's block in the brick texture, 2 x u16, and its rectangle
+ * of columns in the tile, 4 x u8: 16 bytes). Without vertex
  * texture fetch (optional in ES 2.0) every corner must carry its box's
  * data. The index stream, rewritten per view in back-to-front order, has
  * 12 indices for the usual box (its silhouette hexagon). */
@@ -60,7 +61,7 @@ const char *vdi_gles2_result_string(vdi_gles2_result r)
 #define VDI__SEG_ROW 4096u
 #define VDI__TEX_CHUNK_ROWS 64u
 
-enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
+enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2, ATTR_RECT = 3 };
 
 typedef struct box_program {
     GLuint prog;
@@ -222,6 +223,7 @@ static GLuint link(vdi_gles2 *r, vdi__shader_id vs_id, vdi__shader_id fs_id,
             r->gl.BindAttribLocation(p, ATTR_DEPTH, "a_depth");
             r->gl.BindAttribLocation(p, ATTR_COL, "a_col");   /* walk: a_brk */
             r->gl.BindAttribLocation(p, ATTR_COL, "a_brk");
+            r->gl.BindAttribLocation(p, ATTR_RECT, "a_rect");   /* walk */
         }
         r->gl.LinkProgram(p);
         r->gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
@@ -334,6 +336,7 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
                     blk[0] = (uint16_t)(i % r->brick_bw);
                     blk[1] = (uint16_t)(i / r->brick_bw);
                     memcpy(out + 8, blk, sizeof blk);
+                    memcpy(out + 12, r->bricks.rect + 4 * i, 4);
                 } else {
                     out[8] = q->r;   /* grey: L == r == g == b */
                     out[9] = r->grey ? q->a : q->g;
@@ -724,7 +727,7 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
         return res;
     variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) |
               (r->walk ? VDI__SH_WALK : (r->grey ? VDI__SH_GREY : 0u));
-    r->stride = r->grey && !r->walk ? 10u : 12u;
+    r->stride = r->walk ? 16u : (r->grey ? 10u : 12u);
     for (i = 0; i < 2; i++) {
         unsigned v = variant | (i ? VDI__SH_NEW_ORTHO : 0u);
         if (!make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
@@ -1098,7 +1101,7 @@ static vdi_gles2_result write_order(vdi_gles2 *r)
     vdi__order_axis((int32_t)r->gw, r->key.c0, r->key.reverse, r->cols);
     for (;;) {
         need = vdi__order_write(r->width, r->height, r->span, r->goffsets, r->gqs,
-                                r->rows, r->cols,
+                                r->walk ? r->bricks.rect : NULL, r->rows, r->cols,
                                 &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
                                 r->idx32 ? (uint32_t *)r->indices : NULL, r->index_cap,
                                 r->block_boxes, r->runs, &r->nruns);
@@ -1269,10 +1272,12 @@ static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
     r->gl.VertexAttribPointer(ATTR_PIX, 2, GL_UNSIGNED_SHORT, GL_FALSE, s, (const void *)base);
     r->gl.VertexAttribPointer(ATTR_DEPTH, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
                               (const void *)(base + 4));
-    if (r->walk)
+    if (r->walk) {
         r->gl.VertexAttribPointer(ATTR_COL, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
                                   (const void *)(base + 8));
-    else
+        r->gl.VertexAttribPointer(ATTR_RECT, 4, GL_UNSIGNED_BYTE, GL_FALSE, s,
+                                  (const void *)(base + 12));
+    } else
         r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
                                   (const void *)(base + 8));
 }
@@ -1285,6 +1290,8 @@ static void draw_boxes(vdi_gles2 *r)
     r->gl.EnableVertexAttribArray(ATTR_PIX);
     r->gl.EnableVertexAttribArray(ATTR_DEPTH);
     r->gl.EnableVertexAttribArray(ATTR_COL);
+    if (r->walk)
+        r->gl.EnableVertexAttribArray(ATTR_RECT);
     r->st.draw_calls = 0;
     if (r->nindices == 0) {
         /* nothing */
@@ -1305,6 +1312,7 @@ static void draw_boxes(vdi_gles2 *r)
     r->gl.DisableVertexAttribArray(ATTR_PIX);
     r->gl.DisableVertexAttribArray(ATTR_DEPTH);
     r->gl.DisableVertexAttribArray(ATTR_COL);
+    r->gl.DisableVertexAttribArray(ATTR_RECT);
 }
 
 static void common_state(vdi_gles2 *r)

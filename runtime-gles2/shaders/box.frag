@@ -69,7 +69,8 @@ uniform highp sampler2D u_segdep;
 uniform highp sampler2D u_segcol;
 uniform vec3 u_texdim;     // texels per row TW (a power of two), 1 / TW, 1 / rows
 uniform vec2 u_bdim;       // 1 / the brick texture's width, height
-varying vec2 v_brk;
+varying vec4 v_brk;        // as in box.vert: the texel of the brick's first
+                           // column; its columns, rows (a rectangle of the tile)
 uniform mat4 u_geye;       // as in box.vert
 uniform vec4 u_grid;       // as in box.vert: 2 VDI_TILE / W, 2 VDI_TILE / H, ...
 #define VDI_CELL_TOL 1.0e-5
@@ -82,7 +83,7 @@ vec2 seg_coord(float n)
     return vec2((n - y * u_texdim.x + 0.5) * u_texdim.y, (y + 0.5) * u_texdim.z);
 }
 
-// The piece [ulo, uhi] of the ray inside the tile (in u' units, u' = uhi
+// The piece [ulo, uhi] of the ray inside the brick (in u' units, u' = uhi
 // nearest the eye) crosses the tile's pixel columns in a sequence that a
 // 2D DDA finds: the ray's position across the tile, f = L / (L + R) per
 // axis (L, R: the constraint values to the tile's left and right edges,
@@ -103,6 +104,9 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
     vec4 acc = vec4(0.0);
     if (!(ulo < uhi))
         return acc;
+    vec2 tile = floor(v_col.xy + 0.5);   // the brick's first pixel
+    vec2 brk = floor(v_brk.xy + 0.5);
+    vec2 nc = floor(v_brk.zw + 0.5);
     vec2 L0 = vec2(v_plo.x, v_phi.y), R0 = vec2(v_phi.x, v_plo.y);
     vec2 L1 = vec2(wlo.x, whi.y), R1 = vec2(whi.x, wlo.y);
     // f is monotone, so its ends give the direction in which the cells
@@ -116,10 +120,8 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
     vec2 Ls = L0 + uhi * L1, Rs = R0 + uhi * R1;
     vec2 Le = L0 + ulo * L1, Re = R0 + ulo * R1;
     vec2 fs = Ls / max(Ls + Rs, VDI_EPS), fe = Le / max(Le + Re, VDI_EPS);
-    vec2 stp = sign(fe - fs) * step(VDI_CELL_TOL, abs(fe - fs) * T);
-    vec2 cell = clamp(floor(fs * T + VDI_CELL_TOL), 0.0, T - 1.0);
-    vec2 tile = floor(v_col.xy + 0.5);
-    vec2 brk = floor(v_brk + 0.5);
+    vec2 stp = sign(fe - fs) * step(VDI_CELL_TOL, abs(fe - fs) * nc);
+    vec2 cell = clamp(floor(fs * nc + VDI_CELL_TOL), vec2(0.0), nc - 1.0);
     float z0 = v_plo.z, z1 = wlo.z;            // z(u') = z0 + u' z1
     float zpar = 1.0 - step(VDI_PAR, abs(z1)); // 1: the ray keeps its depth
     float iz = 1.0 / (z1 + zpar);
@@ -136,12 +138,15 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
         // piece give the crossing by interpolation (well conditioned: they
         // have opposite signs), or none; a ray already on or past it by
         // rounding (a corner) crosses it here, at zero length.
-        vec2 sb = (cell + step(0.5, stp)) / T;
+        vec2 sb = (cell + step(0.5, stp)) / nc;
         vec2 Ga = (1.0 - sb) * (L0 + ucur * L1) - sb * (R0 + ucur * R1);
         vec2 Gb = (1.0 - sb) * Le - sb * Re;
         vec2 past = abs(stp) * step(0.0, Ga * stp);
         vec2 meets = abs(stp) * step(0.0, Gb * stp) * (1.0 - past);
-        vec2 t = Ga / (Ga - Gb + (1.0 - meets));
+        // (Ga - Gb where the boundary is met: then Ga != 0 and Gb has the
+        // other sign or is 0; else exactly 1: Ga - Gb + 1 could round to 0,
+        // and 0 * inf is NaN)
+        vec2 t = Ga / (meets * (Ga - Gb) + (1.0 - meets));
         vec2 ub = past * ucur + meets * (ucur + (ulo - ucur) * t)
                 - (1.0 - past - meets) * VDI_BIG;
         float un = min(max(max(ub.x, ub.y), ulo), ucur);
@@ -204,7 +209,7 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
             break;
         cell += step(un, ub) * abs(stp) * stp;
         ucur = un;
-        if (cell.x < 0.0 || cell.y < 0.0 || cell.x > T - 0.5 || cell.y > T - 0.5)
+        if (cell.x < 0.0 || cell.y < 0.0 || cell.x > nc.x - 0.5 || cell.y > nc.y - 0.5)
             break;
     }
     return acc;

@@ -17,7 +17,8 @@ attribute vec2 a_pix;    // cell x + 32768 cx, cell y + 32768 cy
 attribute vec2 a_depth;  // depth code of this corner, code of the other face
 #ifdef WALK
 attribute vec2 a_brk;    // the brick's block in the brick texture (runtime.c)
-varying vec2 v_brk;      // its first texel
+attribute vec4 a_rect;   // its first column, row, last column, row in the tile
+varying vec4 v_brk;      // the texel of its first column; its columns, rows
 #else
 attribute vec4 a_col;    // r, g, b, a as normalized bytes (GREY: L, a)
 #endif
@@ -27,7 +28,8 @@ uniform mat4 u_eye;      // Q -> eye space of the new camera
 uniform mat4 u_geye;     // Q -> eye space of the generating camera
 uniform vec4 u_k;        // Q of the new eye (a point), or of the direction
                          // towards the viewer (orthographic new camera)
-uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
+uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6);
+                         // WALK: 2 VDI_TILE / W, 2 VDI_TILE / H, ...
 uniform float u_near;    // near-plane depth of the new camera
 
 // Box-local constraint values, each divided by the box's own extent so
@@ -36,8 +38,8 @@ uniform float u_near;    // near-plane depth of the new camera
 varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
 varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction, / lv
 varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0);
-                             // WALK: the tile's first pixel x, y, the brick's
-                             // front code, 1 / max(back - front, 1)
+                             // WALK: the brick's first pixel x, y, its front
+                             // code, 1 / max(back - front, 1)
 varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0)
                              // (WALK: mu / depth step of the box),
                              // 1 / lv, near / L (ortho: depth - near), lv;
@@ -55,30 +57,41 @@ void main()
     float df = u_grid.z + cf * u_grid.w;
     float db = u_grid.z + cb * u_grid.w;
     float dz = u_grid.z + a_depth.x * u_grid.w;
+#ifdef WALK
+    // the brick's rectangle of pixels in its tile
+    vec2 px = u_grid.xy / float(VDI_TILE);
+    vec2 first = cell * float(VDI_TILE) + a_rect.xy;
+    float x0 = -1.0 + first.x * px.x;
+    float x1 = -1.0 + (cell.x * float(VDI_TILE) + a_rect.z + 1.0) * px.x;
+    float y1 = 1.0 - first.y * px.y;
+    float y0 = 1.0 - (cell.y * float(VDI_TILE) + a_rect.w + 1.0) * px.y;
+#else
     float x0 = -1.0 + cell.x * u_grid.x;
     float x1 = x0 + u_grid.x;
     float y1 = 1.0 - cell.y * u_grid.y;
     float y0 = y1 - u_grid.y;
+#endif
+    vec2 ext = vec2(x1 - x0, y1 - y0);
     // The corner of the box dilated by VDI_MARGIN of its extent on every
     // axis: the rasterized faces then cover the exact box with a margin of
     // a few hundredths of its projected size, more than any sub-pixel
     // snapping; the constraints below stay those of the exact box.
-    vec2 c = vec2(mix(x0 - VDI_MARGIN * u_grid.x, x1 + VDI_MARGIN * u_grid.x, hi.x),
-                  mix(y1 + VDI_MARGIN * u_grid.y, y0 - VDI_MARGIN * u_grid.y, hi.y));
+    vec2 c = vec2(mix(x0 - VDI_MARGIN * ext.x, x1 + VDI_MARGIN * ext.x, hi.x),
+                  mix(y1 + VDI_MARGIN * ext.y, y0 - VDI_MARGIN * ext.y, hi.y));
     float dm = VDI_MARGIN * max(db - df, u_grid.w);
     dz += (a_depth.x > a_depth.y ? dm : (a_depth.x < a_depth.y ? -dm : 0.0));
 #ifdef GEN_ORTHO
     vec4 q = vec4(c, dz, 1.0);
     float wq = q.w;
     float wk = u_k.w;
-    vec2 kxy = u_grid.xy;
+    vec2 kxy = ext;
     vec4 dq = vec4(0.0, 0.0, 1.0, 0.0);
 #else
     vec4 q = vec4(c * dz, dz, 1.0);
     float wq = q.z;
     float wk = u_k.z;
-    vec2 kxy = u_grid.xy * db;
-    vec4 dq = vec4(x0 + 0.5 * u_grid.x, y0 + 0.5 * u_grid.y, 1.0, 0.0);
+    vec2 kxy = ext * db;
+    vec4 dq = vec4(x0 + 0.5 * ext.x, y0 + 0.5 * ext.y, 1.0, 0.0);
 #endif
     // A thin box (front == back codes) has both depth constraints 0 at its
     // face; one code of extent keeps the division finite.
@@ -128,8 +141,8 @@ void main()
     v_khi = clamp(v_khi, -16384.0, 16384.0);
 #endif
 #ifdef WALK
-    v_col = vec4(cell * float(VDI_TILE), cf, 1.0 / max(cb - cf, 1.0));
-    v_brk = a_brk * float(VDI_TILE);
+    v_col = vec4(first, cf, 1.0 / max(cb - cf, 1.0));
+    v_brk = vec4(a_brk * float(VDI_TILE) + a_rect.xy, a_rect.zw - a_rect.xy + 1.0);
     float head = mu / u_grid.w;
 #else
 #ifdef GREY

@@ -3,7 +3,8 @@
  * contiguous neighbours, thin and long supersegments, codes 0 and 65535,
  * a column of 300 thin supersegments at one code that no halving can
  * thin, one with a thin supersegment at each of 300 codes in a row) at
- * tile sides 1, 3, 8 and 16, and on an empty VDI. */
+ * tile sides 1, 3, 8 and 16, and on an empty VDI; and each brick's
+ * rectangle is the bounding box of its columns with entries. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,6 +112,23 @@ static void check_span(const uint64_t *off, const vdi_qsegment *qs, uint32_t spa
                           !thin_in_tile(off, qs, x0, y0, span, q->front),
                       "span %u brick %llu: meets the one before at a thin code %u", span,
                       (unsigned long long)i, q->front);
+            }
+            {
+                /* the rectangle: exactly the bounding box of the columns
+                 * with entries */
+                uint32_t rx0 = span, ry0 = span, rx1 = 0, ry1 = 0;
+                const uint8_t *rc = b.rect + 4 * i;
+                for (k = 0; k < span * span; k++)
+                    if (b.cols[i * span * span + k] & 255u) {
+                        rx0 = k % span < rx0 ? k % span : rx0;
+                        rx1 = k % span > rx1 ? k % span : rx1;
+                        ry0 = k / span < ry0 ? k / span : ry0;
+                        ry1 = k / span > ry1 ? k / span : ry1;
+                    }
+                CHECK(rc[0] == rx0 && rc[1] == ry0 && rc[2] == rx1 && rc[3] == ry1,
+                      "span %u brick %llu: rectangle %u %u %u %u, columns with entries %u %u "
+                      "%u %u", span, (unsigned long long)i, rc[0], rc[1], rc[2], rc[3], rx0, ry0,
+                      rx1, ry1);
             }
             for (k = 0; k < span * span; k++) {
                 uint32_t e = b.cols[i * span * span + k], n = e & 255u, first = e >> 8, c;

@@ -41,13 +41,15 @@ static double rnd_in(double a, double b) { return a + (b - a) * rnd(); }
 
 /* Boxes on a grid of nc x nr cells of span x span pixels of a w x h image
  * (span 1: the box path's lists; span > 1: the walk's tiles, the last row
- * and column reaching beyond the image). */
+ * and column reaching beyond the image, each box on a random rectangle of
+ * its cell's pixels, as the walk's bricks are). */
 typedef struct scene {
     uint32_t w, h, span, nc, nr;
     int gen_ortho;
     double dnear, step;       /* depth of code 0, depth per code */
     uint64_t *offsets;
     vdi_qsegment *qs;
+    uint8_t *rects;           /* span > 1: 4 per box (order.h), else NULL */
     uint64_t n;
 } scene;
 
@@ -66,6 +68,7 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_
     s->step = 4.0 / 65535.0;
     s->offsets = calloc((size_t)cells + 1, sizeof *s->offsets);
     s->qs = calloc((size_t)cap, sizeof *s->qs);
+    s->rects = span > 1 ? calloc((size_t)cap, 4) : NULL;
     s->n = 0;
     for (p = 0; p < cells; p++) {
         int k, m = cells == 1 ? 4 : (int)(rnd() * 5.0);   /* 0..4 boxes, some lists empty */
@@ -88,6 +91,16 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_
             q->g = (uint8_t)(rnd() * 256);
             q->b = (uint8_t)(rnd() * 256);
             q->a = (uint8_t)(1 + rnd() * 255);
+            if (s->rects) {
+                /* half of them the whole cell, the others a random part */
+                uint8_t *rc = s->rects + 4 * (s->n - 1);
+                int whole = rnd() < 0.5, a0 = (int)(rnd() * span), a1 = (int)(rnd() * span);
+                int b0 = (int)(rnd() * span), b1 = (int)(rnd() * span);
+                rc[0] = (uint8_t)(whole ? 0 : (a0 < a1 ? a0 : a1));
+                rc[2] = (uint8_t)(whole ? (int)span - 1 : (a0 < a1 ? a1 : a0));
+                rc[1] = (uint8_t)(whole ? 0 : (b0 < b1 ? b0 : b1));
+                rc[3] = (uint8_t)(whole ? (int)span - 1 : (b0 < b1 ? b1 : b0));
+            }
         }
     }
     s->offsets[cells] = s->n;
@@ -97,10 +110,21 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_
  * functions as shaders/box.vert, undivided). */
 static void constraints(const scene *s, uint64_t p, uint64_t i, const double q[4], double g[6])
 {
-    double x0 = -1.0 + 2.0 * (double)(p % s->nc) * s->span / s->w;
-    double x1 = -1.0 + 2.0 * (double)(p % s->nc + 1) * s->span / s->w;
-    double y1 = 1.0 - 2.0 * (double)(p / s->nc) * s->span / s->h;
-    double y0 = 1.0 - 2.0 * (double)(p / s->nc + 1) * s->span / s->h;
+    /* the box's pixel rectangle [px0, px1) x [py0, py1) */
+    double px0 = (double)(p % s->nc) * s->span, py0 = (double)(p / s->nc) * s->span;
+    double px1 = px0 + s->span, py1 = py0 + s->span;
+    double x0, x1, y0, y1;
+    if (s->rects) {
+        const uint8_t *rc = s->rects + 4 * i;
+        px1 = px0 + rc[2] + 1.0;
+        py1 = py0 + rc[3] + 1.0;
+        px0 += rc[0];
+        py0 += rc[1];
+    }
+    x0 = -1.0 + 2.0 * px0 / s->w;
+    x1 = -1.0 + 2.0 * px1 / s->w;
+    y1 = 1.0 - 2.0 * py0 / s->h;
+    y0 = 1.0 - 2.0 * py1 / s->h;
     double df = s->dnear + s->qs[i].front * s->step, db = s->dnear + s->qs[i].back * s->step;
     double w = s->gen_ortho ? q[3] : q[2];
     g[0] = q[0] - x0 * w;
@@ -333,10 +357,10 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
     vdi__order_axis((int32_t)s->nr, key.r0, key.reverse, rows_buf);
     vdi__order_axis((int32_t)s->nc, key.c0, key.reverse, cols_buf);
     /* a too small array reports the size it needs */
-    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, s->rects, rows_buf, cols_buf, &key, NULL, idx32,
                          s->n ? 1 : 0, block_boxes, NULL, NULL);
     CHECK(n % 3u == 0, "%s: the size needed is not whole triangles", what);
-    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, s->rects, rows_buf, cols_buf, &key, NULL, idx32,
                          cap, block_boxes, NULL, NULL);
     for (j = 0; j < s->n; j++) {
         pos[j] = UINT64_MAX;
@@ -383,7 +407,7 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
                 pos[i] = 0;
         }
     /* 16-bit: the same stream, every index inside its 65536-vertex block */
-    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
+    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, s->rects, rows_buf, cols_buf, &key, idx16, NULL,
                          cap, block_boxes, runs, &nruns);
     CHECK(nruns <= vdi__order_max_runs(s->n, (uint64_t)s->nc * s->nr, block_boxes),
           "%s: %llu runs exceed the bound", what, (unsigned long long)nruns);
@@ -523,6 +547,7 @@ static int run_scene(uint32_t w, uint32_t h, uint32_t span, int gen_ortho, int p
            (unsigned long long)s.n, poses, total, multi);
     free(s.offsets);
     free(s.qs);
+    free(s.rects);
     free(hits);
     free(pos);
     free(rows_buf);

@@ -80,17 +80,33 @@ static void gfun(int gen_ortho, double x0, double x1, double y0, double y1, doub
     g[5] = db * q[3] - q[2];
 }
 
+/* The NDC rectangle of W's brick (its rect of pixels in the tile). */
+static void brick_rect(const world *W, double *x0, double *x1, double *y0, double *y1)
+{
+    const vdi_header *g = &W->img->h;
+    const uint8_t *rc = W->bk->rect + 4 * W->brick;
+    *x0 = -1.0 + 2.0 * (W->tx * T + rc[0]) / g->width;
+    *x1 = -1.0 + 2.0 * (W->tx * T + rc[2] + 1.0) / g->width;
+    *y1 = 1.0 - 2.0 * (W->ty * T + rc[1]) / g->height;
+    *y0 = 1.0 - 2.0 * (W->ty * T + rc[3] + 1.0) / g->height;
+}
+
 /* box.vert (WALK) at the fragment point P of the brick. */
 static void vertex(const world *W, const double P[4], varyings *v)
 {
     const vdi_header *g = &W->img->h;
-    double gx = 2.0 * T / g->width, gy = 2.0 * T / g->height;
-    double x0 = -1.0 + W->tx * gx, x1 = x0 + gx, y1 = 1.0 - W->ty * gy, y0 = y1 - gy;
+    const uint8_t *rc = W->bk->rect + 4 * W->brick;
+    double x0, x1, y0, y1, gx, gy;
     double df = g->depth_near + W->cf * W->step, db = g->depth_near + W->cb * W->step;
-    double kx = gx * (W->gen_ortho ? 1.0 : db), ky = gy * (W->gen_ortho ? 1.0 : db);
+    double kx, ky;
     double kz = fmax(db - df, W->step), gp[6], gk[6], dq[4], de[4], icos, mu, lv, lbox = 0.0;
     double m[16], pe[4], qc[4], ce[4];
     int i;
+    brick_rect(W, &x0, &x1, &y0, &y1);
+    gx = x1 - x0;
+    gy = y1 - y0;
+    kx = gx * (W->gen_ortho ? 1.0 : db);
+    ky = gy * (W->gen_ortho ? 1.0 : db);
     gfun(W->gen_ortho, x0, x1, y0, y1, df, db, P, gp);
     gfun(W->gen_ortho, x0, x1, y0, y1, df, db, W->K, gk);
     dq[0] = W->gen_ortho ? 0.0 : x0 + 0.5 * gx;
@@ -126,8 +142,8 @@ static void vertex(const world *W, const double P[4], varyings *v)
         v->klo[i] = (float)(gk[i] / kk / lv);
         v->khi[i] = (float)(gk[3 + i] / kk / lv);
     }
-    v->col[0] = (float)(W->tx * T);
-    v->col[1] = (float)(W->ty * T);
+    v->col[0] = (float)(W->tx * T + rc[0]);
+    v->col[1] = (float)(W->ty * T + rc[1]);
     v->col[2] = (float)W->cf;
     v->col[3] = (float)(1.0 / fmax(W->cb - W->cf, 1.0));
     v->aux[0] = (float)(mu / W->step);
@@ -149,6 +165,9 @@ static void fragment(const world *W, const varyings *v, float out[4])
     float L0[2], R0[2], L1[2], R1[2], Ls[2], Rs[2], Le[2], Re[2], fs[2], fe[2], stp[2], cell[2];
     float acc[4] = { 0.0f, 0.0f, 0.0f, 0.0f }, ucur, z0, z1, zpar, iz, fwd, lenv, far_ = 0.0f;
     static const float clo[3] = { 1.0f, 0.0f, 1.0f };
+    /* the brick's rectangle: its first column and row, its columns, rows */
+    const uint8_t *rc = W->bk->rect + 4 * W->brick;
+    const float nc[2] = { (float)(rc[2] - rc[0] + 1), (float)(rc[3] - rc[1] + 1) };
     int i, k;
     far_ = (float)(W->new_ortho ? W->far - W->near : W->far / W->near);
     for (i = 0; i < 3; i++) {
@@ -194,8 +213,8 @@ static void fragment(const world *W, const varyings *v, float out[4])
         Re[i] = R0[i] + ulo * R1[i];
         fs[i] = Ls[i] / maxf(Ls[i] + Rs[i], EPS);
         fe[i] = Le[i] / maxf(Le[i] + Re[i], EPS);
-        stp[i] = signf(fe[i] - fs[i]) * stepf(CELL_TOL, fabsf(fe[i] - fs[i]) * T);
-        cell[i] = minf(maxf(floorf(fs[i] * T + CELL_TOL), 0.0f), T - 1.0f);
+        stp[i] = signf(fe[i] - fs[i]) * stepf(CELL_TOL, fabsf(fe[i] - fs[i]) * nc[i]);
+        cell[i] = minf(maxf(floorf(fs[i] * nc[i] + CELL_TOL), 0.0f), nc[i] - 1.0f);
     }
     z0 = v->plo[2];
     z1 = wlo[2];
@@ -210,12 +229,12 @@ static void fragment(const world *W, const varyings *v, float out[4])
         float pix[2];
         for (i = 0; i < 2; i++) {
             float t;
-            sb[i] = (cell[i] + stepf(0.5f, stp[i])) / T;
+            sb[i] = (cell[i] + stepf(0.5f, stp[i])) / nc[i];
             Ga[i] = (1.0f - sb[i]) * (L0[i] + ucur * L1[i]) - sb[i] * (R0[i] + ucur * R1[i]);
             Gb[i] = (1.0f - sb[i]) * Le[i] - sb[i] * Re[i];
             past[i] = fabsf(stp[i]) * stepf(0.0f, Ga[i] * stp[i]);
             meets[i] = fabsf(stp[i]) * stepf(0.0f, Gb[i] * stp[i]) * (1.0f - past[i]);
-            t = Ga[i] / (Ga[i] - Gb[i] + (1.0f - meets[i]));
+            t = Ga[i] / (meets[i] * (Ga[i] - Gb[i]) + (1.0f - meets[i]));
             ub[i] = past[i] * ucur + meets[i] * (ucur + (ulo - ucur) * t) -
                     (1.0f - past[i] - meets[i]) * BIG;
         }
@@ -223,7 +242,8 @@ static void fragment(const world *W, const varyings *v, float out[4])
         pix[0] = floorf(v->col[0] + 0.5f) + cell[0];
         pix[1] = floorf(v->col[1] + 0.5f) + cell[1];
         {
-            uint32_t ent = W->bk->cols[W->brick * T * T + (uint32_t)cell[1] * T + (uint32_t)cell[0]];
+            uint32_t ent = W->bk->cols[W->brick * T * T + ((uint32_t)cell[1] + rc[1]) * T +
+                                       (uint32_t)cell[0] + rc[0]];
             uint32_t cnt = ent & 255u;
             uint64_t p = (uint64_t)pix[1] * img->h.width + (uint64_t)pix[0];
             uint64_t b = cnt ? img->offsets[p] + (ent >> 8) : 0, e, j;
@@ -289,7 +309,7 @@ static void fragment(const world *W, const varyings *v, float out[4])
         for (i = 0; i < 2; i++)
             cell[i] += stepf(un, ub[i]) * fabsf(stp[i]) * stp[i];
         ucur = un;
-        if (cell[0] < 0.0f || cell[1] < 0.0f || cell[0] > T - 0.5f || cell[1] > T - 0.5f)
+        if (cell[0] < 0.0f || cell[1] < 0.0f || cell[0] > nc[0] - 0.5f || cell[1] > nc[1] - 0.5f)
             break;
     }
     for (i = 0; i < 4; i++)
@@ -672,7 +692,7 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
                 uf = W.new_ortho ? -xe[2] - W.far : 1.0 - W.far / -xe[2];
                 for (t = 0; t < (uint64_t)ntx * nty; t++)
                     for (i = bk.offsets[t]; i < bk.offsets[t + 1]; i++) {
-                        double gx = 2.0 * T / w, gy = 2.0 * T / h, gp[6], gv[6], lo = uf, hi = un;
+                        double gp[6], gv[6], lo = uf, hi = un;
                         double x0, x1, y0, y1, df, db, dm, P[4], key;
                         varyings v;
                         W.tx = (uint32_t)(t % ntx);
@@ -685,11 +705,14 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
                          * (VDI_MARGIN = 1/64) decides which bricks get one */
                         key = -1e300;
                         for (m = 0; m < 2; m++) {
-                            double mg = m ? 1.0 / 64.0 : 0.0;
-                            x0 = -1.0 + W.tx * gx - mg * gx;
-                            x1 = -1.0 + (W.tx + 1) * gx + mg * gx;
-                            y1 = 1.0 - W.ty * gy + mg * gy;
-                            y0 = 1.0 - (W.ty + 1) * gy - mg * gy;
+                            double mg = m ? 1.0 / 64.0 : 0.0, ex, ey;
+                            brick_rect(&W, &x0, &x1, &y0, &y1);
+                            ex = mg * (x1 - x0);
+                            ey = mg * (y1 - y0);
+                            x0 -= ex;
+                            x1 += ex;
+                            y1 += ey;
+                            y0 -= ey;
                             dm = mg * fmax(W.cb - W.cf, 1.0);
                             df = g->depth_near + (W.cf - dm) * W.step;
                             db = g->depth_near + (W.cb + dm) * W.step;
