@@ -69,7 +69,7 @@ typedef struct box_program {
 } box_program;
 
 /* The walk's texture units (box.frag's samplers, set once per program). */
-enum { UNIT_LISTS = 0, UNIT_SEGDEP = 1, UNIT_SEGCOL = 2 };
+enum { UNIT_BRICKS = 0, UNIT_SEGDEP = 1, UNIT_SEGCOL = 2 };
 
 struct vdi_gles2 {
     vdi__gl gl;
@@ -103,7 +103,7 @@ struct vdi_gles2 {
     uint32_t stride, block_boxes;
 
     /* The boxes drawn on this context: the pixel grid's supersegments (box
-     * path) or the tiles (walk path). */
+     * path) or the bricks of the tile grid (walk path). */
     int walk;
     uint32_t span, gw, gh;         /* pixels per cell side; cells */
     const uint64_t *goffsets;
@@ -116,7 +116,7 @@ struct vdi_gles2 {
     /* GL objects. */
     int released;
     GLuint vbo, ibo, quad;
-    GLuint tex_lists, tex_segdep, tex_segcol;   /* walk */
+    GLuint tex_bricks, tex_segdep, tex_segcol;   /* walk */
     box_program box[2], count[2];  /* [new camera orthographic] */
     GLuint resolve, countres;
     GLint resolve_tex, countres_tex;
@@ -257,8 +257,8 @@ static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
          * supersegment texture's size */
         GLint loc;
         r->gl.UseProgram(bp->prog);
-        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_lists")) >= 0)
-            r->gl.Uniform1i(loc, UNIT_LISTS);
+        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_bricks")) >= 0)
+            r->gl.Uniform1i(loc, UNIT_BRICKS);
         if ((loc = r->gl.GetUniformLocation(bp->prog, "u_segdep")) >= 0)
             r->gl.Uniform1i(loc, UNIT_SEGDEP);
         if ((loc = r->gl.GetUniformLocation(bp->prog, "u_segcol")) >= 0)
@@ -499,7 +499,7 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t vw, uint32_t vh)
     return gl_result(r);
 }
 
-/* ---- the walk path's tiles and textures ------------------------------------ */
+/* ---- the walk path's bricks and textures ----------------------------------- */
 
 /* Texels of the supersegment textures: a shared sentinel (texel 0, the
  * list of every empty pixel), then each non-empty list and its sentinel. */
@@ -706,7 +706,7 @@ static vdi_gles2_result upload_textures(vdi_gles2 *r)
             }
         }
     }
-    r->tex_lists = new_texture(r, GL_RGBA, bw, bh, bt);
+    r->tex_bricks = new_texture(r, GL_RGBA, bw, bh, bt);
     res = gl_result(r);
 done:
     free(lf);
@@ -756,8 +756,8 @@ static void delete_gl(vdi_gles2 *r)
         r->gl.DeleteBuffers(1, &r->ibo);
     if (r->quad)
         r->gl.DeleteBuffers(1, &r->quad);
-    if (r->tex_lists)
-        r->gl.DeleteTextures(1, &r->tex_lists);
+    if (r->tex_bricks)
+        r->gl.DeleteTextures(1, &r->tex_bricks);
     if (r->tex_segdep)
         r->gl.DeleteTextures(1, &r->tex_segdep);
     if (r->tex_segcol)
@@ -778,7 +778,7 @@ static void delete_gl(vdi_gles2 *r)
 static void forget_gl(vdi_gles2 *r)
 {
     r->vbo = r->ibo = r->quad = 0;
-    r->tex_lists = r->tex_segdep = r->tex_segcol = 0;
+    r->tex_bricks = r->tex_segdep = r->tex_segcol = 0;
     memset(r->box, 0, sizeof r->box);
     memset(r->count, 0, sizeof r->count);
     r->resolve = r->countres = 0;
@@ -1260,8 +1260,8 @@ static void bind_box_program(vdi_gles2 *r, const box_program *bp)
         r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
         r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGDEP);
         r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
-        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_LISTS);
-        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_lists);
+        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_BRICKS);
+        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_bricks);
     }
 }
 

@@ -52,7 +52,7 @@ uniform float u_far;     // far / near (perspective), far - near (orthographic)
 // (bricks.h), and the fragment walks its ray through the tile's pixel
 // columns front to back, compositing the supersegments of each column
 // that reach into the brick, from textures:
-//   u_lists   per brick a block of VDI_TILE^2 texels from v_brk: RGB =
+//   u_bricks  per brick a block of VDI_TILE^2 texels from v_brk: RGB =
 //             index n of the column's first texel in the brick (24 bits),
 //             A = count (255: read on to the list's sentinel)
 //   u_segdep  per texel: front code (hi, lo bytes), back code (hi, lo);
@@ -64,7 +64,7 @@ uniform float u_far;     // far / near (perspective), far - near (orthographic)
 // Samplers are highp: their default in a fragment shader is lowp, whose
 // results a driver may round to fp16 (Mesa does), and a 16-bit code or a
 // 24-bit index needs every bit of the bytes.
-uniform highp sampler2D u_lists;
+uniform highp sampler2D u_bricks;
 uniform highp sampler2D u_segdep;
 uniform highp sampler2D u_segcol;
 uniform vec3 u_texdim;     // texels per row TW (a power of two), 1 / TW, 1 / rows
@@ -151,10 +151,10 @@ vec4 walk(float ulo, float uhi, vec3 wlo, vec3 whi)
                 - (1.0 - past - meets) * VDI_BIG;
         float un = min(max(max(ub.x, ub.y), ulo), ucur);
         vec2 pix = tile + cell;
-        vec4 lt = texture2D(u_lists, (brk + cell + 0.5) * u_bdim);
-        float cnt = floor(lt.a * 255.0 + 0.5);
+        vec4 bt = texture2D(u_bricks, (brk + cell + 0.5) * u_bdim);
+        float cnt = floor(bt.a * 255.0 + 0.5);
         if (cnt > 0.5) {
-            float n = dot(floor(lt.rgb * 255.0 + 0.5), vec3(65536.0, 256.0, 1.0));
+            float n = dot(floor(bt.rgb * 255.0 + 0.5), vec3(65536.0, 256.0, 1.0));
             float lim = cnt > 254.5 ? 65536.0 : cnt;
 #ifdef GEN_ORTHO
             float icos = length(u_geye[2].xyz);

@@ -38,18 +38,23 @@ static inline int scene_references(vdi_cpu_renderer *r, const double view[16],
     return 0;
 }
 
-/* The error of pixel i (largest channel difference) against the nearest of
- * the n-pixel references. */
-static inline double scene_ref_error(const double px[4], const float *refs, size_t n, size_t i)
+/* The nearest of the n-pixel references to pixel i (px): the reference's
+ * pixel, and in *err its largest channel difference. */
+static inline const float *scene_ref_nearest(const double px[4], const float *refs, size_t n,
+                                             size_t i, double *err)
 {
-    double best = INFINITY;
+    const float *best = refs + i * 4;
     int r, k;
+    *err = INFINITY;
     for (r = 0; r < SCENE_REFS; r++) {
         const float *q = refs + ((size_t)r * n + i) * 4;
         double e = 0.0;
         for (k = 0; k < 4; k++)
             e = fmax(e, fabs(px[k] - q[k]));
-        best = fmin(best, e);
+        if (e < *err) {
+            *err = e;
+            best = q;
+        }
     }
     return best;
 }

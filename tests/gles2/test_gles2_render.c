@@ -70,7 +70,7 @@ static double psnr(const float *a, const float *refs, size_t n, double *maxabs, 
 {
     double se = 0.0, m = 0.0;
     size_t i;
-    int k, r;
+    int k;
     *nan = 0;
     for (i = 0; i < n; i++) {
         double px[4], e;
@@ -81,16 +81,7 @@ static double psnr(const float *a, const float *refs, size_t n, double *maxabs, 
             *nan = 1;
             continue;
         }
-        e = scene_ref_error(px, refs, n, i);
-        for (r = 0; r < SCENE_REFS; r++) {
-            double er = 0.0;
-            b = refs + ((size_t)r * n + i) * 4;
-            for (k = 0; k < 4; k++)
-                er = fmax(er, fabs(px[k] - b[k]));
-            if (er == e)
-                break;
-        }
-        b = refs + ((size_t)(r < SCENE_REFS ? r : 0) * n + i) * 4;
+        b = scene_ref_nearest(px, refs, n, i, &e);
         for (k = 0; k < 4; k++) {
             double d = 255.0 * (px[k] - b[k]);
             se += d * d;

@@ -80,6 +80,27 @@ static void gfun(int gen_ortho, double x0, double x1, double y0, double y1, doub
     g[5] = db * q[3] - q[2];
 }
 
+/* Clips [*lo, *hi] of the line X(u) = A + u V to the constraints g >= 0
+ * (gp = g(A), gv = g(V), as gfun writes them); skip_depth leaves the two
+ * depth constraints out. Returns 0 when the line misses them (a violated
+ * constraint parallel to it). */
+static int clip_line(const double gp[6], const double gv[6], int skip_depth, double *lo,
+                     double *hi)
+{
+    int k;
+    for (k = 0; k < 6; k++) {
+        if (skip_depth && (k == 2 || k == 5))
+            continue;
+        if (gv[k] > 0.0)
+            *lo = fmax(*lo, -gp[k] / gv[k]);
+        else if (gv[k] < 0.0)
+            *hi = fmin(*hi, -gp[k] / gv[k]);
+        else if (gp[k] < 0.0)
+            return 0;
+    }
+    return 1;
+}
+
 /* The NDC rectangle of W's brick (its rect of pixels in the tile). */
 static void brick_rect(const world *W, double *x0, double *x1, double *y0, double *y1)
 {
@@ -249,7 +270,7 @@ static void fragment(const world *W, const varyings *v, float out[4])
             uint64_t b = cnt ? img->offsets[p] + (ent >> 8) : 0, e, j;
             double ndc[4], de[4];
             float icos, scale, zc, zn, zmax, cc[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
-            /* the column's entries in the brick (the texel of u_lists);
+            /* the column's entries in the brick (the texel of u_bricks);
              * the sentinel ends an open one */
             e = !cnt ? 0 : (cnt == VDI__BRICK_OPEN ? img->offsets[p + 1] : b + cnt);
             ndc[0] = W->gen_ortho ? 0.0 : -1.0 + (pix[0] + 0.5) * 2.0 / img->h.width;
@@ -366,7 +387,7 @@ static void exact(const world *W, const double P[4], const double V[4], double v
                 const vdi_qsegment *q = &img->qseg[j];
                 double df = g->depth_near + q->front * W->step, db = g->depth_near + q->back * W->step;
                 double gp[6], gv[6], lo = umin, hi = umax, cdf, cdb;
-                int k, ok = 1;
+                int ok;
                 /* the part of it in the brick (mu stays the whole one's) */
                 if (q->front == q->back ? q->front < W->cf || q->front > W->cb
                                         : q->back <= W->cf || q->front >= W->cb)
@@ -375,19 +396,9 @@ static void exact(const world *W, const double P[4], const double V[4], double v
                 cdb = fmin(db, g->depth_near + W->cb * W->step);
                 gfun(W->gen_ortho, x0, x1, y0, y1, cdf, cdb, P, gp);
                 gfun(W->gen_ortho, x0, x1, y0, y1, cdf, cdb, V, gv);
-                /* V is a direction (h = 0): its constraint values are g(V) */
-                for (k = 0; k < 6 && ok; k++) {
-                    if (k == 2 || k == 5) {
-                        if (q->front == q->back)
-                            continue;   /* thin: its plane below */
-                    }
-                    if (gv[k] > 0.0)
-                        lo = fmax(lo, -gp[k] / gv[k]);
-                    else if (gv[k] < 0.0)
-                        hi = fmin(hi, -gp[k] / gv[k]);
-                    else if (gp[k] < 0.0)
-                        ok = 0;
-                }
+                /* V is a direction (h = 0): its constraint values are g(V);
+                 * a thin one's depth is its plane, below */
+                ok = clip_line(gp, gv, q->front == q->back, &lo, &hi);
                 if (q->front == q->back) {
                     /* the plane d = front: u where gp[2] + u gv[2] = 0 */
                     double uc;
@@ -694,6 +705,7 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
                     for (i = bk.offsets[t]; i < bk.offsets[t + 1]; i++) {
                         double gp[6], gv[6], lo = uf, hi = un;
                         double x0, x1, y0, y1, df, db, dm, P[4], key;
+                        int ok = 0;
                         varyings v;
                         W.tx = (uint32_t)(t % ntx);
                         W.ty = (uint32_t)(t / ntx);
@@ -720,18 +732,11 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
                             gfun(gen_ortho, x0, x1, y0, y1, df, db, V, gv);
                             lo = uf;
                             hi = un;
-                            for (k = 0; k < 6; k++) {
-                                if (gv[k] > 0.0)
-                                    lo = fmax(lo, -gp[k] / gv[k]);
-                                else if (gv[k] < 0.0)
-                                    hi = fmin(hi, -gp[k] / gv[k]);
-                                else if (gp[k] < 0.0)
-                                    hi = -1e300;
-                            }
-                            if (m == 0 && hi > lo)
+                            ok = clip_line(gp, gv, 0, &lo, &hi);
+                            if (m == 0 && ok && hi > lo)
                                 key = hi;
                         }
-                        if (!(hi > lo))
+                        if (!ok || !(hi > lo))
                             continue;
                         for (k = 0; k < 4; k++)
                             P[k] = Xq[k] + 0.5 * (lo + hi) * V[k];
@@ -751,7 +756,7 @@ static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
                     memcpy(frag + 4 * best, frag + 4 * (nf - 1), 4 * sizeof *frag);
                     nf--;
                 }
-                e = scene_ref_error(acc, ref, (size_t)w * h, pix);
+                (void)scene_ref_nearest(acc, ref, (size_t)w * h, pix, &e);
                 nt += scene_ref_tie(ref, (size_t)w * h, pix, BOUND);
                 CHECK(e <= BOUND && acc[3] == acc[3],
                       "tile %u, pose %d (%s), pixel (%u, %u): walk %.6f %.6f %.6f %.6f, "
