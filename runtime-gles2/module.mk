@@ -4,7 +4,7 @@
 # so glShaderSource and glslangValidator (make test) see the same text.
 GLES2_LIB := $(LIB)/libvdi_gles2.a
 GLES2_LDLIBS := -lGLESv2 -lm
-GLES2_SRC := runtime-gles2/bricks.c runtime-gles2/gl.c runtime-gles2/order.c runtime-gles2/shaders.c \
+GLES2_SRC := runtime-gles2/slabs.c runtime-gles2/gl.c runtime-gles2/order.c runtime-gles2/shaders.c \
              runtime-gles2/runtime.c
 GLES2_OBJ := $(GLES2_SRC:%.c=$(OBJ)/%.o)
 GLES2_SHADERS := $(sort $(wildcard runtime-gles2/shaders/*.vert runtime-gles2/shaders/*.frag))

@@ -48,18 +48,13 @@ static int32_t cell_of(double v, uint32_t n)
     return (int32_t)floor(v);
 }
 
-uint32_t vdi__grid_cells(uint32_t pixels, uint32_t span)
-{
-    return pixels / span + (pixels % span != 0);
-}
-
 void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
-                     uint32_t height, uint32_t span, double depth_near,
-                     double depth_step, vdi__order_key *key)
+                     uint32_t height, double depth_near, double depth_step,
+                     vdi__order_key *key)
 {
     double w = gen_ortho ? k[3] : k[2];
     double ex, ey;
-    uint32_t nc = vdi__grid_cells(width, span), nr = vdi__grid_cells(height, span);
+    uint32_t nc = width, nr = height;
     if (w == 0.0) {
         /* Direction in the pixel plane: the eye's cell is at infinity in
          * the direction of (X, Y) (pixel rows grow downwards). */
@@ -67,8 +62,8 @@ void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
         key->c0 = k[0] > 0.0 ? (int32_t)nc : -1;
         key->r0 = k[1] > 0.0 ? -1 : (int32_t)nr;
     } else {
-        ex = (k[0] / w + 1.0) * 0.5 * (double)width / (double)span;
-        ey = (1.0 - k[1] / w) * 0.5 * (double)height / (double)span;
+        ex = (k[0] / w + 1.0) * 0.5 * (double)width;
+        ey = (1.0 - k[1] / w) * 0.5 * (double)height;
         key->reverse = w < 0.0;
         key->c0 = cell_of(ex, nc);
         key->r0 = cell_of(ey, nr);
@@ -235,37 +230,15 @@ static unsigned lateral_faces(const double *k, double wk, uint32_t width, uint32
            (k[1] - y0 * wk > 0.0 ? 4u : 0u) | (y1 * wk - k[1] > 0.0 ? 8u : 0u);
 }
 
-/* What the lateral back faces of a cell's boxes depend on: the eye, the
- * cell's first pixel, the boxes' rectangles (NULL: each box is the cell). */
-typedef struct lateral {
-    const double *k;
-    double wk;
-    uint32_t width, height, cx, cy;
-    const uint8_t *rects;
-    unsigned cell;          /* the faces of the whole cell */
-} lateral;
-
-static unsigned box_lateral(const lateral *l, uint64_t i)
-{
-    const uint8_t *rc;
-    if (!l->rects)
-        return l->cell;
-    rc = l->rects + 4 * i;
-    return lateral_faces(l->k, l->wk, l->width, l->height, l->cx + rc[0], l->cx + rc[2] + 1u,
-                         l->cy + rc[1], l->cy + rc[3] + 1u);
-}
-
-uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
+uint64_t vdi__order_write(uint32_t width, uint32_t height,
                           const uint64_t *offsets, const vdi_qsegment *qs,
-                          const uint8_t *rects,
                           const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
                           uint32_t *idx32, uint64_t cap, uint32_t block_boxes,
                           vdi__run *runs, uint64_t *nruns)
 {
     writer w;
-    lateral lc;
-    uint32_t ri, ci, nc = vdi__grid_cells(width, span), nr = vdi__grid_cells(height, span);
+    uint32_t ri, ci;
     int32_t t = key->t;
     /* Back faces: g_f(K) > 0 (shaders/box.vert's constraints at the eye;
      * w = the eye's projective weight). Lateral ones per column and row,
@@ -281,34 +254,26 @@ uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
     w.block_boxes = block_boxes ? block_boxes : 1;
     w.runs = runs;
     w.nruns = 0;
-    lc.k = k;
-    lc.wk = wk;
-    lc.width = width;
-    lc.height = height;
-    lc.rects = rects;
-    for (ri = 0; ri < nr; ri++) {
+    for (ri = 0; ri < height; ri++) {
         uint32_t row = rows[ri];
-        uint64_t rowbase = (uint64_t)row * nc;
-        for (ci = 0; ci < nc; ci++) {
+        uint64_t rowbase = (uint64_t)row * width;
+        for (ci = 0; ci < width; ci++) {
             uint32_t col = cols[ci];
             uint64_t p = rowbase + col;
             uint64_t b = offsets[p], e = offsets[p + 1];
             uint64_t i, j;
+            unsigned lat;
             if (b == e)
                 continue;
-            lc.cx = col * span;
-            lc.cy = row * span;
-            lc.cell = lateral_faces(k, wk, width, height, lc.cx, lc.cx + span, lc.cy,
-                                    lc.cy + span);
+            lat = lateral_faces(k, wk, width, height, col, col + 1u, row, row + 1u);
             /* The depth order within a column does not depend on the
              * side of the generating eye plane the eye is on. */
             for (i = b; i < e && (int32_t)qs[i].back <= t; i++)
-                emit(&w, i, box_lateral(&lc, i) | depth_faces(&qs[i], key->ce, front_back));
+                emit(&w, i, lat | depth_faces(&qs[i], key->ce, front_back));
             for (j = e; j > i && (int32_t)qs[j - 1].front > t; j--)
-                emit(&w, j - 1, box_lateral(&lc, j - 1) | depth_faces(&qs[j - 1], key->ce,
-                                                                       front_back));
+                emit(&w, j - 1, lat | depth_faces(&qs[j - 1], key->ce, front_back));
             for (; i < j; i++)
-                emit(&w, i, box_lateral(&lc, i) | depth_faces(&qs[i], key->ce, front_back));
+                emit(&w, i, lat | depth_faces(&qs[i], key->ce, front_back));
         }
     }
     if (nruns)

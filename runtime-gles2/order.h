@@ -39,19 +39,16 @@ typedef struct vdi__order_key {
     int gen_ortho;
 } vdi__order_key;
 
-/* The boxes live on a grid of cells of span x span generating pixels
- * (span 1: the pixel grid, one column of boxes per list; span T: the tile
- * grid of the walk path, a column of bricks per tile). The last cell of a row or
- * column may reach beyond the image. Cells along an axis of `pixels`: */
-uint32_t vdi__grid_cells(uint32_t pixels, uint32_t span);
+/* The boxes live on the generating camera's pixel grid, one column of
+ * boxes (a list's supersegments) per pixel. */
 
 /* The eye as a homogeneous point of the generating camera's box-column
  * space Q = (x_c, y_c, d, h) (see shaders/box.vert): h = 1 for a
  * perspective new camera (its eye point), h = 0 for an orthographic one
  * (the direction towards the viewer). */
 void vdi__order_plan(const double k[4], int gen_ortho, uint32_t width,
-                     uint32_t height, uint32_t span, double depth_near,
-                     double depth_step, vdi__order_key *key);
+                     uint32_t height, double depth_near, double depth_step,
+                     vdi__order_key *key);
 
 /* Visit order of one axis of n cells for the eye's cell c0: cells on each
  * side of c0 from the farthest to the nearest, then c0 (reverse: the exact
@@ -69,20 +66,16 @@ typedef struct vdi__run {
 uint64_t vdi__order_max_runs(uint64_t boxes, uint64_t lists, uint32_t block_boxes);
 
 /* Writes the index stream of every box in back-to-front order: lists
- * (one per cell, offsets[] over the cells in row-major order) by
- * rows[] then cols[] (vdi__order_axis over the cells), within a list by the
- * depth threshold of key; per box the triangles of its back faces. A box
- * covers its whole cell, or with rects (4 bytes per box: first column,
- * first row, last column, last row of pixels in the cell, inclusive; the
- * walk's bricks) that rectangle: the order stands, since the boxes of a
- * cell stay inside its column and disjoint in depth. idx16 or idx32 (exactly one non-NULL)
- * holds cap indices. For idx16, runs[] (vdi__order_max_runs entries)
+ * (offsets[] over the pixels in row-major order) by rows[] then cols[]
+ * (vdi__order_axis over the pixels), within a list by the depth threshold
+ * of key; per box the triangles of its back faces. idx16 or idx32
+ * (exactly one non-NULL) holds cap indices. For idx16, runs[] (vdi__order_max_runs entries)
  * receives the draws and *nruns their count. Returns the number of indices
  * the stream needs: when that exceeds cap, only a prefix was written and
  * the caller grows its arrays and writes again. */
-uint64_t vdi__order_write(uint32_t width, uint32_t height, uint32_t span,
+uint64_t vdi__order_write(uint32_t width, uint32_t height,
                           const uint64_t *offsets, const vdi_qsegment *qs,
-                          const uint8_t *rects, const uint32_t *rows, const uint32_t *cols,
+                          const uint32_t *rows, const uint32_t *cols,
                           const vdi__order_key *key, uint16_t *idx16,
                           uint32_t *idx32, uint64_t cap, uint32_t block_boxes,
                           vdi__run *runs, uint64_t *nruns);

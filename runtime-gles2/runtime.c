@@ -2,23 +2,23 @@
  * textures), per-view uniforms and order, draw, statistics,
  * release/restore.
  *
- * Boxes live on a grid of cells (order.h): the box path draws one box per
- * supersegment on the pixel grid; the walk path one box per brick (a depth
- * range of a tile of span x span lists, bricks.h), whose supersegments the
- * fragment shader reads from textures. Per box: 8 vertices (its corners)
- * of 12 bytes (RGBA layout), 10 (grey) or 16 (walk): the cell and corner bits
- * (2 x u16), the corner's depth code and the other face's code (2 x u16;
- * front and back are their min and max), the colour bytes (4 or 2 x u8;
- * walk: the brick's block in the brick texture, 2 x u16, and its rectangle
- * of columns in the tile, 4 x u8: 16 bytes). Without vertex
- * texture fetch (optional in ES 2.0) every corner must carry its box's
- * data. The index stream, rewritten per view in back-to-front order, has
- * 12 indices for the usual box (its silhouette hexagon). */
+ * The box path draws one box per supersegment on the pixel grid (order.h).
+ * Per box: 8 vertices (its corners) of 12 bytes (RGBA layout) or 10
+ * (grey): the cell and corner bits (2 x u16), the corner's depth code and
+ * the other face's code (2 x u16; front and back are their min and max)
+ * and the colour bytes (4 or 2 x u8). Without vertex texture fetch
+ * (optional in ES 2.0) every corner must carry its box's data. The index
+ * stream, rewritten per view in back-to-front order, has 12 indices for
+ * the usual box (its silhouette hexagon).
+ * The walk path draws one triangle over the viewport; each fragment walks
+ * its ray through the lists' columns and reads the supersegments from
+ * textures, with a depth index per tile (slabs.h): no geometry and no
+ * order per view. */
 #include "vdi_gles2.h"
-#include "bricks.h"
 #include "gl.h"
 #include "order.h"
 #include "shaders.h"
+#include "slabs.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -54,22 +54,27 @@ const char *vdi_gles2_result_string(vdi_gles2_result r)
 #define VDI__MAX_BLOCK_BOXES 8192u   /* 8192 boxes x 8 corners = 65536 */
 #define VDI__STAGING_BOXES 16384u
 
-#define VDI__DEFAULT_TILE 16u
+#define VDI__DEFAULT_TILE 8u
 #define VDI__MAX_TILE 64u
 /* Texels per row of the walk's supersegment textures (a power of two, so
  * that the shader's texel addressing is exact). */
 #define VDI__SEG_ROW 4096u
 #define VDI__TEX_CHUNK_ROWS 64u
 
-enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2, ATTR_RECT = 3 };
+enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
 
 typedef struct box_program {
     GLuint prog;
     GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near, u_far;
 } box_program;
 
-/* The walk's texture units (box.frag's samplers, set once per program). */
-enum { UNIT_BRICKS = 0, UNIT_SEGDEP = 1, UNIT_SEGCOL = 2 };
+typedef struct walk_program {
+    GLuint prog;
+    GLint u_ndceye, u_eyeq, u_geye, u_tfar;
+} walk_program;
+
+/* The walk's texture units (walk.frag's samplers, set once per program). */
+enum { UNIT_TILES = 0, UNIT_SLABS = 1, UNIT_SEGDEP = 2, UNIT_SEGCOL = 3 };
 
 struct vdi_gles2 {
     vdi__gl gl;
@@ -91,9 +96,9 @@ struct vdi_gles2 {
     int path_opt;
     uint32_t tile_opt;
 
-    /* Bricks of the walk path (built once, when first needed). */
-    vdi__bricks bricks;
-    int have_bricks;
+    /* The walk path's depth index (built once, when first needed). */
+    vdi__slabs slabs;
+    int have_slabs;
 
     /* Capabilities of the context. */
     int desktop, idx32, half, half_linear, highp;
@@ -102,22 +107,20 @@ struct vdi_gles2 {
     GLint max_tex, max_viewport[2];
     uint32_t stride, block_boxes;
 
-    /* The boxes drawn on this context: the pixel grid's supersegments (box
-     * path) or the bricks of the tile grid (walk path). */
+    /* The path of this context: boxes (one per supersegment) or the walk. */
     int walk;
-    uint32_t span, gw, gh;         /* pixels per cell side; cells */
-    const uint64_t *goffsets;
-    const vdi_qsegment *gqs;
-    uint64_t gtotal, glists;
     uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
-    uint32_t brick_bw, brick_bh;   /* walk: brick texture size in blocks of span^2 */
-    vdi__shader_defs defs;         /* walk: tile side, the loop bound of a column */
+    uint32_t slab_h;               /* walk: slab texture rows (VDI__SEG_ROW texels) */
+    uint16_t zmin, zmax;           /* walk: the smallest front, largest back */
+    uint32_t bbox[4];              /* walk: first column, row, last + 1 of the non-empty lists */
+    vdi__shader_defs defs;         /* walk: tile side, loop bounds */
 
     /* GL objects. */
     int released;
     GLuint vbo, ibo, quad;
-    GLuint tex_bricks, tex_segdep, tex_segcol;   /* walk */
+    GLuint tex_tiles, tex_slabs, tex_segdep, tex_segcol;   /* walk */
     box_program box[2], count[2];  /* [new camera orthographic] */
+    walk_program walkp[2], walkcount[2];   /* [new camera orthographic] */
     GLuint resolve, countres;
     GLint resolve_tex, countres_tex;
     GLuint acc_tex, acc_fbo;       /* RGBA16F accumulation target */
@@ -135,11 +138,18 @@ struct vdi_gles2 {
     int32_t vx, vy;
     uint32_t vw, vh;
     GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near, u_far;
+    GLfloat u_ndceye[16], u_eyeq[16], u_tfar;
 
     vdi_gles2_stats st;
 };
 
 /* ---- small helpers ------------------------------------------------------ */
+
+/* The boxes drawn: one per supersegment on the box path, none on the walk. */
+static uint64_t boxes(const vdi_gles2 *r)
+{
+    return r->walk ? 0u : r->total;
+}
 
 static double now_ms(void)
 {
@@ -221,9 +231,7 @@ static GLuint link(vdi_gles2 *r, vdi__shader_id vs_id, vdi__shader_id fs_id,
         } else {
             r->gl.BindAttribLocation(p, ATTR_PIX, "a_pix");
             r->gl.BindAttribLocation(p, ATTR_DEPTH, "a_depth");
-            r->gl.BindAttribLocation(p, ATTR_COL, "a_col");   /* walk: a_brk */
-            r->gl.BindAttribLocation(p, ATTR_COL, "a_brk");
-            r->gl.BindAttribLocation(p, ATTR_RECT, "a_rect");   /* walk */
+            r->gl.BindAttribLocation(p, ATTR_COL, "a_col");
         }
         r->gl.LinkProgram(p);
         r->gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
@@ -252,24 +260,47 @@ static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
     bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
     bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
     bp->u_far = r->gl.GetUniformLocation(bp->prog, "u_far");
-    if (r->walk) {
-        /* what does not change per view: the samplers' units and the
-         * supersegment texture's size */
-        GLint loc;
-        r->gl.UseProgram(bp->prog);
-        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_bricks")) >= 0)
-            r->gl.Uniform1i(loc, UNIT_BRICKS);
-        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_segdep")) >= 0)
-            r->gl.Uniform1i(loc, UNIT_SEGDEP);
-        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_segcol")) >= 0)
-            r->gl.Uniform1i(loc, UNIT_SEGCOL);
-        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_texdim")) >= 0)
-            r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
-                            1.0f / (GLfloat)r->seg_h);
-        if ((loc = r->gl.GetUniformLocation(bp->prog, "u_bdim")) >= 0)
-            r->gl.Uniform2f(loc, 1.0f / (GLfloat)(r->brick_bw * r->span),
-                            1.0f / (GLfloat)(r->brick_bh * r->span));
-    }
+    return 1;
+}
+
+/* The walk program; what does not change per view is set once: the
+ * samplers' units, the textures' sizes, the image and its depth range. */
+static int make_walk_program(vdi_gles2 *r, walk_program *wp, unsigned variant)
+{
+    GLint loc;
+    const vdi__slabs *sl = &r->slabs;
+    wp->prog = link(r, VDI__SH_WALK_VERT, VDI__SH_WALK_FRAG, variant, 1);
+    if (!wp->prog)
+        return 0;
+    wp->u_ndceye = r->gl.GetUniformLocation(wp->prog, "u_ndceye");
+    wp->u_eyeq = r->gl.GetUniformLocation(wp->prog, "u_eyeq");
+    wp->u_geye = r->gl.GetUniformLocation(wp->prog, "u_geye");
+    wp->u_tfar = r->gl.GetUniformLocation(wp->prog, "u_tfar");
+    r->gl.UseProgram(wp->prog);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_tiles")) >= 0)
+        r->gl.Uniform1i(loc, UNIT_TILES);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_slabs")) >= 0)
+        r->gl.Uniform1i(loc, UNIT_SLABS);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_segdep")) >= 0)
+        r->gl.Uniform1i(loc, UNIT_SEGDEP);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_segcol")) >= 0)
+        r->gl.Uniform1i(loc, UNIT_SEGCOL);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_texdim")) >= 0)
+        r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
+                        1.0f / (GLfloat)r->seg_h);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_slabdim")) >= 0)
+        r->gl.Uniform3f(loc, (GLfloat)VDI__SEG_ROW, 1.0f / (GLfloat)VDI__SEG_ROW,
+                        1.0f / (GLfloat)r->slab_h);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_tiledim")) >= 0)
+        r->gl.Uniform2f(loc, 1.0f / (GLfloat)(2u * sl->tiles_x), 1.0f / (GLfloat)sl->tiles_y);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_grid")) >= 0)
+        r->gl.Uniform4f(loc, (GLfloat)r->width, (GLfloat)r->height, (GLfloat)r->h.depth_near,
+                        (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0));
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_bbox")) >= 0)
+        r->gl.Uniform4f(loc, (GLfloat)r->bbox[0], (GLfloat)r->bbox[1], (GLfloat)r->bbox[2],
+                        (GLfloat)r->bbox[3]);
+    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_zrange")) >= 0)
+        r->gl.Uniform2f(loc, (GLfloat)r->zmin, (GLfloat)r->zmax);
     return 1;
 }
 
@@ -321,9 +352,9 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
     uint64_t p, i;
     unsigned c;
     for (p = p0; p < p1; p++) {
-        uint16_t px = (uint16_t)(p % r->gw), py = (uint16_t)(p / r->gw);
-        for (i = r->goffsets[p]; i < r->goffsets[p + 1]; i++) {
-            const vdi_qsegment *q = &r->gqs[i];
+        uint16_t px = (uint16_t)(p % r->width), py = (uint16_t)(p / r->width);
+        for (i = r->offsets[p]; i < r->offsets[p + 1]; i++) {
+            const vdi_qsegment *q = &r->qs[i];
             for (c = 0; c < VDI__VERTICES_PER_BOX; c++) {
                 uint16_t v[4];
                 v[0] = (uint16_t)(px | ((c & 1u) << 15));
@@ -331,17 +362,9 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
                 v[2] = (c & 4u) ? q->back : q->front;
                 v[3] = (c & 4u) ? q->front : q->back;
                 memcpy(out, v, sizeof v);
-                if (r->walk) {
-                    uint16_t blk[2];
-                    blk[0] = (uint16_t)(i % r->brick_bw);
-                    blk[1] = (uint16_t)(i / r->brick_bw);
-                    memcpy(out + 8, blk, sizeof blk);
-                    memcpy(out + 12, r->bricks.rect + 4 * i, 4);
-                } else {
-                    out[8] = q->r;   /* grey: L == r == g == b */
-                    out[9] = r->grey ? q->a : q->g;
-                }
-                if (!r->walk && !r->grey) {
+                out[8] = q->r;   /* grey: L == r == g == b */
+                out[9] = r->grey ? q->a : q->g;
+                if (!r->grey) {
                     out[10] = q->b;
                     out[11] = q->a;
                 }
@@ -353,16 +376,15 @@ static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
 
 static vdi_gles2_result upload_geometry(vdi_gles2 *r)
 {
-    uint64_t vbytes = r->gtotal * VDI__VERTICES_PER_BOX * r->stride;
+    uint64_t vbytes = r->total * VDI__VERTICES_PER_BOX * r->stride;
     uint64_t ibytes = r->index_cap * (r->idx32 ? 4u : 2u);
     uint64_t cap = VDI__STAGING_BOXES, p = 0, done = 0;
     uint8_t *staging;
     vdi_gles2_result res;
-    /* The staging buffer must hold the boxes of the fullest cell (a list,
-     * or a tile's bricks). */
-    for (p = 0; p < r->glists; p++)
-        if (r->goffsets[p + 1] - r->goffsets[p] > cap)
-            cap = r->goffsets[p + 1] - r->goffsets[p];
+    /* The staging buffer must hold the boxes of the fullest list. */
+    for (p = 0; p < r->lists; p++)
+        if (r->offsets[p + 1] - r->offsets[p] > cap)
+            cap = r->offsets[p + 1] - r->offsets[p];
     p = 0;
     if (vbytes > 0x7fffffffu || ibytes > 0x7fffffffu)
         return VDI_GLES2_ERR_LIMIT;   /* GLsizeiptr of a 32-bit device */
@@ -376,10 +398,10 @@ static vdi_gles2_result upload_geometry(vdi_gles2 *r)
         free(staging);
         return res;
     }
-    while (p < r->glists) {
+    while (p < r->lists) {
         uint64_t p1 = p, n = 0;
-        while (p1 < r->glists && n + (r->goffsets[p1 + 1] - r->goffsets[p1]) <= cap) {
-            n += r->goffsets[p1 + 1] - r->goffsets[p1];
+        while (p1 < r->lists && n + (r->offsets[p1 + 1] - r->offsets[p1]) <= cap) {
+            n += r->offsets[p1 + 1] - r->offsets[p1];
             p1++;
         }
         write_vertices(r, p, p1, staging);
@@ -397,14 +419,6 @@ static vdi_gles2_result upload_geometry(vdi_gles2 *r)
     r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
     r->gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(ibytes ? ibytes : 1), NULL,
                      GL_DYNAMIC_DRAW);
-    if ((res = gl_result(r)) != VDI_GLES2_OK)
-        return res;
-    {
-        static const GLfloat tri[6] = { -1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f };
-        r->gl.GenBuffers(1, &r->quad);
-        r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
-        r->gl.BufferData(GL_ARRAY_BUFFER, sizeof tri, tri, GL_STATIC_DRAW);
-    }
     return gl_result(r);
 }
 
@@ -499,7 +513,7 @@ static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t vw, uint32_t vh)
     return gl_result(r);
 }
 
-/* ---- the walk path's bricks and textures ----------------------------------- */
+/* ---- the walk path's index and textures ------------------------------------ */
 
 /* Texels of the supersegment textures: a shared sentinel (texel 0, the
  * list of every empty pixel), then each non-empty list and its sentinel. */
@@ -508,77 +522,65 @@ static uint64_t walk_texels(const vdi_gles2 *r)
     return 1 + r->total + r->nonempty;
 }
 
+/* Rows of a texture of w texels per row holding n texels, or 0 when it
+ * exceeds GL_MAX_TEXTURE_SIZE. */
+static uint32_t texture_rows(const vdi_gles2 *r, uint64_t n, uint32_t w)
+{
+    uint64_t rows = (n + w - 1) / w;
+    return rows > (uint64_t)r->max_tex ? 0u : (uint32_t)(rows ? rows : 1u);
+}
+
 /* Whether this context can run the walk: highp fragments (24-bit texel
  * indices and 16-bit depth codes must be exact), lists of at most 65535
  * (R-0213; a loop index within highp int) and textures within
- * GL_MAX_TEXTURE_SIZE. Sets the supersegment texture size. */
-static int walk_fits(vdi_gles2 *r)
+ * GL_MAX_TEXTURE_SIZE; builds the depth index when first needed and sets
+ * the textures' sizes. */
+static vdi_gles2_result walk_fits(vdi_gles2 *r, int *fits)
 {
-    uint64_t n = walk_texels(r), rows;
+    uint64_t n = walk_texels(r);
     uint32_t w = VDI__SEG_ROW;
-    if (!r->highp || r->max_tex < 1 || r->maxlist > 65535u || n >= (UINT64_C(1) << 24))
-        return 0;
+    *fits = 0;
+    if (!r->highp || r->max_tex < 1 || r->maxlist > 65535u || n >= (UINT64_C(1) << 24) ||
+        r->width + (uint64_t)r->height > 65536u)
+        return VDI_GLES2_OK;
+    if (!r->have_slabs) {
+        if (vdi__slabs_build(r->width, r->height, r->tile_opt, r->offsets, r->qs,
+                             &r->slabs) != 0)
+            return VDI_GLES2_ERR_NOMEM;
+        r->have_slabs = 1;
+    }
     while (w > (uint32_t)r->max_tex)
         w /= 2u;
-    rows = (n + w - 1) / w;
-    if (rows > (uint64_t)r->max_tex)
-        return 0;
+    if (r->slabs.entries >= (UINT64_C(1) << 24) ||
+        2u * r->slabs.tiles_x > (uint32_t)r->max_tex ||
+        r->slabs.tiles_y > (uint32_t)r->max_tex)
+        return VDI_GLES2_OK;
     r->seg_w = w;
-    r->seg_h = (uint32_t)rows;
-    return 1;
-}
-
-/* Whether the brick texture (a block of span x span texels per brick)
- * fits GL_MAX_TEXTURE_SIZE; sets its size. */
-static int bricks_fit(vdi_gles2 *r)
-{
-    uint64_t per_row = (uint64_t)r->max_tex / r->tile_opt, rows;
-    if (per_row == 0)
-        return 0;
-    if (per_row > VDI__SEG_ROW / r->tile_opt)
-        per_row = VDI__SEG_ROW / r->tile_opt;
-    if (per_row > r->bricks.count)
-        per_row = r->bricks.count ? r->bricks.count : 1u;
-    rows = (r->bricks.count + per_row - 1) / per_row;
-    if (rows * r->tile_opt > (uint64_t)r->max_tex || per_row > 65535u || rows > 65535u)
-        return 0;
-    r->brick_bw = (uint32_t)per_row;
-    r->brick_bh = rows ? (uint32_t)rows : 1u;
-    return 1;
+    r->seg_h = texture_rows(r, n, w);
+    r->slab_h = texture_rows(r, r->slabs.entries, w);
+    *fits = r->seg_h && r->slab_h;
+    return VDI_GLES2_OK;
 }
 
 static vdi_gles2_result choose_path(vdi_gles2 *r)
 {
     int walk = 0, sized = r->index_cap != 0;
+    vdi_gles2_result res;
     if (r->path_opt != VDI_GLES2_PATH_BOXES) {
-        walk = walk_fits(r);
-        if (walk && !r->have_bricks) {
-            if (vdi__bricks_build(r->width, r->height, r->tile_opt, r->offsets, r->qs,
-                                  &r->bricks) != 0)
-                return VDI_GLES2_ERR_NOMEM;
-            r->have_bricks = 1;
-        }
-        walk = walk && bricks_fit(r);
+        if ((res = walk_fits(r, &walk)) != VDI_GLES2_OK)
+            return res;
         if (!walk && r->path_opt == VDI_GLES2_PATH_WALK)
             return VDI_GLES2_ERR_UNSUPPORTED;
     }
     if (sized && walk != r->walk)
         sized = 0;   /* a restored context that took the other path */
     r->walk = walk;
-    r->span = walk ? r->tile_opt : 1u;
-    r->gw = vdi__grid_cells(r->width, r->span);
-    r->gh = vdi__grid_cells(r->height, r->span);
-    r->glists = (uint64_t)r->gw * r->gh;
-    r->goffsets = walk ? r->bricks.offsets : r->offsets;
-    r->gqs = walk ? r->bricks.box : r->qs;
-    r->gtotal = walk ? r->bricks.count : r->total;
     r->defs.tile = r->tile_opt;
-    /* the loop bound of a column in a brick: its largest count, or a whole
-     * list where a column reads on to its end */
-    r->defs.maxlist = r->bricks.max_count == VDI__BRICK_OPEN ? r->maxlist
-                      : (r->bricks.max_count ? r->bricks.max_count : 1u);
+    /* a ray crosses at most W + H - 1 column boundaries */
+    r->defs.maxcells = r->width + r->height + 2u;
+    r->defs.maxlist = r->maxlist ? r->maxlist : 1u;
     if (!sized)
-        r->index_cap = r->gtotal * VDI__TYPICAL_INDICES_PER_BOX;
+        r->index_cap = walk ? 0 : r->total * VDI__TYPICAL_INDICES_PER_BOX;
     return VDI_GLES2_OK;
 }
 
@@ -647,18 +649,28 @@ static void put_texel(texel_writer *w, const vdi_qsegment *q)
         flush_texels(w);
 }
 
-/* The walk's textures (shaders/box.frag): per brick a block of span x span
- * texels, each its column's first texel and count (bricks.h); per texel a
- * supersegment's depth codes and colour (grey layout: L, A), each list
- * followed by its sentinel. 4 + 8 (grey: 6) bytes per supersegment, 8 per
- * non-empty list, 4 span^2 per brick. */
+static void put24(uint8_t *o, uint64_t v)
+{
+    o[0] = (uint8_t)(v >> 16);
+    o[1] = (uint8_t)((v >> 8) & 255u);
+    o[2] = (uint8_t)(v & 255u);
+}
+
+/* The walk's textures (shaders/walk.frag): per texel a supersegment's
+ * depth codes and colour (grey layout: L, A), each list followed by its
+ * sentinel; per slab entry (slabs.h) the texel of its first supersegment
+ * (RGB); per tile its first entry, K, zlo and zr (two RGBA texels).
+ * 4 + 4 (grey: 2) bytes per supersegment, 8 (6) per non-empty list, 3 per
+ * slab entry and 8 per tile. */
 static vdi_gles2_result upload_textures(vdi_gles2 *r)
 {
     texel_writer w;
-    const vdi__bricks *bk = &r->bricks;
-    uint32_t span = r->span, tw = r->gw, bw = r->brick_bw * span, bh = r->brick_bh * span;
+    const vdi__slabs *sl = &r->slabs;
+    uint32_t span = sl->span, tw = sl->tiles_x;
+    uint64_t ntiles = (uint64_t)tw * sl->tiles_y;
     uint32_t *lf = (uint32_t *)malloc((size_t)r->lists * sizeof *lf);
-    uint8_t *bt = (uint8_t *)calloc((size_t)bw * bh, 4u);
+    uint8_t *st = (uint8_t *)calloc((size_t)r->seg_w * r->slab_h, 4u);
+    uint8_t *tt = (uint8_t *)calloc((size_t)ntiles, 8u);
     uint64_t p, i, t;
     vdi_gles2_result res;
     w.r = r;
@@ -666,7 +678,7 @@ static vdi_gles2_result upload_textures(vdi_gles2 *r)
     w.base = w.n = 0;
     w.dep = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, 4u);
     w.col = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, w.cb);
-    if (!lf || !bt || !w.dep || !w.col) {
+    if (!lf || !st || !tt || !w.dep || !w.col) {
         res = VDI_GLES2_ERR_NOMEM;
         goto done;
     }
@@ -680,37 +692,48 @@ static vdi_gles2_result upload_textures(vdi_gles2 *r)
     put_texel(&w, NULL);
     for (p = 0; p < r->lists; p++) {
         uint64_t b = r->offsets[p], e = r->offsets[p + 1];
-        lf[p] = (uint32_t)w.n;   /* < 2^24: walk_fits */
+        lf[p] = 0;   /* an empty list: the shared sentinel */
         if (b == e)
             continue;
+        lf[p] = (uint32_t)w.n;   /* < 2^24: walk_fits */
         for (i = b; i < e; i++)
             put_texel(&w, &r->qs[i]);
         put_texel(&w, NULL);
     }
     flush_texels(&w);
-    for (t = 0; t < r->glists; t++) {
-        uint32_t x0 = (uint32_t)(t % tw) * span, y0 = (uint32_t)(t / tw) * span, k;
-        for (i = bk->offsets[t]; i < bk->offsets[t + 1]; i++) {
-            const uint32_t *cols = bk->cols + i * span * span;
-            uint64_t bx = (i % r->brick_bw) * span, by = (i / r->brick_bw) * span;
-            for (k = 0; k < span * span; k++) {
-                uint8_t *o = bt + 4u * ((by + k / span) * bw + bx + k % span);
-                uint32_t n = cols[k] & 255u, first;
-                if (!n)
-                    continue;   /* a count of 0: the texel stays 0 */
-                first = lf[(uint64_t)(y0 + k / span) * r->width + x0 + k % span] + (cols[k] >> 8);
-                o[0] = (uint8_t)(first >> 16);
-                o[1] = (uint8_t)((first >> 8) & 255u);
-                o[2] = (uint8_t)(first & 255u);
-                o[3] = (uint8_t)n;
+    for (t = 0; t < ntiles; t++) {
+        const vdi__slab_tile *tl = &sl->tile[t];
+        uint32_t x0 = (uint32_t)(t % tw) * span, y0 = (uint32_t)(t / tw) * span;
+        uint64_t kk = tl->logk ? (uint64_t)1 << (tl->logk - 1) : 0, e;
+        uint8_t *o = tt + 8u * t;
+        put24(o, tl->base);
+        o[3] = tl->logk;
+        o[4] = (uint8_t)(tl->zlo >> 8);
+        o[5] = (uint8_t)(tl->zlo & 255u);
+        o[6] = (uint8_t)(tl->zr >> 8);
+        o[7] = (uint8_t)(tl->zr & 255u);
+        for (e = 0; e < kk * span * span; e++) {
+            uint32_t c = (uint32_t)(e % ((uint64_t)span * span));
+            uint32_t x = x0 + c % span, y = y0 + c / span;
+            if (x < r->width && y < r->height) {
+                uint64_t q = (uint64_t)y * r->width + x, j = sl->entry[tl->base + e];
+                uint8_t *o4 = st + 4u * (tl->base + e);
+                put24(o4, lf[q] + j);
+                /* a lower bound of the entry's front: 255 for none */
+                o4[3] = 255u;
+                if (r->offsets[q] + j < r->offsets[q + 1])
+                    o4[3] = (uint8_t)(((uint64_t)r->qs[r->offsets[q] + j].front - tl->zlo) * 255u /
+                                      ((uint64_t)tl->zr + 1u));
             }
         }
     }
-    r->tex_bricks = new_texture(r, GL_RGBA, bw, bh, bt);
+    r->tex_slabs = new_texture(r, GL_RGBA, r->seg_w, r->slab_h, st);
+    r->tex_tiles = new_texture(r, GL_RGBA, 2u * tw, sl->tiles_y, tt);
     res = gl_result(r);
 done:
     free(lf);
-    free(bt);
+    free(st);
+    free(tt);
     free(w.dep);
     free(w.col);
     return res;
@@ -725,13 +748,19 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
     int i;
     if ((res = probe(r)) != VDI_GLES2_OK || (res = choose_path(r)) != VDI_GLES2_OK)
         return res;
-    variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) |
-              (r->walk ? VDI__SH_WALK : (r->grey ? VDI__SH_GREY : 0u));
-    r->stride = r->walk ? 16u : (r->grey ? 10u : 12u);
-    for (i = 0; i < 2; i++) {
+    variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) | (r->grey ? VDI__SH_GREY : 0u);
+    r->stride = r->walk ? 0u : (r->grey ? 10u : 12u);
+    for (i = 0; !r->walk && i < 2; i++) {
         unsigned v = variant | (i ? VDI__SH_NEW_ORTHO : 0u);
         if (!make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
             !make_box_program(r, &r->count[i], VDI__SH_COUNT_FRAG, v))
+            return VDI_GLES2_ERR_SHADER;
+    }
+    /* the walk's texture sizes go into its programs' uniforms */
+    for (i = 0; r->walk && i < 2; i++) {
+        unsigned v = (variant & VDI__SH_GEN_ORTHO) | (i ? VDI__SH_NEW_ORTHO : 0u);
+        if (!make_walk_program(r, &r->walkp[i], v) ||
+            !make_walk_program(r, &r->walkcount[i], v | VDI__SH_COUNT_CELLS))
             return VDI_GLES2_ERR_SHADER;
     }
     r->resolve = link(r, VDI__SH_RESOLVE_VERT, VDI__SH_RESOLVE_FRAG, 0, 1);
@@ -740,9 +769,15 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
         return VDI_GLES2_ERR_SHADER;
     r->resolve_tex = r->gl.GetUniformLocation(r->resolve, "u_tex");
     r->countres_tex = r->gl.GetUniformLocation(r->countres, "u_tex");
-    if ((res = upload_geometry(r)) != VDI_GLES2_OK)
-        return res;
-    if (r->walk && (res = upload_textures(r)) != VDI_GLES2_OK)
+    {
+        /* one triangle over the viewport: the resolve passes and the walk */
+        static const GLfloat tri[6] = { -1.0f, -1.0f, 3.0f, -1.0f, -1.0f, 3.0f };
+        r->gl.GenBuffers(1, &r->quad);
+        r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
+        r->gl.BufferData(GL_ARRAY_BUFFER, sizeof tri, tri, GL_STATIC_DRAW);
+    }
+    res = r->walk ? upload_textures(r) : upload_geometry(r);
+    if (res != VDI_GLES2_OK)
         return res;
     return DEBUG_CHECK(r);
 }
@@ -756,8 +791,10 @@ static void delete_gl(vdi_gles2 *r)
         r->gl.DeleteBuffers(1, &r->ibo);
     if (r->quad)
         r->gl.DeleteBuffers(1, &r->quad);
-    if (r->tex_bricks)
-        r->gl.DeleteTextures(1, &r->tex_bricks);
+    if (r->tex_tiles)
+        r->gl.DeleteTextures(1, &r->tex_tiles);
+    if (r->tex_slabs)
+        r->gl.DeleteTextures(1, &r->tex_slabs);
     if (r->tex_segdep)
         r->gl.DeleteTextures(1, &r->tex_segdep);
     if (r->tex_segcol)
@@ -767,6 +804,12 @@ static void delete_gl(vdi_gles2 *r)
             r->gl.DeleteProgram(r->box[i].prog);
         if (r->count[i].prog)
             r->gl.DeleteProgram(r->count[i].prog);
+    }
+    for (i = 0; i < 2; i++) {
+        if (r->walkp[i].prog)
+            r->gl.DeleteProgram(r->walkp[i].prog);
+        if (r->walkcount[i].prog)
+            r->gl.DeleteProgram(r->walkcount[i].prog);
     }
     if (r->resolve)
         r->gl.DeleteProgram(r->resolve);
@@ -778,8 +821,10 @@ static void delete_gl(vdi_gles2 *r)
 static void forget_gl(vdi_gles2 *r)
 {
     r->vbo = r->ibo = r->quad = 0;
-    r->tex_bricks = r->tex_segdep = r->tex_segcol = 0;
+    r->tex_tiles = r->tex_slabs = r->tex_segdep = r->tex_segcol = 0;
     memset(r->box, 0, sizeof r->box);
+    memset(r->walkp, 0, sizeof r->walkp);
+    memset(r->walkcount, 0, sizeof r->walkcount);
     memset(r->count, 0, sizeof r->count);
     r->resolve = r->countres = 0;
     r->acc_tex = r->acc_fbo = 0;
@@ -822,17 +867,17 @@ static vdi_gles2_result size_view(vdi_gles2 *r)
     void *p;
     if ((uint64_t)isz != ib)
         return VDI_GLES2_ERR_LIMIT;
-    r->max_runs = vdi__order_max_runs(r->gtotal, r->glists, r->block_boxes);
+    r->max_runs = vdi__order_max_runs(boxes(r), r->lists, r->block_boxes);
     if (!(p = realloc(r->indices, isz ? isz : 1)))
         return VDI_GLES2_ERR_NOMEM;
     r->indices = p;
     if (!(p = realloc(r->runs, sizeof(vdi__run) * (size_t)r->max_runs)))
         return VDI_GLES2_ERR_NOMEM;
     r->runs = (vdi__run *)p;
-    if (!(p = realloc(r->rows, sizeof(uint32_t) * r->gh)))
+    if (!(p = realloc(r->rows, sizeof(uint32_t) * r->height)))
         return VDI_GLES2_ERR_NOMEM;
     r->rows = (uint32_t *)p;
-    if (!(p = realloc(r->cols, sizeof(uint32_t) * r->gw)))
+    if (!(p = realloc(r->cols, sizeof(uint32_t) * r->width)))
         return VDI_GLES2_ERR_NOMEM;
     r->cols = (uint32_t *)p;
     return VDI_GLES2_OK;
@@ -848,11 +893,27 @@ static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt
     if (r->path_opt < VDI_GLES2_PATH_AUTO || r->path_opt > VDI_GLES2_PATH_WALK ||
         r->tile_opt > VDI__MAX_TILE)
         return VDI_GLES2_ERR_ARG;
+    r->zmin = 65535u;
+    r->zmax = 0;
+    r->bbox[0] = r->width;
+    r->bbox[1] = r->height;
+    r->bbox[2] = r->bbox[3] = 0;
     for (p = 0; p < r->lists; p++) {
-        uint64_t n = r->offsets[p + 1] - r->offsets[p];
+        uint64_t b = r->offsets[p], n = r->offsets[p + 1] - b;
         if (n > r->maxlist)
             r->maxlist = (uint32_t)n;
         r->nonempty += n > 0;
+        if (n) {
+            uint32_t x = (uint32_t)(p % r->width), y = (uint32_t)(p / r->width);
+            r->bbox[0] = x < r->bbox[0] ? x : r->bbox[0];
+            r->bbox[1] = y < r->bbox[1] ? y : r->bbox[1];
+            r->bbox[2] = x + 1u > r->bbox[2] ? x + 1u : r->bbox[2];
+            r->bbox[3] = y + 1u > r->bbox[3] ? y + 1u : r->bbox[3];
+        }
+        if (n && r->qs[b].front < r->zmin)
+            r->zmin = r->qs[b].front;
+        if (n && r->qs[b + n - 1].back > r->zmax)
+            r->zmax = r->qs[b + n - 1].back;
     }
     if (opt && opt->ignore_extensions) {
         size_t n = strlen(opt->ignore_extensions);
@@ -910,7 +971,7 @@ static void free_cpu(vdi_gles2 *r)
     free(r->ignore);
     free(r->offsets);
     free(r->qs);
-    vdi__bricks_free(&r->bricks);
+    vdi__slabs_free(&r->slabs);
     free(r->rows);
     free(r->cols);
     free(r->indices);
@@ -1075,8 +1136,8 @@ static vdi_gles2_result grow_indices(vdi_gles2 *r, uint64_t need)
     size_t bytes;
     void *p;
     vdi_gles2_result res;
-    if (cap > r->gtotal * VDI__MAX_INDICES_PER_BOX)
-        cap = r->gtotal * VDI__MAX_INDICES_PER_BOX;
+    if (cap > r->total * VDI__MAX_INDICES_PER_BOX)
+        cap = r->total * VDI__MAX_INDICES_PER_BOX;
     bytes = (size_t)(cap * (r->idx32 ? 4u : 2u));
     if ((uint64_t)bytes != cap * (r->idx32 ? 4u : 2u) || bytes > 0x7fffffffu)
         return VDI_GLES2_ERR_LIMIT;
@@ -1097,11 +1158,10 @@ static vdi_gles2_result write_order(vdi_gles2 *r)
     double t0 = now_ms(), t1;
     uint64_t need;
     vdi_gles2_result res;
-    vdi__order_axis((int32_t)r->gh, r->key.r0, r->key.reverse, r->rows);
-    vdi__order_axis((int32_t)r->gw, r->key.c0, r->key.reverse, r->cols);
+    vdi__order_axis((int32_t)r->height, r->key.r0, r->key.reverse, r->rows);
+    vdi__order_axis((int32_t)r->width, r->key.c0, r->key.reverse, r->cols);
     for (;;) {
-        need = vdi__order_write(r->width, r->height, r->span, r->goffsets, r->gqs,
-                                r->walk ? r->bricks.rect : NULL, r->rows, r->cols,
+        need = vdi__order_write(r->width, r->height, r->offsets, r->qs, r->rows, r->cols,
                                 &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
                                 r->idx32 ? (uint32_t *)r->indices : NULL, r->index_cap,
                                 r->block_boxes, r->runs, &r->nruns);
@@ -1213,8 +1273,8 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     k[3] = ortho ? 0.0 : 1.0;
     for (i = 0; i < 4; i++)
         r->u_k[i] = (GLfloat)k[i];
-    r->u_grid[0] = (GLfloat)(2.0 * r->span / r->width);    /* per cell */
-    r->u_grid[1] = (GLfloat)(2.0 * r->span / r->height);
+    r->u_grid[0] = (GLfloat)(2.0 / r->width);    /* per pixel */
+    r->u_grid[1] = (GLfloat)(2.0 / r->height);
     r->u_grid[2] = (GLfloat)r->h.depth_near;
     r->u_grid[3] = (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0);
     /* Near plane: NDC z = -1 (the CPU reference starts its rays there);
@@ -1222,11 +1282,30 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
      * (orthographic), the form box.frag scales by. */
     r->u_near = (GLfloat)zn;
     r->u_far = (GLfloat)(ortho ? zf - zn : zf / zn);
-    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->span, r->h.depth_near,
+    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
                     (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
+    {
+        /* the walk's rays (walk.frag): NDC -> the new eye space, that ->
+         * Q, and the ray parameter at the true far plane (NDC z = +1; 0 at
+         * the near plane, z = -1, as in the CPU reference) */
+        double inv[16];
+        if (!vdi_mat4_invert(proj, inv))
+            return VDI_GLES2_ERR_ARG;
+        to_float16(inv, r->u_ndceye);
+        if (!vdi_mat4_invert(m, inv))
+            return VDI_GLES2_ERR_ARG;
+        to_float16(inv, r->u_eyeq);
+        r->u_tfar = (GLfloat)(ortho ? zf - zn : (zf - zn) / zn);
+    }
     r->have_view = 1;
     if ((res = ensure_target(r, width, height)) != VDI_GLES2_OK)
         return res;
+    if (r->walk) {
+        r->st.reordered = 0;
+        r->st.order_ms = 0.0;
+        r->st.upload_ms = 0.0;
+        return VDI_GLES2_OK;   /* no order: each ray composites its own */
+    }
     /* Only the work the view change needs: the order depends on the eye's
      * cell, its side of the generating eye plane and its depth code. */
     if (r->have_key && key.r0 == r->key.r0 && key.c0 == r->key.c0 &&
@@ -1254,15 +1333,31 @@ static void bind_box_program(vdi_gles2 *r, const box_program *bp)
         r->gl.Uniform1f(bp->u_near, r->u_near);
     if (bp->u_far >= 0)
         r->gl.Uniform1f(bp->u_far, r->u_far);
-    if (r->walk) {
-        /* bound per draw: the caller may have changed the units between */
-        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGCOL);
-        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
-        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGDEP);
-        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
-        r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_BRICKS);
-        r->gl.BindTexture(GL_TEXTURE_2D, r->tex_bricks);
-    }
+}
+
+/* The walk: one triangle over the viewport with the walk program wp. */
+static void draw_walk(vdi_gles2 *r, const walk_program *wp)
+{
+    r->gl.UseProgram(wp->prog);
+    r->gl.UniformMatrix4fv(wp->u_ndceye, 1, GL_FALSE, r->u_ndceye);
+    r->gl.UniformMatrix4fv(wp->u_eyeq, 1, GL_FALSE, r->u_eyeq);
+    r->gl.UniformMatrix4fv(wp->u_geye, 1, GL_FALSE, r->u_geye);
+    r->gl.Uniform1f(wp->u_tfar, r->u_tfar);
+    /* bound per draw: the caller may have changed the units between */
+    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGCOL);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
+    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGDEP);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
+    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SLABS);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_slabs);
+    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_TILES);
+    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_tiles);
+    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
+    r->gl.EnableVertexAttribArray(0);
+    r->gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, 0);
+    r->gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    r->gl.DisableVertexAttribArray(0);
+    r->st.draw_calls = 1;
 }
 
 static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
@@ -1272,14 +1367,8 @@ static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
     r->gl.VertexAttribPointer(ATTR_PIX, 2, GL_UNSIGNED_SHORT, GL_FALSE, s, (const void *)base);
     r->gl.VertexAttribPointer(ATTR_DEPTH, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
                               (const void *)(base + 4));
-    if (r->walk) {
-        r->gl.VertexAttribPointer(ATTR_COL, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
-                                  (const void *)(base + 8));
-        r->gl.VertexAttribPointer(ATTR_RECT, 4, GL_UNSIGNED_BYTE, GL_FALSE, s,
-                                  (const void *)(base + 12));
-    } else
-        r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
-                                  (const void *)(base + 8));
+    r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
+                              (const void *)(base + 8));
 }
 
 /* The boxes with the bound program, in the current order. */
@@ -1290,8 +1379,6 @@ static void draw_boxes(vdi_gles2 *r)
     r->gl.EnableVertexAttribArray(ATTR_PIX);
     r->gl.EnableVertexAttribArray(ATTR_DEPTH);
     r->gl.EnableVertexAttribArray(ATTR_COL);
-    if (r->walk)
-        r->gl.EnableVertexAttribArray(ATTR_RECT);
     r->st.draw_calls = 0;
     if (r->nindices == 0) {
         /* nothing */
@@ -1312,7 +1399,6 @@ static void draw_boxes(vdi_gles2 *r)
     r->gl.DisableVertexAttribArray(ATTR_PIX);
     r->gl.DisableVertexAttribArray(ATTR_DEPTH);
     r->gl.DisableVertexAttribArray(ATTR_COL);
-    r->gl.DisableVertexAttribArray(ATTR_RECT);
 }
 
 static void common_state(vdi_gles2 *r)
@@ -1363,8 +1449,12 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
     /* Premultiplied "over", back to front. */
     /* Only back faces are in the index stream: no face culling. */
     r->gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    bind_box_program(r, &r->box[r->new_ortho]);
-    draw_boxes(r);
+    if (r->walk) {
+        draw_walk(r, &r->walkp[r->new_ortho]);
+    } else {
+        bind_box_program(r, &r->box[r->new_ortho]);
+        draw_boxes(r);
+    }
     if (r->acc_fbo) {
         uint32_t calls = r->st.draw_calls;
         r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
@@ -1404,8 +1494,12 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     r->gl.ClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     r->gl.Clear(GL_COLOR_BUFFER_BIT);
     r->gl.BlendFunc(GL_ONE, GL_ONE);
-    bind_box_program(r, &r->count[r->new_ortho]);
-    draw_boxes(r);
+    if (r->walk) {
+        draw_walk(r, &r->walkcount[r->new_ortho]);
+    } else {
+        bind_box_program(r, &r->count[r->new_ortho]);
+        draw_boxes(r);
+    }
     /* Counts (exact up to 2048) into two bytes of an RGBA8 texture. */
     r->gl.GenTextures(1, &tex8);
     r->gl.BindTexture(GL_TEXTURE_2D, tex8);
@@ -1452,15 +1546,15 @@ vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
     if (!r || !st)
         return VDI_GLES2_ERR_ARG;
     *st = r->st;
-    vb = r->gtotal * VDI__VERTICES_PER_BOX * r->stride;
+    vb = boxes(r) * VDI__VERTICES_PER_BOX * r->stride;
     ib = r->index_cap * (r->idx32 ? 4u : 2u);
     if (r->walk)
-        tb = (uint64_t)r->brick_bw * r->brick_bh * r->span * r->span * 4u +
+        tb = (uint64_t)r->seg_w * r->slab_h * 4u + (uint64_t)r->slabs.tiles_x * r->slabs.tiles_y * 8u +
              (uint64_t)r->seg_w * r->seg_h * (4u + (r->grey ? 2u : 4u));
     st->supersegments = r->total;
     st->path = r->walk ? VDI_GLES2_PATH_WALK : VDI_GLES2_PATH_BOXES;
-    st->tile = r->span;
-    st->boxes = r->gtotal;
+    st->tile = r->walk ? r->tile_opt : 1u;
+    st->boxes = boxes(r);
     st->texture_bytes = tb;
     st->gpu_bytes = vb + ib + tb + (uint64_t)r->acc_w * r->acc_h * 8u;
     st->gpu_bytes_per_supersegment = r->total ? (double)(vb + ib + tb) / (double)r->total : 0.0;

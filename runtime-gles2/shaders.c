@@ -8,11 +8,12 @@
 
 static const char *const *const sources[VDI__SH_COUNT] = {
     vdi__src_box_vert, vdi__src_box_frag, vdi__src_count_frag,
-    vdi__src_resolve_vert, vdi__src_resolve_frag, vdi__src_countres_frag
+    vdi__src_resolve_vert, vdi__src_resolve_frag, vdi__src_countres_frag,
+    vdi__src_walk_vert, vdi__src_walk_frag
 };
 static const char *const names[VDI__SH_COUNT] = {
     "box.vert", "box.frag", "count.frag", "resolve.vert", "resolve.frag",
-    "countres.frag"
+    "countres.frag", "walk.vert", "walk.frag"
 };
 
 size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
@@ -30,10 +31,12 @@ size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
         strs[n++] = "#define NEW_ORTHO 1\n";
     if (variant & VDI__SH_GREY)
         strs[n++] = "#define GREY 1\n";
-    if ((variant & VDI__SH_WALK) && defs) {
+    if (variant & VDI__SH_COUNT_CELLS)
+        strs[n++] = "#define COUNT_CELLS 1\n";
+    if ((id == VDI__SH_WALK_VERT || id == VDI__SH_WALK_FRAG) && defs) {
         snprintf(defs->text, sizeof defs->text,
-                 "#define WALK 1\n#define VDI_TILE %u\n#define VDI_MAXLIST %u\n",
-                 defs->tile, defs->maxlist);
+                 "#define VDI_TILE %u\n#define VDI_MAXCELLS %u\n#define VDI_MAXLIST %u\n",
+                 defs->tile, defs->maxcells, defs->maxlist);
         strs[n++] = defs->text;
     }
     for (i = 0; src[i] && n < VDI__SH_MAX_STRINGS; i++)
@@ -43,7 +46,7 @@ size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
 
 int vdi__shader_is_vertex(vdi__shader_id id)
 {
-    return id == VDI__SH_BOX_VERT || id == VDI__SH_RESOLVE_VERT;
+    return id == VDI__SH_BOX_VERT || id == VDI__SH_RESOLVE_VERT || id == VDI__SH_WALK_VERT;
 }
 
 const char *vdi__shader_name(vdi__shader_id id)

@@ -9,16 +9,16 @@ enum {
     VDI__SH_GEN_ORTHO = 1u,   /* generating camera orthographic */
     VDI__SH_NEW_ORTHO = 2u,   /* new camera orthographic */
     VDI__SH_GREY = 4u,        /* L+A layout */
-    VDI__SH_WALK = 8u,        /* the walk path: bricks of tiles (box.vert/frag) */
+    VDI__SH_COUNT_CELLS = 8u, /* walk.frag: counts the columns read instead */
     VDI__SH_VARIANTS = 16u    /* every combination is a valid shader */
 };
 
-/* The numbers a walk variant is compiled with (unused otherwise). */
+/* The numbers the walk shaders are compiled with (unused otherwise). */
 typedef struct vdi__shader_defs {
-    unsigned tile;       /* VDI_TILE: lists per tile side */
-    unsigned maxlist;    /* VDI_MAXLIST: the largest count of a brick column, or
-                          * the longest list where a column reads on (bricks.h) */
-    char text[96];       /* filled by vdi__shader_strings */
+    unsigned tile;       /* VDI_TILE: lists per tile side (slabs.h) */
+    unsigned maxcells;   /* VDI_MAXCELLS: the most columns a ray crosses */
+    unsigned maxlist;    /* VDI_MAXLIST: the longest list */
+    char text[128];      /* filled by vdi__shader_strings */
 } vdi__shader_defs;
 
 typedef enum vdi__shader_id {
@@ -28,12 +28,14 @@ typedef enum vdi__shader_id {
     VDI__SH_RESOLVE_VERT,
     VDI__SH_RESOLVE_FRAG,
     VDI__SH_COUNTRES_FRAG,
+    VDI__SH_WALK_VERT,
+    VDI__SH_WALK_FRAG,
     VDI__SH_COUNT
 } vdi__shader_id;
 
 /* The strings of a shader with its variant: "#version 100", the defines,
  * then the file's lines. Returns the number of strings (at most
- * VDI__SH_MAX_STRINGS) and fills strs; with VDI__SH_WALK one of them is
+ * VDI__SH_MAX_STRINGS) and fills strs; for the walk shaders one of them is
  * defs->text, which must outlive strs. */
 #define VDI__SH_MAX_STRINGS 400
 size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,

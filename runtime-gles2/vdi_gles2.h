@@ -9,10 +9,12 @@
  * front. The back-to-front order of the lists is found per view in O(L)
  * with no comparison sort (a sweep over the generating pixel grid from the
  * projection of the new eye, see order.c). Where the fragment shader has
- * highp floats, the default (options.path) draws one box per brick (a
- * depth range of a tile of lists) instead, whose fragments walk the ray
- * through the tile's frustums with the same exact intersection and
- * correction.
+ * highp floats, the default (options.path) is the walk instead: one
+ * triangle over the viewport, whose fragments each walk their view ray
+ * through the generating pixel columns (the lists' frustums) front to back,
+ * reading the supersegments from textures through a depth index per tile
+ * of lists, with the same exact intersection and correction and no
+ * geometry or order per view.
  *
  * How to use it (the caller owns the context and the framebuffer)
  *   1. Make a GLES2 context current (or desktop GL with
@@ -97,16 +99,17 @@ typedef struct vdi_gles2_options {
      *     the boxes;
      *   VDI_GLES2_PATH_BOXES: one frustum per supersegment (the paper's
      *     method; runs on every ES 2.0 device, mediump included);
-     *   VDI_GLES2_PATH_WALK: one box per brick of a tile of lists (its
-     *     depth range cut where a column holds more than 12 supersegments,
-     *     empty ranges left out), whose fragments walk the ray through the
-     *     tile's pixel columns and composite the supersegments from
-     *     textures, with the same exact intersection
-     *     and correction; needs highp fragment floats, lists of at most
-     *     65535 and textures within GL_MAX_TEXTURE_SIZE
-     *     (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
+     *   VDI_GLES2_PATH_WALK: one triangle over the viewport; each fragment
+     *     walks its ray through the generating pixel columns, skipping
+     *     tiles of lists that are empty or that the ray passes in front of
+     *     or behind, and composites the supersegments from textures (a
+     *     depth index per tile finds where to start reading a column),
+     *     with the same exact intersection and correction; needs highp
+     *     fragment floats, lists of at most 65535, W + H <= 65536 and
+     *     textures within GL_MAX_TEXTURE_SIZE (VDI_GLES2_ERR_UNSUPPORTED
+     *     otherwise). */
     int path;
-    /* Lists per tile side of the walk path (1..64). Default 0: 16. */
+    /* Lists per tile side of the walk's depth index (1..64). Default 0: 8. */
     uint32_t tile;
 } vdi_gles2_options;
 
@@ -164,7 +167,9 @@ vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor);
 
 /* Draws the current view with a counting shader into an internal target
  * and reads it back: fragments produced and pixels (of the drawn size, see
- * vdi_gles2_set_scale) with at least one fragment. For statistics only
+ * vdi_gles2_set_scale) with at least one fragment. On the walk path a
+ * "fragment" is a column that a ray reads supersegments from (a pixel's
+ * count is the number of such columns; at most 2048). For statistics only
  * (slow: a readback). Needs the half-float target
  * (VDI_GLES2_ERR_UNSUPPORTED otherwise). */
 vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
@@ -174,10 +179,10 @@ typedef struct vdi_gles2_stats {
     uint64_t supersegments;     /* of the VDI */
     int path;                   /* VDI_GLES2_PATH_BOXES or _WALK, as chosen */
     uint32_t tile;              /* lists per tile side (walk), else 1 */
-    uint64_t boxes;             /* drawn: supersegments, or the walk's bricks */
+    uint64_t boxes;             /* drawn: supersegments (box path), 0 (walk) */
     uint64_t gpu_bytes;         /* vertex + index + texture + target bytes */
     double gpu_bytes_per_supersegment; /* the same less the target, / supersegments */
-    uint64_t texture_bytes;     /* the walk's brick and supersegment textures */
+    uint64_t texture_bytes;     /* the walk's index and supersegment textures */
     uint32_t vertex_bytes;      /* per vertex (8 vertices per box) */
     int index_bits;             /* 16 or 32 */
     int half_float_target;      /* 1: RGBA16F accumulation, 0: direct or RGBA8 */

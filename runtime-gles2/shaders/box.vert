@@ -3,10 +3,6 @@
 //   GEN_ORTHO  the generating camera is orthographic (else perspective)
 //   NEW_ORTHO  the new camera is orthographic (else perspective)
 //   GREY       L+A layout: a_col is (L, A) and r = g = b = L
-//   WALK       the box is a brick, a depth range of a tile of VDI_TILE x
-//              VDI_TILE lists (the walk path, bricks.h, box.frag); it has
-//              no colour: a_brk, v_col, v_brk and v_aux.x carry what the
-//              walk needs instead
 // Q is the box-column space of the generating camera: Q = (x_c, y_c, d, h)
 // with x_c, y_c its clip coordinates, d the planar eye depth and h the
 // homogeneous coordinate of the world point (1 for points, 0 for
@@ -15,21 +11,14 @@
 // in Q, hence in world space, so interpolated varyings stay exact.
 attribute vec2 a_pix;    // cell x + 32768 cx, cell y + 32768 cy
 attribute vec2 a_depth;  // depth code of this corner, code of the other face
-#ifdef WALK
-attribute vec2 a_brk;    // the brick's block in the brick texture (runtime.c)
-attribute vec4 a_rect;   // its first column, row, last column, row in the tile
-varying vec4 v_brk;      // the texel of its first column; its columns, rows
-#else
 attribute vec4 a_col;    // r, g, b, a as normalized bytes (GREY: L, a)
-#endif
 
 uniform mat4 u_clip;     // Q -> clip space of the new camera
 uniform mat4 u_eye;      // Q -> eye space of the new camera
 uniform mat4 u_geye;     // Q -> eye space of the generating camera
 uniform vec4 u_k;        // Q of the new eye (a point), or of the direction
                          // towards the viewer (orthographic new camera)
-uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6);
-                         // WALK: 2 VDI_TILE / W, 2 VDI_TILE / H, ...
+uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
 uniform float u_near;    // near-plane depth of the new camera
 
 // Box-local constraint values, each divided by the box's own extent so
@@ -37,11 +26,8 @@ uniform float u_near;    // near-plane depth of the new camera
 // sizes) at the eye (K): bounded magnitudes for mediump.
 varying vec3 v_plo, v_phi;   // at the corner: x - x0, y - y0, d - front; x1 - x, ...
 varying vec3 v_klo, v_khi;   // the same at the eye point / eye direction, / lv
-varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0);
-                             // WALK: the brick's first pixel x, y, its front
-                             // code, 1 / max(back - front, 1)
-varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0)
-                             // (WALK: mu / depth step of the box),
+varying vec4 v_col;          // colour, log2(1 - alpha) of a thick box (else 0)
+varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0),
                              // 1 / lv, near / L (ortho: depth - near), lv;
                              // lv = L / mu (ortho: 1 / mu)
 varying vec3 v_pe;           // eye-space position / L (perspective new camera)
@@ -57,20 +43,10 @@ void main()
     float df = u_grid.z + cf * u_grid.w;
     float db = u_grid.z + cb * u_grid.w;
     float dz = u_grid.z + a_depth.x * u_grid.w;
-#ifdef WALK
-    // the brick's rectangle of pixels in its tile
-    vec2 px = u_grid.xy / float(VDI_TILE);
-    vec2 first = cell * float(VDI_TILE) + a_rect.xy;
-    float x0 = -1.0 + first.x * px.x;
-    float x1 = -1.0 + (cell.x * float(VDI_TILE) + a_rect.z + 1.0) * px.x;
-    float y1 = 1.0 - first.y * px.y;
-    float y0 = 1.0 - (cell.y * float(VDI_TILE) + a_rect.w + 1.0) * px.y;
-#else
     float x0 = -1.0 + cell.x * u_grid.x;
     float x1 = x0 + u_grid.x;
     float y1 = 1.0 - cell.y * u_grid.y;
     float y0 = y1 - u_grid.y;
-#endif
     vec2 ext = vec2(x1 - x0, y1 - y0);
     // The corner of the box dilated by VDI_MARGIN of its extent on every
     // axis: the rasterized faces then cover the exact box with a margin of
@@ -140,11 +116,6 @@ void main()
     v_klo = clamp(v_klo, -16384.0, 16384.0);
     v_khi = clamp(v_khi, -16384.0, 16384.0);
 #endif
-#ifdef WALK
-    v_col = vec4(first, cf, 1.0 / max(cb - cf, 1.0));
-    v_brk = vec4(a_brk * float(VDI_TILE) + a_rect.xy, a_rect.zw - a_rect.xy + 1.0);
-    float head = mu / u_grid.w;
-#else
 #ifdef GREY
     vec3 rgb = vec3(a_col.x);
     float alpha = a_col.y;
@@ -165,7 +136,6 @@ void main()
     float thin = max(step(cb, cf), step(1.0, alpha));
     v_col = vec4(rgb, (1.0 - thin) * l2);
     float head = thin * l2;
-#endif
     // 1 / lv scales the fragment's own constraint values into u' units;
     // lv scales the near-plane bound. lv = L / mu is large for a box cut by
     // a near plane far from the eye (near / far = 1 - 1e-6: 2e6), so it is

@@ -16,11 +16,11 @@ int main(int argc, char **argv)
     }
     for (id = 0; id < VDI__SH_COUNT; id++) {
         /* every combination of the variant defines for every shader; the
-         * walk variants with 8 x 8 tiles and lists of up to 64 */
+         * walk shaders with 8 x 8 tiles, rays of up to 1026 columns and lists of up to 65 */
         for (v = 0; v < VDI__SH_VARIANTS; v++) {
             const char *strs[VDI__SH_MAX_STRINGS];
             const char *name = vdi__shader_name((vdi__shader_id)id);
-            vdi__shader_defs defs = { 8u, 65u, { 0 } };
+            vdi__shader_defs defs = { 8u, 1026u, 65u, { 0 } };
             size_t n = vdi__shader_strings((vdi__shader_id)id, v, &defs, strs), i;
             char path[512], base[64];
             const char *dot = strrchr(name, '.');

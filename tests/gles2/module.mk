@@ -9,12 +9,12 @@ $(TBIN)/test_gles2_order: $(OBJ)/tests/gles2/test_gles2_order.o $(GLES2_LIB) $(F
 
 UNIT_TESTS += $(TBIN)/test_gles2_order
 
-# The walk path's bricks (bricks.h), on the CPU.
-$(TBIN)/test_gles2_bricks: $(OBJ)/tests/gles2/test_gles2_bricks.o $(GLES2_LIB) $(FORMAT_LIB)
+# The walk path's depth index (slabs.h), on the CPU.
+$(TBIN)/test_gles2_slabs: $(OBJ)/tests/gles2/test_gles2_slabs.o $(GLES2_LIB) $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(FORMAT_LDLIBS) -lm
 
-UNIT_TESTS += $(TBIN)/test_gles2_bricks
+UNIT_TESTS += $(TBIN)/test_gles2_slabs
 
 # Golden images through the backends of `vdi render` (EGL and OSMesa).
 GLES2_TEST_GL_OBJ := $(OBJ)/samples/vdi/render_gl.o $(OBJ)/samples/vdi/egl_surfaceless.o \

@@ -59,6 +59,28 @@ static inline const float *scene_ref_nearest(const double px[4], const float *re
     return best;
 }
 
+/* 1 when each channel of px is within tol of the range that the
+ * references of pixel i span: the value of a ray moved by less than
+ * SCENE_REF_SHIFT where the image changes fast, but continuously, with the
+ * position (a row of columns crossed at grazing incidence; float32 places
+ * a ray to about 1e-7 W pixels). */
+static inline int scene_ref_between(const double px[4], const float *refs, size_t n, size_t i,
+                                    double tol)
+{
+    int r, k;
+    for (k = 0; k < 4; k++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (r = 0; r < SCENE_REFS; r++) {
+            double v = refs[((size_t)r * n + i) * 4 + k];
+            lo = fmin(lo, v);
+            hi = fmax(hi, v);
+        }
+        if (!(px[k] >= lo - tol && px[k] <= hi + tol))
+            return 0;
+    }
+    return 1;
+}
+
 /* 1 when the references of pixel i differ by more than tol (a tie). */
 static inline int scene_ref_tie(const float *refs, size_t n, size_t i, double tol)
 {

@@ -259,8 +259,8 @@ int main(void)
         if (!w || !pw)
             return 1;
         vdi_gles2_get_stats(w, &st);
-        CHECK(st.path == VDI_GLES2_PATH_WALK && st.tile == 16 && st.texture_bytes > 0 &&
-                  st.boxes < st.supersegments && st.gpu_bytes_per_supersegment < 32.0,
+        CHECK(st.path == VDI_GLES2_PATH_WALK && st.tile == 8 && st.texture_bytes > 0 &&
+                  st.boxes == 0 && st.gpu_bytes_per_supersegment < 32.0,
               "walk stats: path %d, tile %u, %llu boxes, %.1f B/supersegment", st.path,
               st.tile, (unsigned long long)st.boxes, st.gpu_bytes_per_supersegment);
         CHECK(draw(a, &img->h, 0, pa) == VDI_GLES2_OK && draw(w, &img->h, 0, pw) == VDI_GLES2_OK,

@@ -18,8 +18,7 @@
  * Also: every box is drawn exactly once with exactly its back faces
  * (g_f(K) > 0), as their silhouette hexagon when they are one face of each
  * pair (a triangulation of it, checked edge by edge), and the 16-bit runs give the same stream as the 32-bit
- * one with every index inside its block. The same on the coarser grids of
- * the walk path (cells of span x span pixels, a column of bricks per tile). */
+ * one with every index inside its block. */
 #include "order.h"
 
 #include <math.h>
@@ -39,28 +38,23 @@ static double rnd(void)   /* [0, 1) */
 }
 static double rnd_in(double a, double b) { return a + (b - a) * rnd(); }
 
-/* Boxes on a grid of nc x nr cells of span x span pixels of a w x h image
- * (span 1: the box path's lists; span > 1: the walk's tiles, the last row
- * and column reaching beyond the image, each box on a random rectangle of
- * its cell's pixels, as the walk's bricks are). */
+/* Boxes on the pixel grid of a w x h image (nc x nr cells: one list each). */
 typedef struct scene {
-    uint32_t w, h, span, nc, nr;
+    uint32_t w, h, nc, nr;
     int gen_ortho;
     double dnear, step;       /* depth of code 0, depth per code */
     uint64_t *offsets;
     vdi_qsegment *qs;
-    uint8_t *rects;           /* span > 1: 4 per box (order.h), else NULL */
     uint64_t n;
 } scene;
 
-static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_ortho)
+static void make_scene(scene *s, uint32_t w, uint32_t h, int gen_ortho)
 {
     uint64_t p, cells, cap;
     s->w = w;
     s->h = h;
-    s->span = span;
-    s->nc = vdi__grid_cells(w, span);
-    s->nr = vdi__grid_cells(h, span);
+    s->nc = w;
+    s->nr = h;
     cells = (uint64_t)s->nc * s->nr;
     cap = cells * 5 + 1;
     s->gen_ortho = gen_ortho;
@@ -68,7 +62,6 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_
     s->step = 4.0 / 65535.0;
     s->offsets = calloc((size_t)cells + 1, sizeof *s->offsets);
     s->qs = calloc((size_t)cap, sizeof *s->qs);
-    s->rects = span > 1 ? calloc((size_t)cap, 4) : NULL;
     s->n = 0;
     for (p = 0; p < cells; p++) {
         int k, m = cells == 1 ? 4 : (int)(rnd() * 5.0);   /* 0..4 boxes, some lists empty */
@@ -91,16 +84,6 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_
             q->g = (uint8_t)(rnd() * 256);
             q->b = (uint8_t)(rnd() * 256);
             q->a = (uint8_t)(1 + rnd() * 255);
-            if (s->rects) {
-                /* half of them the whole cell, the others a random part */
-                uint8_t *rc = s->rects + 4 * (s->n - 1);
-                int whole = rnd() < 0.5, a0 = (int)(rnd() * span), a1 = (int)(rnd() * span);
-                int b0 = (int)(rnd() * span), b1 = (int)(rnd() * span);
-                rc[0] = (uint8_t)(whole ? 0 : (a0 < a1 ? a0 : a1));
-                rc[2] = (uint8_t)(whole ? (int)span - 1 : (a0 < a1 ? a1 : a0));
-                rc[1] = (uint8_t)(whole ? 0 : (b0 < b1 ? b0 : b1));
-                rc[3] = (uint8_t)(whole ? (int)span - 1 : (b0 < b1 ? b1 : b0));
-            }
         }
     }
     s->offsets[cells] = s->n;
@@ -110,17 +93,10 @@ static void make_scene(scene *s, uint32_t w, uint32_t h, uint32_t span, int gen_
  * functions as shaders/box.vert, undivided). */
 static void constraints(const scene *s, uint64_t p, uint64_t i, const double q[4], double g[6])
 {
-    /* the box's pixel rectangle [px0, px1) x [py0, py1) */
-    double px0 = (double)(p % s->nc) * s->span, py0 = (double)(p / s->nc) * s->span;
-    double px1 = px0 + s->span, py1 = py0 + s->span;
+    /* the box's pixel [px0, px0 + 1) x [py0, py0 + 1) */
+    double px0 = (double)(p % s->nc), py0 = (double)(p / s->nc);
+    double px1 = px0 + 1.0, py1 = py0 + 1.0;
     double x0, x1, y0, y1;
-    if (s->rects) {
-        const uint8_t *rc = s->rects + 4 * i;
-        px1 = px0 + rc[2] + 1.0;
-        py1 = py0 + rc[3] + 1.0;
-        px0 += rc[0];
-        py0 += rc[1];
-    }
     x0 = -1.0 + 2.0 * px0 / s->w;
     x1 = -1.0 + 2.0 * px1 / s->w;
     y1 = 1.0 - 2.0 * py0 / s->h;
@@ -353,14 +329,14 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
 {
     vdi__order_key key;
     uint64_t n, j, nruns = 0, r, m, cap = s->n * VDI__MAX_INDICES_PER_BOX, p, i;
-    vdi__order_plan(k, s->gen_ortho, s->w, s->h, s->span, s->dnear, s->step, &key);
+    vdi__order_plan(k, s->gen_ortho, s->w, s->h, s->dnear, s->step, &key);
     vdi__order_axis((int32_t)s->nr, key.r0, key.reverse, rows_buf);
     vdi__order_axis((int32_t)s->nc, key.c0, key.reverse, cols_buf);
     /* a too small array reports the size it needs */
-    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, s->rects, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          s->n ? 1 : 0, block_boxes, NULL, NULL);
     CHECK(n % 3u == 0, "%s: the size needed is not whole triangles", what);
-    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, s->rects, rows_buf, cols_buf, &key, NULL, idx32,
+    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, NULL, idx32,
                          cap, block_boxes, NULL, NULL);
     for (j = 0; j < s->n; j++) {
         pos[j] = UINT64_MAX;
@@ -407,7 +383,7 @@ static void build_order(const scene *s, const double k[4], uint32_t block_boxes,
                 pos[i] = 0;
         }
     /* 16-bit: the same stream, every index inside its 65536-vertex block */
-    n = vdi__order_write(s->w, s->h, s->span, s->offsets, s->qs, s->rects, rows_buf, cols_buf, &key, idx16, NULL,
+    n = vdi__order_write(s->w, s->h, s->offsets, s->qs, rows_buf, cols_buf, &key, idx16, NULL,
                          cap, block_boxes, runs, &nruns);
     CHECK(nruns <= vdi__order_max_runs(s->n, (uint64_t)s->nc * s->nr, block_boxes),
           "%s: %llu runs exceed the bound", what, (unsigned long long)nruns);
@@ -438,8 +414,8 @@ static void random_target(const scene *s, double q[4])
     do {
         p = (uint64_t)(rnd() * s->nc * s->nr);
     } while (s->offsets[p] == s->offsets[p + 1] && rnd() < 0.9);
-    xn = -1.0 + 2.0 * ((double)(p % s->nc) + rnd()) * s->span / s->w;
-    yn = 1.0 - 2.0 * ((double)(p / s->nc) + rnd()) * s->span / s->h;
+    xn = -1.0 + 2.0 * ((double)(p % s->nc) + rnd()) / s->w;
+    yn = 1.0 - 2.0 * ((double)(p / s->nc) + rnd()) / s->h;
     if (s->offsets[p] != s->offsets[p + 1]) {
         i = s->offsets[p] + (uint64_t)(rnd() * (double)(s->offsets[p + 1] - s->offsets[p]));
         d = s->dnear + (s->qs[i].front + rnd() * (s->qs[i].back - s->qs[i].front)) * s->step;
@@ -472,8 +448,8 @@ static void random_eye(const scene *s, int kind, double k[4])
     case 5: {
         uint64_t i = (uint64_t)(rnd() * (double)s->n);
         d = s->dnear + (rnd() < 0.5 ? s->qs[i].front : s->qs[i].back) * s->step;
-        xn = -1.0 + 2.0 * floor(rnd() * (s->nc + 1)) * s->span / s->w;
-        yn = 1.0 - 2.0 * floor(rnd() * (s->nr + 1)) * s->span / s->h;
+        xn = -1.0 + 2.0 * floor(rnd() * (s->nc + 1)) / s->w;
+        yn = 1.0 - 2.0 * floor(rnd() * (s->nr + 1)) / s->h;
         break;
     }
     default: break;
@@ -499,11 +475,11 @@ static void random_eye(const scene *s, int kind, double k[4])
     k[3] = 1.0;
 }
 
-static int run_scene(uint32_t w, uint32_t h, uint32_t span, int gen_ortho, int poses, int rays)
+static int run_scene(uint32_t w, uint32_t h, int gen_ortho, int poses, int rays)
 {
     scene s;
     int pose, total = 0, multi = 0;
-    make_scene(&s, w, h, span, gen_ortho);
+    make_scene(&s, w, h, gen_ortho);
     hits = calloc((size_t)s.n + 1, sizeof *hits);
     pos = calloc((size_t)s.n + 1, sizeof *pos);
     list_of = NULL;
@@ -542,12 +518,11 @@ static int run_scene(uint32_t w, uint32_t h, uint32_t span, int gen_ortho, int p
             multi += n > 1;
         }
     }
-    printf("%ux%u, cells of %u: %s generating camera: %llu boxes, %d poses, %d rays "
-           "(%d crossing 2+ boxes)\n", w, h, span, gen_ortho ? "orthographic" : "perspective",
+    printf("%ux%u: %s generating camera: %llu boxes, %d poses, %d rays "
+           "(%d crossing 2+ boxes)\n", w, h, gen_ortho ? "orthographic" : "perspective",
            (unsigned long long)s.n, poses, total, multi);
     free(s.offsets);
     free(s.qs);
-    free(s.rects);
     free(hits);
     free(pos);
     free(rows_buf);
@@ -580,13 +555,11 @@ int main(void)
 {
     int multi = 0;
     test_axis();
-    multi += run_scene(9, 7, 1, 0, 350, 60);
-    multi += run_scene(6, 11, 1, 1, 210, 60);
-    multi += run_scene(1, 1, 1, 0, 28, 20);
-    /* the walk's tile grid: cells of 4 and 3 pixels, the last ones
-     * reaching beyond the image */
-    multi += run_scene(30, 22, 4, 0, 210, 60);
-    multi += run_scene(17, 25, 3, 1, 140, 60);
+    multi += run_scene(9, 7, 0, 350, 60);
+    multi += run_scene(6, 11, 1, 210, 60);
+    multi += run_scene(1, 1, 0, 28, 20);
+    multi += run_scene(30, 22, 0, 210, 60);
+    multi += run_scene(17, 25, 1, 140, 60);
     CHECK(multi > 1000, "too few rays crossed several boxes (%d): the test is weak", multi);
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);

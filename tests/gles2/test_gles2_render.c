@@ -145,7 +145,7 @@ static int run_config(const config *c, const char *vdi_name, const unsigned char
         worst_max = fmax(worst_max, mx);
     }
     printf("%-22s %-16s %3d poses: worst PSNR %6.2f dB, worst pixel %5.1f/255, "
-           "%llu boxes, %.1f GPU B/box\n", c->name, vdi_name, poses, worst, worst_max,
+           "%llu supersegments, %.1f GPU B each\n", c->name, vdi_name, poses, worst, worst_max,
            (unsigned long long)li.supersegments,
            li.supersegments ? (double)li.gpu_bytes / (double)li.supersegments : 0.0);
     c->be->close(ctx);

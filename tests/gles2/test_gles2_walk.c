@@ -1,813 +1,519 @@
-/* test_gles2_walk.c — a CPU model of the walk path's fragment math
- * (shaders/box.frag with WALK, its varyings as shaders/box.vert makes them)
- * in float, operation for operation, against the exact composite in double
- * of the supersegments the ray crosses in a brick of a tile (bricks.h: the
- * runtime's bricks, whose column entries the model reads).
+/* test_gles2_walk.c — a CPU model of the walk path (shaders/walk.vert and
+ * walk.frag) in float, operation for operation, on the data the runtime
+ * uploads (the depth index of slabs.h, the supersegment texels with their
+ * sentinels, the uniforms of runtime.c), against the CPU reference
+ * renderer in double (runtime-cpu, the truth of the golden images).
  *
- * Tiles of 8 x 8 lists of the synthetic VDIs of scenes.h (perspective RGBA
- * and orthographic grey generation: gaps, contiguous neighbours, thin and
- * opaque supersegments), random new cameras: perspective at 1.5 to 4 radii,
- * inside the volume (0.3 to 0.8 radii), behind the generating eye, and
- * orthographic; the fragment at a random point of a random supersegment's
- * piece in a random brick of the tile (a silhouette triangle's fragment lies
- * anywhere in the box).
+ * Whole rays: every pixel centre of the synthetic VDIs of scenes.h
+ * (perspective RGBA and orthographic grey generation: gaps, contiguous
+ * neighbours, thin and opaque supersegments) at the 22 golden poses and at
+ * 100 random new cameras per VDI (perspective at 1.5 to 4 radii, inside
+ * the volume at 0.3 to 0.8 radii, behind the generating eye, orthographic),
+ * at tile sides 16, 8, 5 and 1.
  *
- * The exact reference: per supersegment of every list of the tile, the
- * piece of the ray in its frustum cut to the brick's depth range (the six
- * linear constraints of box.vert and the brick's two, in double, closed;
- * ties are of measure zero for random rays),
- * cut at the near and far planes, l / mu with mu = (back - front) / cos of
- * the pixel's generating ray (spec §5.3), kappa = 1 - (1 - alpha)^(l / mu)
- * (log1p form), thin: alpha where the ray crosses its plane, opaque:
- * kappa = 1; composited front to back in the ray's order.
+ * Ties: some pixel rays of the golden poses lie exactly on frustum faces,
+ * edges and corners, which float and double settle differently; a pixel is
+ * held to the nearest of the reference for its ray and for the ray moved
+ * by 1e-5 pixel along +-x and +-y (references.h).
  *
- * Bound: |model - exact| <= 4e-4 per premultiplied channel: the walk stops
- * at opacity 0.99975586 (2.4e-4 of light left, VDI_OPAQUE) and float math
- * adds a few 1e-6; measured values are printed. */
+ * Bound: |model - reference| <= 4e-4 per premultiplied channel: the walk
+ * stops at opacity 0.99975586 (2.4e-4 of light left, VDI_OPAQUE) and float
+ * math adds a few 1e-6; measured values are printed. */
 #include "scenes.h"
 
-#include "bricks.h"
 #include "check.h"
 #include "references.h"
+#include "slabs.h"
 
-#define OPAQUE_AT 0.99975586f
 #define BOUND 4e-4
+#define OPAQUE_AT 0.99975586f
+#define CELL_TOL 1.0e-5f
+#define BIG 1.0e30f
+#define EPS 1.0e-30f
+#define RANDOM_POSES 100
 
-static uint32_t T = 8;   /* lists per tile side */
+/* What the runtime uploads for a tile side: the texels and uniforms. */
+typedef struct gpu {
+    uint32_t W, H, T;
+    uint16_t *dep;          /* per texel: front, back (sentinel: 65535, 0) */
+    float *col;             /* per texel: r, g, b, a / 255 */
+    uint32_t *ent;          /* per slab entry: its texel */
+    float *flb;             /* per slab entry: the A byte (255: none) */
+    vdi__slabs sl;
+    uint32_t maxlist;
+    float grid[4], zrange[2], bbox[4];
+    float geye[16];         /* Q -> generating eye */
+    double qworld[16];      /* Q -> world */
+    int gen_ortho;
+} gpu;
 
-typedef struct varyings {
-    float plo[3], phi[3], klo[3], khi[3], col[4], aux[4], pe[3];
-} varyings;
-
-typedef struct world {
-    const vdi_image *img;
-    int gen_ortho, new_ortho;
-    double qworld[16], qeye[16];  /* Q -> world, Q -> generating eye */
-    double view[16], proj[16];    /* the new camera */
-    double K[4];                  /* the new eye (point) or direction, in Q */
-    double near, far, step;
-    uint32_t tx, ty;              /* the tile's cell */
-    const vdi__bricks *bk;
-    uint64_t brick;               /* the brick drawn */
-    double cf, cb;                /* its codes */
-} world;
-
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-/* Q of a world point (h = 1) or direction (h = 0): runtime.c's K. */
-static void world_to_q(const vdi_header *g, const double x[4], double q[4])
+static void gpu_free(gpu *G)
 {
-    double e[4], c[4];
-    vdi_mat4_transform(g->view, x, e);
-    vdi_mat4_transform(g->proj, e, c);
-    q[0] = c[0];
-    q[1] = c[1];
-    q[2] = -e[2];
-    q[3] = x[3];
+    free(G->dep);
+    free(G->col);
+    free(G->ent);
+    free(G->flb);
+    vdi__slabs_free(&G->sl);
 }
 
-/* The 6 constraints of box.vert at Q, undivided (g >= 0 inside) for the
- * cell rectangle [x0, x1] x [y0, y1] and depths [df, db]. */
-static void gfun(int gen_ortho, double x0, double x1, double y0, double y1, double df, double db,
-                 const double q[4], double g[6])
+/* runtime.c's maps: A (Q -> generating clip), Q -> eye, Q -> world. */
+static void q_maps(const vdi_header *h, int ortho, double qeye[16], double qworld[16])
 {
-    double w = gen_ortho ? q[3] : q[2];
-    g[0] = q[0] - x0 * w;
-    g[1] = q[1] - y0 * w;
-    g[2] = q[2] - df * q[3];
-    g[3] = x1 * w - q[0];
-    g[4] = y1 * w - q[1];
-    g[5] = db * q[3] - q[2];
+    double a[16], pinv[16], vinv[16];
+    memset(a, 0, sizeof a);
+    a[0] = a[5] = 1.0;
+    a[10] = -h->proj[10];
+    a[14] = h->proj[14];
+    if (ortho)
+        a[15] = 1.0;
+    else
+        a[11] = 1.0;
+    vdi_mat4_invert(h->proj, pinv);
+    vdi_mat4_invert(h->view, vinv);
+    vdi_mat4_mul(pinv, a, qeye);
+    vdi_mat4_mul(vinv, qeye, qworld);
 }
 
-/* Clips [*lo, *hi] of the line X(u) = A + u V to the constraints g >= 0
- * (gp = g(A), gv = g(V), as gfun writes them); skip_depth leaves the two
- * depth constraints out. Returns 0 when the line misses them (a violated
- * constraint parallel to it). */
-static int clip_line(const double gp[6], const double gv[6], int skip_depth, double *lo,
-                     double *hi)
+/* upload_textures() of runtime.c, as arrays. Returns 0. */
+static int gpu_init(gpu *G, const vdi_image *img, uint32_t T)
 {
-    int k;
-    for (k = 0; k < 6; k++) {
-        if (skip_depth && (k == 2 || k == 5))
+    const vdi_header *g = &img->h;
+    uint64_t lists = (uint64_t)g->width * g->height, p, i, n = 1, t, nonempty = 0;
+    uint32_t *lf = malloc(sizeof *lf * (size_t)lists);
+    double qeye[16];
+    memset(G, 0, sizeof *G);
+    G->W = g->width;
+    G->H = g->height;
+    G->T = T;
+    G->gen_ortho = g->projection == VDI_ORTHOGRAPHIC;
+    for (p = 0; p < lists; p++)
+        nonempty += img->offsets[p + 1] > img->offsets[p];
+    G->dep = malloc(sizeof *G->dep * 2 * (size_t)(1 + img->count + nonempty));
+    G->col = malloc(sizeof *G->col * 4 * (size_t)(1 + img->count + nonempty));
+    if (!lf || !G->dep || !G->col ||
+        vdi__slabs_build(g->width, g->height, T, img->offsets, img->qseg, &G->sl) != 0)
+        goto fail;
+    G->ent = malloc(sizeof *G->ent * (size_t)(G->sl.entries + 1));
+    G->flb = malloc(sizeof *G->flb * (size_t)(G->sl.entries + 1));
+    if (!G->ent || !G->flb)
+        goto fail;
+    G->dep[0] = 65535;
+    G->dep[1] = 0;
+    G->zrange[0] = 65535.0f;
+    G->zrange[1] = 0.0f;
+    G->bbox[0] = (float)g->width;
+    G->bbox[1] = (float)g->height;
+    G->bbox[2] = G->bbox[3] = 0.0f;
+    for (p = 0; p < lists; p++) {
+        uint64_t b = img->offsets[p], e = img->offsets[p + 1];
+        float x = (float)(p % g->width), y = (float)(p / g->width);
+        lf[p] = 0;
+        if (b == e)
             continue;
-        if (gv[k] > 0.0)
-            *lo = fmax(*lo, -gp[k] / gv[k]);
-        else if (gv[k] < 0.0)
-            *hi = fmin(*hi, -gp[k] / gv[k]);
-        else if (gp[k] < 0.0)
-            return 0;
+        if (e - b > G->maxlist)
+            G->maxlist = (uint32_t)(e - b);
+        G->zrange[0] = fminf(G->zrange[0], img->qseg[b].front);
+        G->zrange[1] = fmaxf(G->zrange[1], img->qseg[e - 1].back);
+        G->bbox[0] = fminf(G->bbox[0], x);
+        G->bbox[1] = fminf(G->bbox[1], y);
+        G->bbox[2] = fmaxf(G->bbox[2], x + 1.0f);
+        G->bbox[3] = fmaxf(G->bbox[3], y + 1.0f);
+        lf[p] = (uint32_t)n;
+        for (i = b; i <= e; i++, n++) {
+            const vdi_qsegment *q = &img->qseg[i < e ? i : b];
+            G->dep[2 * n] = i < e ? q->front : 65535;
+            G->dep[2 * n + 1] = i < e ? q->back : 0;
+            G->col[4 * n] = q->r / 255.0f;
+            G->col[4 * n + 1] = q->g / 255.0f;
+            G->col[4 * n + 2] = q->b / 255.0f;
+            G->col[4 * n + 3] = q->a / 255.0f;
+        }
     }
-    return 1;
+    for (t = 0; t < (uint64_t)G->sl.tiles_x * G->sl.tiles_y; t++) {
+        const vdi__slab_tile *tl = &G->sl.tile[t];
+        uint64_t kk = tl->logk ? (uint64_t)1 << (tl->logk - 1) : 0, e;
+        uint32_t x0 = (uint32_t)(t % G->sl.tiles_x) * T, y0 = (uint32_t)(t / G->sl.tiles_x) * T;
+        for (e = 0; e < kk * T * T; e++) {
+            uint32_t c = (uint32_t)(e % ((uint64_t)T * T)), x = x0 + c % T, y = y0 + c / T;
+            uint64_t q = (uint64_t)y * g->width + x, j = G->sl.entry[tl->base + e];
+            G->ent[tl->base + e] = 0;
+            G->flb[tl->base + e] = 255.0f;
+            if (x >= g->width || y >= g->height)
+                continue;
+            G->ent[tl->base + e] = lf[q] + (uint32_t)j;
+            if (img->offsets[q] + j < img->offsets[q + 1])
+                G->flb[tl->base + e] = (float)(((uint64_t)img->qseg[img->offsets[q] + j].front -
+                                               tl->zlo) * 255u / ((uint64_t)tl->zr + 1u));
+        }
+    }
+    G->grid[0] = (float)g->width;
+    G->grid[1] = (float)g->height;
+    G->grid[2] = (float)g->depth_near;
+    G->grid[3] = (float)((g->depth_far - g->depth_near) / 65535.0);
+    q_maps(g, G->gen_ortho, qeye, G->qworld);
+    for (i = 0; i < 16; i++)
+        G->geye[i] = (float)qeye[i];
+    free(lf);
+    return 0;
+fail:
+    free(lf);
+    gpu_free(G);
+    return -1;
 }
 
-/* The NDC rectangle of W's brick (its rect of pixels in the tile). */
-static void brick_rect(const world *W, double *x0, double *x1, double *y0, double *y1)
+/* GLSL's mat4 * vec4 (column-major). */
+static void mulv(const float *m, const float v[4], float out[4])
 {
-    const vdi_header *g = &W->img->h;
-    const uint8_t *rc = W->bk->rect + 4 * W->brick;
-    *x0 = -1.0 + 2.0 * (W->tx * T + rc[0]) / g->width;
-    *x1 = -1.0 + 2.0 * (W->tx * T + rc[2] + 1.0) / g->width;
-    *y1 = 1.0 - 2.0 * (W->ty * T + rc[1]) / g->height;
-    *y0 = 1.0 - 2.0 * (W->ty * T + rc[3] + 1.0) / g->height;
-}
-
-/* box.vert (WALK) at the fragment point P of the brick. */
-static void vertex(const world *W, const double P[4], varyings *v)
-{
-    const vdi_header *g = &W->img->h;
-    const uint8_t *rc = W->bk->rect + 4 * W->brick;
-    double x0, x1, y0, y1, gx, gy;
-    double df = g->depth_near + W->cf * W->step, db = g->depth_near + W->cb * W->step;
-    double kx, ky;
-    double kz = fmax(db - df, W->step), gp[6], gk[6], dq[4], de[4], icos, mu, lv, lbox = 0.0;
-    double m[16], pe[4], qc[4], ce[4];
     int i;
-    brick_rect(W, &x0, &x1, &y0, &y1);
-    gx = x1 - x0;
-    gy = y1 - y0;
-    kx = gx * (W->gen_ortho ? 1.0 : db);
-    ky = gy * (W->gen_ortho ? 1.0 : db);
-    gfun(W->gen_ortho, x0, x1, y0, y1, df, db, P, gp);
-    gfun(W->gen_ortho, x0, x1, y0, y1, df, db, W->K, gk);
-    dq[0] = W->gen_ortho ? 0.0 : x0 + 0.5 * gx;
-    dq[1] = W->gen_ortho ? 0.0 : y0 + 0.5 * gy;
-    dq[2] = 1.0;
-    dq[3] = 0.0;
-    vdi_mat4_transform(W->qeye, dq, de);
-    icos = sqrt(dot3(de, de));
-    mu = fmax(W->cb - W->cf, 1.0) * W->step * icos;
-    vdi_mat4_mul(W->view, W->qworld, m);
-    vdi_mat4_transform(m, P, pe);
-    if (W->new_ortho) {
-        lv = 1.0 / mu;
-        v->aux[2] = (float)(-pe[2] - W->near);
-        v->pe[0] = v->pe[1] = v->pe[2] = 0.0f;
-    } else {
-        double dm = 0.5 * (df + db);
-        qc[0] = (x0 + 0.5 * gx) * (W->gen_ortho ? 1.0 : dm);
-        qc[1] = (y0 + 0.5 * gy) * (W->gen_ortho ? 1.0 : dm);
-        qc[2] = dm;
-        qc[3] = 1.0;
-        vdi_mat4_transform(m, qc, ce);
-        lbox = fmax(sqrt(dot3(ce, ce)), 1e-30);
-        lv = lbox / mu;
-        v->aux[2] = (float)(W->near / lbox);
-        for (i = 0; i < 3; i++)
-            v->pe[i] = (float)(pe[i] / lbox);
-    }
-    for (i = 0; i < 3; i++) {
-        double kk = i == 0 ? kx : (i == 1 ? ky : kz);
-        v->plo[i] = (float)(gp[i] / kk);
-        v->phi[i] = (float)(gp[3 + i] / kk);
-        v->klo[i] = (float)(gk[i] / kk / lv);
-        v->khi[i] = (float)(gk[3 + i] / kk / lv);
-    }
-    v->col[0] = (float)(W->tx * T + rc[0]);
-    v->col[1] = (float)(W->ty * T + rc[1]);
-    v->col[2] = (float)W->cf;
-    v->col[3] = (float)(1.0 / fmax(W->cb - W->cf, 1.0));
-    v->aux[0] = (float)(mu / W->step);
-    v->aux[1] = (float)(1.0 / lv);
-    v->aux[3] = (float)lv;
+    for (i = 0; i < 4; i++)
+        out[i] = m[i] * v[0] + m[4 + i] * v[1] + m[8 + i] * v[2] + m[12 + i] * v[3];
 }
 
 static float stepf(float edge, float x) { return x < edge ? 0.0f : 1.0f; }
 static float signf(float x) { return x > 0.0f ? 1.0f : (x < 0.0f ? -1.0f : 0.0f); }
-static float minf(float a, float b) { return a < b ? a : b; }
-static float maxf(float a, float b) { return a > b ? a : b; }
+static float clampf(float x, float a, float b) { return x < a ? a : (x > b ? b : x); }
+static float mixf(float a, float b, float t) { return a + (b - a) * t; }
+static float len3(const float *v) { return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-/* box.frag: the slab test of the brick, then walk(), in float. */
-static void fragment(const world *W, const varyings *v, float out[4])
+static void cut(float r[2], float g0, float g1)
 {
-    const vdi_image *img = W->img;
-    const float EPS = 1.0e-30f, BIG = 1.0e30f, TOL = 1.0e-5f, PAR = 1.0e-6f, CELL_TOL = 1.0e-5f;
-    float vlo[3], vhi[3], wlo[3], whi[3], plo[3], phi[3], umax, umin, uhi = BIG, ulo = -BIG;
-    float L0[2], R0[2], L1[2], R1[2], Ls[2], Rs[2], Le[2], Re[2], fs[2], fe[2], stp[2], cell[2];
-    float acc[4] = { 0.0f, 0.0f, 0.0f, 0.0f }, ucur, z0, z1, zpar, iz, fwd, lenv, far_ = 0.0f;
-    static const float clo[3] = { 1.0f, 0.0f, 1.0f };
-    /* the brick's rectangle: its first column and row, its columns, rows */
-    const uint8_t *rc = W->bk->rect + 4 * W->brick;
-    const float nc[2] = { (float)(rc[2] - rc[0] + 1), (float)(rc[3] - rc[1] + 1) };
-    int i, k;
-    far_ = (float)(W->new_ortho ? W->far - W->near : W->far / W->near);
-    for (i = 0; i < 3; i++) {
-        vlo[i] = W->new_ortho ? v->klo[i] : v->klo[i] - v->plo[i] * v->aux[1];
-        vhi[i] = W->new_ortho ? v->khi[i] : v->khi[i] - v->phi[i] * v->aux[1];
-    }
-    if (W->new_ortho) {
-        umax = minf(v->aux[2] * v->aux[3], BIG);
-        umin = maxf((v->aux[2] - far_) * v->aux[3], -BIG);
+    if (g1 > 0.0f)
+        r[0] = fmaxf(r[0], -g0 / g1);
+    else if (g1 < 0.0f)
+        r[1] = fminf(r[1], -g0 / g1);
+    else if (g0 < 0.0f)
+        r[1] = -BIG;
+}
+
+/* walk.frag's crossing(), per axis. */
+static float crossing(float bnd, float tcur, float thi, float stp, float A0, float A1, float w0,
+                      float w1)
+{
+    float ha = stp * (bnd * (w0 + tcur * w1) - (A0 + tcur * A1));
+    float hb = stp * (bnd * (w0 + thi * w1) - (A0 + thi * A1));
+    float past = fabsf(stp) * (1.0f - stepf(EPS, ha));
+    float meets = fabsf(stp) * (1.0f - stepf(EPS, hb)) * (1.0f - past);
+    return past * tcur + meets * (tcur + (thi - tcur) * ha / (meets * (ha - hb) + (1.0f - meets))) +
+           (1.0f - past - meets) * BIG;
+}
+
+/* walk.frag for the fragment whose varyings are qn4, qf4. */
+static void walk(const gpu *G, const float u_eyeq[16], float u_tfar, int new_ortho,
+                 const float en4[4], float out[4])
+{
+    float qn[4], dq[4], W = G->grid[0], H = G->grid[1], w0, w1, A0[2], A1[2], z0, z1;
+    float r[2], acc[4] = { 0, 0, 0, 0 }, tlo, thi, lray, ps[2], pe[2];
+    float stp[2], cell[2], zpar, iz, zmid, fwd, T = (float)G->T, tcur, n4[4], d4[4];
+    int k, a;
+    uint32_t it;
+    for (k = 0; k < 3; k++)
+        n4[k] = en4[k] / en4[3];
+    n4[3] = 1.0f;
+    if (new_ortho) {
+        d4[0] = d4[1] = d4[3] = 0.0f;
+        d4[2] = -1.0f;
+        lray = 1.0f;
     } else {
-        umax = minf((1.0f - v->aux[2] / maxf(-v->pe[2], EPS)) * v->aux[3], BIG);
-        umin = maxf((1.0f - minf(v->aux[2] * far_ / maxf(-v->pe[2], EPS), BIG)) * v->aux[3], -BIG);
+        d4[0] = n4[0];
+        d4[1] = n4[1];
+        d4[2] = n4[2];
+        d4[3] = 0.0f;
+        lray = len3(d4);
     }
-    for (i = 0; i < 3; i++) {
-        float slo, shi, rlo, rhi, nlo, nhi;
-        wlo[i] = vlo[i];
-        whi[i] = vhi[i];
-        slo = (1.0f - stepf(PAR, fabsf(vlo[i]))) * (1.0f - stepf(TOL, fabsf(v->plo[i])));
-        shi = (1.0f - stepf(PAR, fabsf(vhi[i]))) * (1.0f - stepf(TOL, fabsf(v->phi[i])));
-        plo[i] = (1.0f - slo) * v->plo[i] + slo * (2.0f * clo[i] - 1.0f);
-        phi[i] = (1.0f - shi) * v->phi[i] + shi * (1.0f - 2.0f * clo[i]);
-        vlo[i] *= 1.0f - slo;
-        vhi[i] *= 1.0f - shi;
-        rlo = plo[i] / maxf(fabsf(vlo[i]), EPS);
-        rhi = phi[i] / maxf(fabsf(vhi[i]), EPS);
-        nlo = 1.0f - stepf(0.0f, vlo[i]);
-        nhi = 1.0f - stepf(0.0f, vhi[i]);
-        uhi = minf(uhi, minf(rlo + BIG * (1.0f - nlo), rhi + BIG * (1.0f - nhi)));
-        ulo = maxf(ulo, maxf(-rlo - BIG * nlo, -rhi - BIG * nhi));
-    }
-    uhi = minf(uhi, umax);
-    ulo = maxf(ulo, umin);
-    for (i = 0; i < 4; i++)
-        out[i] = 0.0f;
-    if (!(ulo < uhi))
+    mulv(u_eyeq, n4, qn);
+    mulv(u_eyeq, d4, dq);
+    r[0] = 0.0f;
+    r[1] = u_tfar;
+    w0 = G->gen_ortho ? 1.0f : qn[2];
+    w1 = G->gen_ortho ? 0.0f : dq[2];
+    A0[0] = (qn[0] + w0) * (0.5f * W);
+    A0[1] = (w0 - qn[1]) * (0.5f * H);
+    A1[0] = (dq[0] + w1) * (0.5f * W);
+    A1[1] = (w1 - dq[1]) * (0.5f * H);
+    z0 = (qn[2] - G->grid[2]) / G->grid[3];
+    z1 = dq[2] / G->grid[3];
+    cut(r, A0[0] - G->bbox[0] * w0, A1[0] - G->bbox[0] * w1);
+    cut(r, G->bbox[2] * w0 - A0[0], G->bbox[2] * w1 - A1[0]);
+    cut(r, A0[1] - G->bbox[1] * w0, A1[1] - G->bbox[1] * w1);
+    cut(r, G->bbox[3] * w0 - A0[1], G->bbox[3] * w1 - A1[1]);
+    cut(r, z0 - (G->zrange[0] - 1.0f), z1);
+    cut(r, (G->zrange[1] + 1.0f) - z0, -z1);
+    memset(out, 0, 4 * sizeof *out);
+    if (!(r[0] < r[1]))
         return;
-    L0[0] = v->plo[0]; L0[1] = v->phi[1]; R0[0] = v->phi[0]; R0[1] = v->plo[1];
-    L1[0] = wlo[0]; L1[1] = whi[1]; R1[0] = whi[0]; R1[1] = wlo[1];
-    for (i = 0; i < 2; i++) {
-        Ls[i] = L0[i] + uhi * L1[i];
-        Rs[i] = R0[i] + uhi * R1[i];
-        Le[i] = L0[i] + ulo * L1[i];
-        Re[i] = R0[i] + ulo * R1[i];
-        fs[i] = Ls[i] / maxf(Ls[i] + Rs[i], EPS);
-        fe[i] = Le[i] / maxf(Le[i] + Re[i], EPS);
-        stp[i] = signf(fe[i] - fs[i]) * stepf(CELL_TOL, fabsf(fe[i] - fs[i]) * nc[i]);
-        cell[i] = minf(maxf(floorf(fs[i] * nc[i] + CELL_TOL), 0.0f), nc[i] - 1.0f);
+    for (a = 0; a < 2; a++)
+        A0[a] += r[0] * A1[a];
+    w0 += r[0] * w1;
+    z0 += r[0] * z1;
+    tlo = 0.0f;
+    thi = r[1] - r[0];
+    for (a = 0; a < 2; a++) {
+        ps[a] = (A0[a] + tlo * A1[a]) / (w0 + tlo * w1);
+        pe[a] = (A0[a] + thi * A1[a]) / (w0 + thi * w1);
+        stp[a] = signf(pe[a] - ps[a]) * stepf(CELL_TOL, fabsf(pe[a] - ps[a]));
+        cell[a] = clampf(floorf(ps[a] + (stp[a] + (1.0f - fabsf(stp[a]))) * CELL_TOL), 0.0f,
+                         (a ? H : W) - 1.0f);
     }
-    z0 = v->plo[2];
-    z1 = wlo[2];
-    zpar = 1.0f - stepf(PAR, fabsf(z1));
+    zpar = 1.0f - stepf(1.0e-4f, fabsf(z1 * (thi - tlo)));
     iz = 1.0f / (z1 + zpar);
-    fwd = stepf(z1, 0.0f);
-    lenv = W->new_ortho ? 1.0f
-                        : sqrtf(v->pe[0] * v->pe[0] + v->pe[1] * v->pe[1] + v->pe[2] * v->pe[2]);
-    ucur = uhi;
-    for (k = 0; k < 2 * (int)T; k++) {
-        float sb[2], Ga[2], Gb[2], past[2], meets[2], ub[2], un;
-        float pix[2];
-        for (i = 0; i < 2; i++) {
-            float t;
-            sb[i] = (cell[i] + stepf(0.5f, stp[i])) / nc[i];
-            Ga[i] = (1.0f - sb[i]) * (L0[i] + ucur * L1[i]) - sb[i] * (R0[i] + ucur * R1[i]);
-            Gb[i] = (1.0f - sb[i]) * Le[i] - sb[i] * Re[i];
-            past[i] = fabsf(stp[i]) * stepf(0.0f, Ga[i] * stp[i]);
-            meets[i] = fabsf(stp[i]) * stepf(0.0f, Gb[i] * stp[i]) * (1.0f - past[i]);
-            t = Ga[i] / (meets[i] * (Ga[i] - Gb[i]) + (1.0f - meets[i]));
-            ub[i] = past[i] * ucur + meets[i] * (ucur + (ulo - ucur) * t) -
-                    (1.0f - past[i] - meets[i]) * BIG;
+    zmid = z0 + 0.5f * (tlo + thi) * z1;
+    fwd = stepf(0.0f, z1);
+    tcur = tlo;
+    for (it = 0; it < G->W + G->H + 2u; it++) {
+        float tile[2], te[2], tb[2], tx, tn, zt0, zt1, zlo, zr, logk, za, zb, zmin, zmax, kk, slab;
+        const vdi__slab_tile *tl;
+        uint64_t eidx;
+        float n, flb;
+        for (a = 0; a < 2; a++)
+            tile[a] = floorf(cell[a] / T);
+        tl = &G->sl.tile[(uint64_t)tile[1] * G->sl.tiles_x + (uint64_t)tile[0]];
+        logk = tl->logk;
+        zlo = tl->zlo;
+        zr = tl->zr + 1.0f;
+        for (a = 0; a < 2; a++)
+            te[a] = crossing(tile[a] * T + stepf(0.5f, stp[a]) * T, tcur, thi, stp[a], A0[a],
+                             A1[a], w0, w1);
+        tx = fminf(fminf(te[0], te[1]), thi);
+        zt0 = z0 + tcur * z1;
+        zt1 = z0 + tx * z1;
+        if (logk < 0.5f || fmaxf(zt0, zt1) < zlo - 1.0f || fminf(zt0, zt1) > zlo + zr) {
+            if (tx >= thi)
+                break;
+            for (a = 0; a < 2; a++) {
+                float m = stepf(te[a], tx), p = (A0[a] + tx * A1[a]) / (w0 + tx * w1);
+                float inside = clampf(floorf(p), tile[a] * T, tile[a] * T + T - 1.0f);
+                cell[a] = m * (tile[a] * T + stepf(0.5f, stp[a]) * (T + 1.0f) - 1.0f) +
+                          (1.0f - m) * inside;
+            }
+            tcur = tx;
+            if (cell[0] < 0.0f || cell[1] < 0.0f || cell[0] > W - 0.5f || cell[1] > H - 0.5f)
+                break;
+            continue;
         }
-        un = minf(maxf(maxf(ub[0], ub[1]), ulo), ucur);
-        pix[0] = floorf(v->col[0] + 0.5f) + cell[0];
-        pix[1] = floorf(v->col[1] + 0.5f) + cell[1];
-        {
-            uint32_t ent = W->bk->cols[W->brick * T * T + ((uint32_t)cell[1] + rc[1]) * T +
-                                       (uint32_t)cell[0] + rc[0]];
-            uint32_t cnt = ent & 255u;
-            uint64_t p = (uint64_t)pix[1] * img->h.width + (uint64_t)pix[0];
-            uint64_t b = cnt ? img->offsets[p] + (ent >> 8) : 0, e, j;
-            double ndc[4], de[4];
-            float icos, scale, zc, zn, zmax, cc[4] = { 0.0f, 0.0f, 0.0f, 0.0f };
-            /* the column's entries in the brick (the texel of u_bricks);
-             * the sentinel ends an open one */
-            e = !cnt ? 0 : (cnt == VDI__BRICK_OPEN ? img->offsets[p + 1] : b + cnt);
-            ndc[0] = W->gen_ortho ? 0.0 : -1.0 + (pix[0] + 0.5) * 2.0 / img->h.width;
-            ndc[1] = W->gen_ortho ? 0.0 : 1.0 - (pix[1] + 0.5) * 2.0 / img->h.height;
-            ndc[2] = 1.0;
-            ndc[3] = 0.0;
-            vdi_mat4_transform(W->qeye, ndc, de);
-            icos = (float)sqrt(dot3(de, de));
-            scale = lenv * v->aux[0] / icos;
-            zc = z0 + ucur * z1;
-            zn = z0 + un * z1;
-            zmax = maxf(zc, zn) + TOL;
-            for (j = b; j < e; j++) {
-                const vdi_qsegment *q = &img->qseg[j];
-                float code0 = q->front, code1 = q->back, zs0, zs1, uz0, uz1, ua, ub2, inpar;
-                float ca = q->a, l2, thin, crosses, opaque, lmu, ex, kappa, sc[4], c[3];
-                zs0 = (code0 - v->col[2]) * v->col[3];
-                zs1 = (code1 - v->col[2]) * v->col[3];
-                if (zs0 > zmax)
+        for (a = 0; a < 2; a++)
+            tb[a] = crossing(cell[a] + stepf(0.5f, stp[a]), tcur, thi, stp[a], A0[a], A1[a], w0,
+                             w1);
+        tn = fminf(fminf(tb[0], tb[1]), thi);
+        za = z0 + tcur * z1;
+        zb = z0 + tn * z1;
+        zmin = fminf(za, zb);
+        zmax = fmaxf(za, zb) + 1.0f / 64.0f;
+        kk = exp2f(logk - 1.0f);
+        slab = clampf(floorf((zmin - zlo) * kk / zr), 0.0f, kk - 1.0f);
+        eidx = tl->base + (uint64_t)((slab * T + (cell[1] - tile[1] * T)) * T +
+                                     (cell[0] - tile[0] * T));
+        n = (float)G->ent[eidx];
+        flb = zlo + G->flb[eidx] * zr / 255.0f;
+        if (tn > tcur && flb <= zmax) {
+            float icos, scale, cc[4] = { 0, 0, 0, 0 };
+            uint32_t j;
+            if (G->gen_ortho) {
+                icos = len3(G->geye + 8);
+            } else {
+                float nd[4], ge[4];
+                nd[0] = (cell[0] + 0.5f) * 2.0f / W - 1.0f;
+                nd[1] = 1.0f - (cell[1] + 0.5f) * 2.0f / H;
+                nd[2] = 1.0f;
+                nd[3] = 0.0f;
+                mulv(G->geye, nd, ge);
+                icos = len3(ge);
+            }
+            scale = lray / (icos * G->grid[3]);
+            for (j = 0; j < G->maxlist; j++) {
+                uint64_t x = (uint64_t)n + j;
+                float cf = G->dep[2 * x], cb = G->dep[2 * x + 1], uz0, uz1, ua, ub, inpar, ca, l2;
+                float thin, crosses, opaque, len, lmu, e, kappa, sc[4];
+                const float *c = G->col + 4 * x;
+                if (cf > cb || cf > zmax)
                     break;
-                uz0 = (zs0 - z0) * iz;
-                uz1 = (zs1 - z0) * iz;
-                ua = maxf(minf(uz0, uz1), un);
-                ub2 = minf(maxf(uz0, uz1), ucur);
-                inpar = stepf(zs0, z0) * (1.0f - stepf(zs1, z0));
-                ua = ua * (1.0f - zpar) + un * zpar;
-                ub2 = ub2 * (1.0f - zpar) + (un + (ucur - un) * inpar) * zpar;
+                uz0 = (cf - z0) * iz;
+                uz1 = (cb - z0) * iz;
+                ua = fmaxf(fminf(uz0, uz1), tcur);
+                ub = fminf(fmaxf(uz0, uz1), tn);
+                inpar = stepf(cf, zmid) * (1.0f - stepf(cb, zmid));
+                ca = floorf(c[3] * 255.0f + 0.5f);
                 l2 = ca < 0.5f ? 0.0f
                                : (ca > 254.5f ? -24.0f : -exp2f(-12.0f + (ca - 1.0f) * 0.06160064f));
-                thin = stepf(code1, code0);
-                crosses = thin * (1.0f - zpar) * stepf(un, uz0 - EPS) * stepf(uz0, ucur) +
-                          (1.0f - thin) * (zpar > 0.5f ? inpar : 1.0f - stepf(ub2, ua));
+                thin = stepf(cb, cf);
+                crosses = thin * (1.0f - zpar) * stepf(tcur, uz0) * (1.0f - stepf(tn, uz0)) +
+                          (1.0f - thin) * mixf(1.0f - stepf(ub, ua), inpar, zpar);
                 opaque = stepf(254.5f, ca);
-                lmu = minf(maxf(ub2 - ua, 0.0f) * scale / maxf(code1 - code0, 1.0f), 2048.0f);
-                ex = maxf(thin, opaque) * crosses + (1.0f - maxf(thin, opaque)) * lmu;
-                kappa = 1.0f - exp2f(l2 * ex);
-                c[0] = q->r / 255.0f;
-                c[1] = q->g / 255.0f;
-                c[2] = q->b / 255.0f;
-                for (i = 0; i < 3; i++)
-                    sc[i] = c[i] * kappa;
+                len = mixf(fmaxf(ub - ua, 0.0f), (tn - tcur) * inpar, zpar);
+                lmu = fminf(len * scale / fmaxf(cb - cf, 1.0f), 2048.0f);
+                e = fmaxf(thin, opaque) * crosses + (1.0f - fmaxf(thin, opaque)) * lmu;
+                kappa = 1.0f - exp2f(l2 * e);
+                sc[0] = c[0] * kappa;
+                sc[1] = c[1] * kappa;
+                sc[2] = c[2] * kappa;
                 sc[3] = kappa;
-                for (i = 0; i < 4; i++) {
-                    float front_to_back = cc[i] + (1.0f - cc[3]) * sc[i];
-                    float over = sc[i] + (1.0f - kappa) * cc[i];
-                    /* cc[3] is read by the first form before it changes */
-                    sc[i] = fwd * front_to_back + (1.0f - fwd) * over;
-                }
-                for (i = 0; i < 4; i++)
-                    cc[i] = sc[i];
+                for (k = 0; k < 4; k++)
+                    cc[k] = fwd * (cc[k] + (1.0f - cc[3]) * sc[k]) +
+                            (1.0f - fwd) * (sc[k] + (1.0f - kappa) * cc[k]);
             }
-            for (i = 0; i < 4; i++)
-                acc[i] += (1.0f - acc[3]) * cc[i];
-        }
-        if (un <= ulo || acc[3] > OPAQUE_AT)
-            break;
-        for (i = 0; i < 2; i++)
-            cell[i] += stepf(un, ub[i]) * fabsf(stp[i]) * stp[i];
-        ucur = un;
-        if (cell[0] < 0.0f || cell[1] < 0.0f || cell[0] > nc[0] - 0.5f || cell[1] > nc[1] - 0.5f)
-            break;
-    }
-    for (i = 0; i < 4; i++)
-        out[i] = acc[i];
-}
-
-typedef struct piece {
-    double u, l, mu;      /* entry (the larger u: nearer the eye), length, reference length */
-    const vdi_qsegment *q;
-} piece;
-
-/* Ray order: the larger entry u first; at one u a thin supersegment
- * before the piece that starts on its plane (as cpu.c orders them). */
-static int piece_cmp(const void *a, const void *b)
-{
-    const piece *x = a, *y = b;
-    if (x->u != y->u)
-        return x->u < y->u ? 1 : -1;
-    return (x->l != 0.0) - (y->l != 0.0);
-}
-
-/* The exact composite of the tile's supersegments along X(u) = P + u V. */
-static void exact(const world *W, const double P[4], const double V[4], double vlen, piece *pc,
-                  double out[4])
-{
-    const vdi_image *img = W->img;
-    const vdi_header *g = &img->h;
-    double m[16], pe[4], ve[4], umax, umin, C[3] = { 0.0, 0.0, 0.0 }, Tr = 1.0;
-    uint32_t x, y;
-    size_t n = 0, i;
-    vdi_mat4_mul(W->view, W->qworld, m);
-    vdi_mat4_transform(m, P, pe);
-    vdi_mat4_transform(m, V, ve);
-    /* the new eye depth a + u d within [near, far] */
-    {
-        double a = -pe[2], d = -ve[2];
-        double un = (W->near - a) / d, uf = (W->far - a) / d;
-        umax = d < 0 ? un : uf;
-        umin = d < 0 ? uf : un;
-    }
-    for (y = W->ty * T; y < (W->ty + 1) * T && y < g->height; y++)
-        for (x = W->tx * T; x < (W->tx + 1) * T && x < g->width; x++) {
-            uint64_t p = (uint64_t)y * g->width + x, j;
-            double x0 = -1.0 + 2.0 * x / g->width, x1 = -1.0 + 2.0 * (x + 1) / g->width;
-            double y1 = 1.0 - 2.0 * y / g->height, y0 = 1.0 - 2.0 * (y + 1) / g->height;
-            double dq[4], de[4], icos;
-            dq[0] = W->gen_ortho ? 0.0 : 0.5 * (x0 + x1);
-            dq[1] = W->gen_ortho ? 0.0 : 0.5 * (y0 + y1);
-            dq[2] = 1.0;
-            dq[3] = 0.0;
-            vdi_mat4_transform(W->qeye, dq, de);
-            icos = sqrt(dot3(de, de));
-            for (j = img->offsets[p]; j < img->offsets[p + 1]; j++) {
-                const vdi_qsegment *q = &img->qseg[j];
-                double df = g->depth_near + q->front * W->step, db = g->depth_near + q->back * W->step;
-                double gp[6], gv[6], lo = umin, hi = umax, cdf, cdb;
-                int ok;
-                /* the part of it in the brick (mu stays the whole one's) */
-                if (q->front == q->back ? q->front < W->cf || q->front > W->cb
-                                        : q->back <= W->cf || q->front >= W->cb)
-                    continue;
-                cdf = fmax(df, g->depth_near + W->cf * W->step);
-                cdb = fmin(db, g->depth_near + W->cb * W->step);
-                gfun(W->gen_ortho, x0, x1, y0, y1, cdf, cdb, P, gp);
-                gfun(W->gen_ortho, x0, x1, y0, y1, cdf, cdb, V, gv);
-                /* V is a direction (h = 0): its constraint values are g(V);
-                 * a thin one's depth is its plane, below */
-                ok = clip_line(gp, gv, q->front == q->back, &lo, &hi);
-                if (q->front == q->back) {
-                    /* the plane d = front: u where gp[2] + u gv[2] = 0 */
-                    double uc;
-                    if (!ok || gv[2] == 0.0)
-                        continue;
-                    uc = -gp[2] / gv[2];
-                    if (uc < lo || uc > hi)
-                        continue;
-                    pc[n].u = uc;
-                    pc[n].l = 0.0;
-                } else {
-                    if (!ok || !(hi > lo))
-                        continue;
-                    pc[n].u = hi;
-                    pc[n].l = (hi - lo) * vlen;
-                }
-                pc[n].mu = (db - df) * icos;
-                pc[n].q = q;
-                n++;
+            {
+                float ca3 = acc[3];
+                for (k = 0; k < 4; k++)
+                    acc[k] += (1.0f - ca3) * cc[k];
             }
         }
-    qsort(pc, n, sizeof *pc, piece_cmp);
-    for (i = 0; i < n; i++) {
-        const vdi_qsegment *q = pc[i].q;
-        double a = vdi_alpha_decode(q->a), kp;
-        if (pc[i].l == 0.0 || q->a == 255)
-            kp = a;
-        else
-            kp = -expm1(log1p(-a) * pc[i].l / pc[i].mu);
-        C[0] += Tr * kp * q->r / 255.0;
-        C[1] += Tr * kp * q->g / 255.0;
-        C[2] += Tr * kp * q->b / 255.0;
-        Tr *= 1.0 - kp;
+        if (tn >= thi || acc[3] > OPAQUE_AT)
+            break;
+        for (a = 0; a < 2; a++)
+            cell[a] += stepf(tb[a], tn) * stp[a];
+        tcur = tn;
+        if (cell[0] < 0.0f || cell[1] < 0.0f || cell[0] > W - 0.5f || cell[1] > H - 0.5f)
+            break;
     }
-    out[0] = C[0];
-    out[1] = C[1];
-    out[2] = C[2];
-    out[3] = 1.0 - Tr;
+    memcpy(out, acc, sizeof acc);
 }
 
-/* The generating camera's maps of W (Q -> generating eye, Q -> world). */
-static void world_init(world *W, const vdi_image *img, int gen_ortho, const vdi__bricks *bk)
+/* A random new camera of kind 0 (perspective, 1.5 to 4 radii), 1 (inside
+ * the volume, 0.3 to 0.8 radii), 2 (behind the generating eye) or 3
+ * (orthographic), looking at a random point of the volume. */
+static void random_pose(const vdi_header *g, int kind, double view[16], double proj[16])
 {
-    const vdi_header *g = &img->h;
-    double a[16], pinv[16], vinv[16];
-    W->bk = bk;
-    W->img = img;
-    W->gen_ortho = gen_ortho;
-    W->step = (g->depth_far - g->depth_near) / 65535.0;
-    memset(a, 0, sizeof a);   /* Q -> generating clip (runtime.c q_to_clip) */
-    a[0] = a[5] = 1.0;
-    a[10] = -g->proj[10];
-    a[14] = g->proj[14];
-    if (gen_ortho)
-        a[15] = 1.0;
-    else
-        a[11] = 1.0;
-    vdi_mat4_invert(g->proj, pinv);
-    vdi_mat4_invert(g->view, vinv);
-    vdi_mat4_mul(pinv, a, W->qeye);
-    vdi_mat4_mul(vinv, W->qeye, W->qworld);
-}
-
-static double run(vdi_image *img, int trials, int gen_ortho, double *mean_out, int *opaque_out)
-{
-    vdi__bricks bk;
-    const vdi_header *g = &img->h;
-    world W;
-    double worst = 0.0, sum = 0.0, c[3], r = 0.0;
-    piece *pc = malloc(sizeof *pc * (size_t)(img->count + 1));
-    uint32_t ntx = (g->width + T - 1) / T, nty = (g->height + T - 1) / T;
-    int t, done = 0, k, deep = 0;
-    memset(&W, 0, sizeof W);
-    if (vdi__bricks_build(g->width, g->height, T, img->offsets, img->qseg, &bk) != 0) {
-        CHECK(0, "vdi__bricks_build: out of memory");
-        free(pc);
-        return 1.0;
-    }
-    world_init(&W, img, gen_ortho, &bk);
+    double c[3], r = 0.0, eye[3], at[3], geye[3];
+    double th = 6.2831853 * scene_rnd(), ph = 1.2 * (scene_rnd() - 0.5);
+    double dist = kind == 1 ? 0.3 + 0.5 * scene_rnd() : 1.5 + 2.5 * scene_rnd();
+    int k;
     for (k = 0; k < 3; k++) {
         c[k] = 0.5 * (g->bounds_min[k] + g->bounds_max[k]);
         r += 0.25 * (g->bounds_max[k] - g->bounds_min[k]) * (g->bounds_max[k] - g->bounds_min[k]);
     }
     r = sqrt(r);
-    for (t = 0; done < trials && t < trials * 20; t++) {
-        uint32_t px, py;
-        uint64_t p, i, tp;
-        double B[4], Bw[4], eyew[3], P[4], V[4], vlen, exact_out[4];
-        float model[4];
-        varyings v;
-        int kind = t % 4;
-        uint64_t nb;
-        uint32_t ent, f0, f1;
-        /* a random tile with data, a random brick of it */
-        W.tx = (uint32_t)(scene_rnd() * ntx);
-        W.ty = (uint32_t)(scene_rnd() * nty);
-        tp = (uint64_t)W.ty * ntx + W.tx;
-        nb = bk.offsets[tp + 1] - bk.offsets[tp];
-        if (nb == 0)
-            continue;
-        W.brick = bk.offsets[tp] + (uint64_t)(scene_rnd() * (double)nb);
-        W.cf = bk.box[W.brick].front;
-        W.cb = bk.box[W.brick].back;
-        /* a point in a random supersegment of a column of the brick, in
-         * the brick */
-        px = (uint32_t)(scene_rnd() * T);
-        py = (uint32_t)(scene_rnd() * T);
-        ent = bk.cols[W.brick * T * T + py * T + px];
-        px += W.tx * T;
-        py += W.ty * T;
-        if ((ent & 255u) == 0)
-            continue;
-        p = (uint64_t)py * g->width + px;
-        i = img->offsets[p] + (ent >> 8) +
-            (uint64_t)(scene_rnd() * (double)((ent & 255u) == VDI__BRICK_OPEN
-                                                  ? 1u : (ent & 255u)));
-        f0 = img->qseg[i].front > W.cf ? img->qseg[i].front : (uint32_t)W.cf;
-        f1 = img->qseg[i].back < W.cb ? img->qseg[i].back : (uint32_t)W.cb;
-        if (f0 > f1 || (f0 == f1 && img->qseg[i].front != img->qseg[i].back))
-            continue;   /* it only touches the brick */
-        {
-            double xn = -1.0 + 2.0 * (px + scene_rnd()) / g->width;
-            double yn = 1.0 - 2.0 * (py + scene_rnd()) / g->height;
-            double d = g->depth_near + (f0 + scene_rnd() * (f1 - f0)) * W.step;
-            B[0] = xn * (gen_ortho ? 1.0 : d);
-            B[1] = yn * (gen_ortho ? 1.0 : d);
-            B[2] = d;
-            B[3] = 1.0;
-        }
-        vdi_mat4_transform(W.qworld, B, Bw);
+    for (k = 0; k < 3; k++)
+        at[k] = g->bounds_min[k] + scene_rnd() * (g->bounds_max[k] - g->bounds_min[k]);
+    vdi_view_eye(g->view, geye);
+    for (k = 0; k < 3; k++)
+        eye[k] = c[k];
+    eye[0] += dist * r * cos(th) * cos(ph);
+    eye[1] += dist * r * sin(th) * cos(ph);
+    eye[2] += dist * r * sin(ph);
+    if (kind == 2)
         for (k = 0; k < 3; k++)
-            Bw[k] /= Bw[3];
-        Bw[3] = 1.0;
-        /* the new camera */
-        {
-            double th = 6.2831853 * scene_rnd(), ph = 1.2 * (scene_rnd() - 0.5), dist;
-            double geye[3];
-            vdi_view_eye(g->view, geye);
-            dist = kind == 1 ? 0.3 + 0.5 * scene_rnd() : 1.5 + 2.5 * scene_rnd();
-            for (k = 0; k < 3; k++)
-                eyew[k] = c[k];
-            eyew[0] += dist * r * cos(th) * cos(ph);
-            eyew[1] += dist * r * sin(th) * cos(ph);
-            eyew[2] += dist * r * sin(ph);
-            if (kind == 2)   /* behind the generating eye */
-                for (k = 0; k < 3; k++)
-                    eyew[k] = geye[k] + (geye[k] - c[k]) * (0.2 + scene_rnd());
-            vdi_mat4_lookat(eyew, Bw, g->up, W.view);
-        }
-        W.new_ortho = kind == 3;
-        W.near = 0.01 * r;
-        W.far = 20.0 * r;
-        if (W.new_ortho) {
-            double dir[4];
-            vdi_mat4_ortho(-r, r, -r, r, W.near, W.far, W.proj);
-            dir[0] = W.view[2];
-            dir[1] = W.view[6];
-            dir[2] = W.view[10];
-            dir[3] = 0.0;
-            world_to_q(g, dir, W.K);
-            /* V: the unit direction towards the viewer, in Q */
-            for (k = 0; k < 4; k++)
-                V[k] = W.K[k];
-            vlen = 1.0;
-        } else {
-            double ew[4] = { eyew[0], eyew[1], eyew[2], 1.0 };
-            vdi_mat4_perspective(50.0, 1.0, W.near, W.far, W.proj);
-            world_to_q(g, ew, W.K);
-            for (k = 0; k < 4; k++)
-                V[k] = W.K[k] - B[k];
-            vlen = sqrt((ew[0] - Bw[0]) * (ew[0] - Bw[0]) + (ew[1] - Bw[1]) * (ew[1] - Bw[1]) +
-                        (ew[2] - Bw[2]) * (ew[2] - Bw[2]));
-        }
-        for (k = 0; k < 4; k++)
-            P[k] = B[k];
-        vertex(&W, P, &v);
-        fragment(&W, &v, model);
-        exact(&W, P, V, vlen, pc, exact_out);
-        {
-            double e = 0.0;
-            for (k = 0; k < 4; k++)
-                e = fmax(e, fabs((double)model[k] - exact_out[k]));
-            CHECK(e <= BOUND && model[3] == model[3],
-                  "%s gen, kind %d, tile (%u, %u), brick %llu: model %.6f %.6f %.6f %.6f, exact %.6f %.6f "
-                  "%.6f %.6f", gen_ortho ? "ortho" : "persp", kind, W.tx, W.ty,
-                  (unsigned long long)W.brick, model[0],
-                  model[1], model[2], model[3], exact_out[0], exact_out[1], exact_out[2],
-                  exact_out[3]);
-            worst = fmax(worst, e);
-            sum += e;
-            deep += exact_out[3] > 0.5;
-        }
-        done++;
-    }
-    free(pc);
-    vdi__bricks_free(&bk);
-    CHECK(done == trials, "only %d of %d trials found a tile with data", done, trials);
-    *mean_out = done ? sum / done : 0.0;
-    *opaque_out = deep;
-    return worst;
+            eye[k] = geye[k] + (geye[k] - c[k]) * (0.2 + scene_rnd());
+    vdi_mat4_lookat(eye, at, g->up, view);
+    if (kind == 3)
+        vdi_mat4_ortho(-r, r, -r, r, 0.01 * r, 20.0 * r, proj);
+    else
+        vdi_mat4_perspective(50.0, (double)g->width / g->height, 0.01 * r, 20.0 * r, proj);
 }
 
-/* The walk along whole rays, as GL draws it: for the pixel centres of the
- * golden poses (scenes.h), every brick whose dilated box (box.vert's
- * margin) the visible ray meets gets a fragment at the middle of that
- * piece, as the rasterizer gives it one; the fragments composite front to
- * back in the ray's order, and the pixel is compared with the CPU reference
- * renderer (runtime-cpu, the truth of the golden images). The golden poses
- * put some pixel rays exactly on frustum edges and corners (ties: a ray
- * through a column corner, through an opaque edge), which float and double
- * settle differently; so the walk must match the reference for the ray or
- * for the ray moved by 1e-5 pixel along x or y (scene_references), the
- * error of a pixel being the smallest of those five. Returns the worst
- * error; *n_out counts the pixels with data, *ties those where the five
- * references differ. */
-static double pose_rays(vdi_image *img, int gen_ortho, long *n_out, long *ties)
+/* The model's image of one view against the CPU references (refs, made
+ * for it); returns the worst pixel error, counts pixels with data and
+ * ties. */
+static double view_error(const gpu *G, const double view[16], const double proj[16],
+                         const float *refs, const char *what, int pose, long *n, long *ties,
+                         long *between)
 {
-    const vdi_header *g = &img->h;
-    uint32_t w = g->width, h = g->height, ntx = (w + T - 1) / T, nty = (h + T - 1) / T;
-    vdi__bricks bk;
-    vdi_cpu_options co;
-    vdi_cpu_renderer *cr = NULL;
-    world W;
-    double worst = 0.0;
-    float *ref = malloc(sizeof *ref * 4 * (size_t)w * h * SCENE_REFS), *frag = NULL;
-    double *fu = NULL;
-    uint64_t cap = 0;
-    int pose, k, m;
-    long n = 0, nt = 0;
-    memset(&W, 0, sizeof W);
-    memset(&co, 0, sizeof co);
-    co.use_quantized = 1;
-    if (!ref || vdi__bricks_build(w, h, T, img->offsets, img->qseg, &bk) != 0) {
-        CHECK(0, "pose rays: out of memory");
-        free(ref);
-        return 1.0;
+    double m[16], minv[16], pinv[16], worst = 0.0, zn, zf;
+    float u_eyeq[16], u_ndceye[16], u_tfar;
+    uint32_t w = G->W, h = G->H, px, py;
+    int k, new_ortho = proj[15] == 1.0;
+    vdi_mat4_mul(view, G->qworld, m);
+    vdi_mat4_invert(m, minv);
+    vdi_mat4_invert(proj, pinv);
+    for (k = 0; k < 16; k++) {
+        u_eyeq[k] = (float)minv[k];
+        u_ndceye[k] = (float)pinv[k];
     }
-    cap = bk.count + 1;
-    frag = malloc(sizeof *frag * 4 * (size_t)cap);
-    fu = malloc(sizeof *fu * (size_t)cap);
-    if (!frag || !fu || vdi_cpu_create(img, &co, &cr) != VDI_CPU_OK) {
-        CHECK(0, "pose rays: out of memory");
-        goto done;
-    }
-    world_init(&W, img, gen_ortho, &bk);
-    for (pose = 0; pose < SCENE_POSES; pose++) {
-        double pv[16], inv[16], eyew[3];
-        uint32_t px, py;
-        const char *name = scene_pose(g, pose, w, h, W.view, W.proj);
-        if (scene_references(cr, W.view, W.proj, w, h, ref) != 0) {
-            CHECK(0, "pose %d: the CPU reference failed", pose);
-            continue;
-        }
-        W.new_ortho = W.proj[15] == 1.0;
-        /* near and far from the projection (vdi_mat4_perspective, _ortho) */
-        if (W.new_ortho) {
-            W.near = (W.proj[14] + 1.0) / W.proj[10];
-            W.far = (W.proj[14] - 1.0) / W.proj[10];
-        } else {
-            W.near = W.proj[14] / (W.proj[10] - 1.0);
-            W.far = W.proj[14] / (W.proj[10] + 1.0);
-        }
-        vdi_mat4_mul(W.proj, W.view, pv);
-        vdi_mat4_invert(pv, inv);
-        vdi_view_eye(W.view, eyew);
-        if (W.new_ortho) {
-            double dir[4];
-            dir[0] = W.view[2];
-            dir[1] = W.view[6];
-            dir[2] = W.view[10];
-            dir[3] = 0.0;
-            world_to_q(g, dir, W.K);
-        } else {
-            double ew[4];
-            ew[0] = eyew[0];
-            ew[1] = eyew[1];
-            ew[2] = eyew[2];
-            ew[3] = 1.0;
-            world_to_q(g, ew, W.K);
-        }
-        for (py = 0; py < h; py++)
-            for (px = 0; px < w; px++) {
-                double ndc[4], Xw[4], Xq[4], V[4], xe[4], un, uf, e, acc[4] = { 0, 0, 0, 0 };
-                uint64_t t, i, nf = 0, f;
-                size_t pix = (size_t)py * w + px;
-                const float *R = ref + 4 * pix;
-                ndc[0] = -1.0 + (px + 0.5) * 2.0 / w;
-                ndc[1] = 1.0 - (py + 0.5) * 2.0 / h;
-                ndc[2] = 0.0;
-                ndc[3] = 1.0;
-                vdi_mat4_transform(inv, ndc, Xw);
-                for (k = 0; k < 3; k++)
-                    Xw[k] /= Xw[3];
-                Xw[3] = 1.0;
-                world_to_q(g, Xw, Xq);
-                for (k = 0; k < 4; k++)
-                    V[k] = W.new_ortho ? W.K[k] : W.K[k] - Xq[k];
-                /* the visible ray X(u) = Xq + u V: eye depth a (1 - u)
-                 * (perspective) or a - u (orthographic) in [near, far] */
-                vdi_mat4_transform(W.view, Xw, xe);
-                un = W.new_ortho ? -xe[2] - W.near : 1.0 - W.near / -xe[2];
-                uf = W.new_ortho ? -xe[2] - W.far : 1.0 - W.far / -xe[2];
-                for (t = 0; t < (uint64_t)ntx * nty; t++)
-                    for (i = bk.offsets[t]; i < bk.offsets[t + 1]; i++) {
-                        double gp[6], gv[6], lo = uf, hi = un;
-                        double x0, x1, y0, y1, df, db, dm, P[4], key;
-                        int ok = 0;
-                        varyings v;
-                        W.tx = (uint32_t)(t % ntx);
-                        W.ty = (uint32_t)(t / ntx);
-                        W.brick = i;
-                        W.cf = bk.box[i].front;
-                        W.cb = bk.box[i].back;
-                        /* the exact box's piece orders the fragments along the
-                         * ray (as order.c's order does); box.vert's dilated box
-                         * (VDI_MARGIN = 1/64) decides which bricks get one */
-                        key = -1e300;
-                        for (m = 0; m < 2; m++) {
-                            double mg = m ? 1.0 / 64.0 : 0.0, ex, ey;
-                            brick_rect(&W, &x0, &x1, &y0, &y1);
-                            ex = mg * (x1 - x0);
-                            ey = mg * (y1 - y0);
-                            x0 -= ex;
-                            x1 += ex;
-                            y1 += ey;
-                            y0 -= ey;
-                            dm = mg * fmax(W.cb - W.cf, 1.0);
-                            df = g->depth_near + (W.cf - dm) * W.step;
-                            db = g->depth_near + (W.cb + dm) * W.step;
-                            gfun(gen_ortho, x0, x1, y0, y1, df, db, Xq, gp);
-                            gfun(gen_ortho, x0, x1, y0, y1, df, db, V, gv);
-                            lo = uf;
-                            hi = un;
-                            ok = clip_line(gp, gv, 0, &lo, &hi);
-                            if (m == 0 && ok && hi > lo)
-                                key = hi;
-                        }
-                        if (!ok || !(hi > lo))
-                            continue;
-                        for (k = 0; k < 4; k++)
-                            P[k] = Xq[k] + 0.5 * (lo + hi) * V[k];
-                        vertex(&W, P, &v);
-                        fragment(&W, &v, frag + 4 * nf);
-                        fu[nf++] = key > -1e300 ? key : 0.5 * (lo + hi);
-                    }
-                /* front to back: the largest u (nearest the eye) first */
-                while (nf) {
-                    uint64_t best = 0;
-                    for (f = 1; f < nf; f++)
-                        if (fu[f] > fu[best])
-                            best = f;
-                    for (k = 0; k < 4; k++)
-                        acc[k] += (1.0 - acc[3]) * frag[4 * best + (uint64_t)k];
-                    fu[best] = fu[nf - 1];
-                    memcpy(frag + 4 * best, frag + 4 * (nf - 1), 4 * sizeof *frag);
-                    nf--;
-                }
-                (void)scene_ref_nearest(acc, ref, (size_t)w * h, pix, &e);
-                nt += scene_ref_tie(ref, (size_t)w * h, pix, BOUND);
-                CHECK(e <= BOUND && acc[3] == acc[3],
-                      "tile %u, pose %d (%s), pixel (%u, %u): walk %.6f %.6f %.6f %.6f, "
-                      "runtime-cpu %.6f %.6f %.6f %.6f", T, pose, name, px, py, acc[0], acc[1],
-                      acc[2], acc[3], R[0], R[1], R[2], R[3]);
-                worst = fmax(worst, e);
-                n += R[3] > 0.0f;
+    /* runtime.c: near and far from the projection */
+    zn = new_ortho ? (proj[14] + 1.0) / proj[10] : proj[14] / (proj[10] - 1.0);
+    zf = new_ortho ? (proj[14] - 1.0) / proj[10] : proj[14] / (proj[10] + 1.0);
+    u_tfar = (float)(new_ortho ? zf - zn : (zf - zn) / zn);
+    for (py = 0; py < h; py++)
+        for (px = 0; px < w; px++) {
+            /* walk.vert at the pixel centre (GL's pixel rows run bottom up;
+             * NDC y of row py from the top is 1 - (py + 0.5) 2 / h) */
+            float nn[4], en[4], out[4];
+            double px4[4], e;
+            size_t pix = (size_t)py * w + px;
+            nn[0] = -1.0f + (px + 0.5f) * 2.0f / w;
+            nn[1] = 1.0f - (py + 0.5f) * 2.0f / h;
+            nn[2] = -1.0f;
+            nn[3] = 1.0f;
+            mulv(u_ndceye, nn, en);
+            walk(G, u_eyeq, u_tfar, new_ortho, en, out);
+            for (k = 0; k < 4; k++)
+                px4[k] = out[k];
+            (void)scene_ref_nearest(px4, refs, (size_t)w * h, pix, &e);
+            *ties += scene_ref_tie(refs, (size_t)w * h, pix, BOUND);
+            if (e > BOUND && scene_ref_between(px4, refs, (size_t)w * h, pix, BOUND)) {
+                (*between)++;
+                e = 0.0;
             }
-    }
-done:
-    vdi_cpu_destroy(cr);
-    free(ref);
-    free(frag);
-    free(fu);
-    vdi__bricks_free(&bk);
-    *n_out = n;
-    *ties = nt;
+            CHECK(e <= BOUND && out[3] == out[3],
+                  "tile %u, %s %d, pixel (%u, %u): walk %.6f %.6f %.6f %.6f, runtime-cpu "
+                  "%.6f %.6f %.6f %.6f", G->T, what, pose, px, py, out[0], out[1], out[2], out[3],
+                  refs[4 * pix], refs[4 * pix + 1], refs[4 * pix + 2], refs[4 * pix + 3]);
+            worst = fmax(worst, e);
+            *n += refs[4 * pix + 3] > 0.0f;
+        }
     return worst;
 }
 
 int main(void)
 {
-    vdi_image *rgba = scene_synthetic(64, 48, 0, 0), *grey = scene_synthetic(48, 40, 1, 1);
-    double mean, w1, w2;
-    int deep1, deep2;
-    if (!rgba || !grey)
+    vdi_image *imgs[2];
+    static const uint32_t tiles[4] = { 16, 8, 5, 1 };
+    int s;
+    imgs[0] = scene_synthetic(64, 48, 0, 0);
+    imgs[1] = scene_synthetic(48, 40, 1, 1);
+    if (!imgs[0] || !imgs[1])
         return 1;
-    w1 = run(rgba, 20000, 0, &mean, &deep1);
-    printf("walk model, perspective generation: 20000 fragments, max error %.3g, mean %.3g "
-           "(%d with opacity > 0.5)\n", w1, mean, deep1);
-    w2 = run(grey, 20000, 1, &mean, &deep2);
-    printf("walk model, orthographic generation: 20000 fragments, max error %.3g, mean %.3g "
-           "(%d with opacity > 0.5)\n", w2, mean, deep2);
-    CHECK(deep1 > 2000 && deep2 > 2000, "too few fragments crossed opaque parts: the test is weak");
-    {
-        static const uint32_t tiles[4] = { 16, 8, 5, 1 };
-        int i;
-        for (i = 0; i < 4; i++) {
-            long n1, n2, t1, t2;
-            double r1, r2;
-            T = tiles[i];
-            r1 = pose_rays(rgba, 0, &n1, &t1);
-            r2 = pose_rays(grey, 1, &n2, &t2);
-            printf("walk model, whole rays of the %d golden poses, tile %u: %ld + %ld pixels "
-                   "(%ld + %ld ties), max error %.3g / %.3g against runtime-cpu (bound %g)\n",
-                   SCENE_POSES, T, n1, n2, t1, t2, r1, r2, BOUND);
+    for (s = 0; s < 2; s++) {
+        const vdi_header *g = &imgs[s]->h;
+        uint32_t w = g->width, h = g->height;
+        int npose = SCENE_POSES + RANDOM_POSES, pose, i;
+        float *refs = malloc(sizeof *refs * 4 * (size_t)w * h * SCENE_REFS * (size_t)npose);
+        double (*views)[2][16] = malloc(sizeof *views * (size_t)npose);
+        vdi_cpu_options co;
+        vdi_cpu_renderer *cr = NULL;
+        memset(&co, 0, sizeof co);
+        co.use_quantized = 1;
+        if (!refs || !views || vdi_cpu_create(imgs[s], &co, &cr) != VDI_CPU_OK) {
+            CHECK(0, "out of memory");
+            return 1;
         }
-        T = 8;
+        for (pose = 0; pose < npose; pose++) {
+            if (pose < SCENE_POSES)
+                (void)scene_pose(g, pose, w, h, views[pose][0], views[pose][1]);
+            else
+                random_pose(g, (pose - SCENE_POSES) % 4, views[pose][0], views[pose][1]);
+            CHECK(scene_references(cr, views[pose][0], views[pose][1], w, h,
+                                   refs + (size_t)pose * 4 * w * h * SCENE_REFS) == 0,
+                  "pose %d: the CPU reference failed", pose);
+        }
+        for (i = 0; i < 4; i++) {
+            gpu G;
+            long n[2] = { 0, 0 }, t[2] = { 0, 0 }, b[2] = { 0, 0 };
+            double worst[2] = { 0.0, 0.0 };
+            if (gpu_init(&G, imgs[s], tiles[i]) != 0) {
+                CHECK(0, "out of memory");
+                continue;
+            }
+            for (pose = 0; pose < npose; pose++) {
+                int rnd = pose >= SCENE_POSES;
+                double e = view_error(&G, views[pose][0], views[pose][1],
+                                      refs + (size_t)pose * 4 * w * h * SCENE_REFS,
+                                      rnd ? "random pose" : "golden pose", pose, &n[rnd], &t[rnd],
+                                      &b[rnd]);
+                worst[rnd] = fmax(worst[rnd], e);
+            }
+            printf("walk model, %s generation, tile %2u: golden poses %ld pixels (%ld ties, %ld "
+                   "between), max error %.3g; %d random poses %ld pixels (%ld ties, %ld between), "
+                   "max error %.3g (bound %g)\n", s ? "orthographic grey" : "perspective RGBA",
+                   tiles[i], n[0], t[0], b[0], worst[0], RANDOM_POSES, n[1], t[1], b[1], worst[1],
+                   BOUND);
+            CHECK(n[0] > 1000 && n[1] > 1000, "too few pixels with data: the test is weak");
+            gpu_free(&G);
+        }
+        vdi_cpu_destroy(cr);
+        free(refs);
+        free(views);
     }
-    vdi_image_destroy(rgba);
-    vdi_image_destroy(grey);
+    vdi_image_destroy(imgs[0]);
+    vdi_image_destroy(imgs[1]);
     if (failures) {
         fprintf(stderr, "%d checks failed\n", failures);
         return 1;
