@@ -110,7 +110,7 @@ struct vdi_gles2 {
     /* The path of this context: boxes (one per supersegment) or the walk. */
     int walk;
     uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
-    uint32_t slab_h;               /* walk: slab texture rows (VDI__SEG_ROW texels) */
+    uint32_t slab_h;               /* walk: slab entry texture rows (of seg_w texels) */
     uint16_t zmin, zmax;           /* walk: the smallest front, largest back */
     uint32_t bbox[4];              /* walk: first column, row, last + 1 of the non-empty lists */
     vdi__shader_defs defs;         /* walk: tile side, loop bounds */
@@ -289,7 +289,7 @@ static int make_walk_program(vdi_gles2 *r, walk_program *wp, unsigned variant)
         r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
                         1.0f / (GLfloat)r->seg_h);
     if ((loc = r->gl.GetUniformLocation(wp->prog, "u_slabdim")) >= 0)
-        r->gl.Uniform3f(loc, (GLfloat)VDI__SEG_ROW, 1.0f / (GLfloat)VDI__SEG_ROW,
+        r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
                         1.0f / (GLfloat)r->slab_h);
     if ((loc = r->gl.GetUniformLocation(wp->prog, "u_tiledim")) >= 0)
         r->gl.Uniform2f(loc, 1.0f / (GLfloat)(2u * sl->tiles_x), 1.0f / (GLfloat)sl->tiles_y);
