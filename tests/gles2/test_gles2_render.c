@@ -4,11 +4,11 @@
  * (samples/vdi/render_gl.c), at 22 poses per VDI (scenes.h: orbits, a
  * sphere of eyes, behind the generating eye, in its eye plane, inside the
  * volume, orthographic, grazing, far): PSNR >= 45 dB over premultiplied
- * RGBA and no NaN, on both index paths (32-bit, and 16-bit batches by
- * ignoring GL_OES_element_index_uint) and both targets (RGBA16F, and RGBA8
- * by ignoring GL_EXT_color_buffer_half_float), on the default walk path
- * (and its tiles of 5 and 1 lists, VDI_GLES2_TILE) and on the box path
- * (VDI_GLES2_PATH=boxes).
+ * RGBA and no NaN, on both targets (RGBA16F, and RGBA8 by ignoring
+ * GL_EXT_color_buffer_half_float), on the default walk path (and its tiles
+ * of 5 and 1 lists, VDI_GLES2_TILE) and on the box path
+ * (VDI_GLES2_PATH=boxes) with both index paths (32-bit, and 16-bit batches
+ * by ignoring GL_OES_element_index_uint).
  *
  * VDIs: a synthetic RGBA one (perspective generation, thin and contiguous
  * boxes), a synthetic grey one (orthographic generation, the L+A shader
@@ -251,14 +251,13 @@ static vdi_image *phantom(float **raycast)
 int main(int argc, char **argv)
 {
     static const config all[] = {
-        { &render_backend_gles2, NULL, "gles2 32-bit RGBA16F", 0, NULL, NULL },
-        { &render_backend_gles2, "GL_EXT_color_buffer_half_float", "gles2 32-bit RGBA8", 1, NULL,
+        /* the default walk (no index buffer: the index width is the boxes') */
+        { &render_backend_gles2, NULL, "gles2 walk RGBA16F", 0, NULL, NULL },
+        { &render_backend_gles2, "GL_EXT_color_buffer_half_float", "gles2 walk RGBA8", 1, NULL,
           NULL },
-        { &render_backend_gles2, "GL_OES_element_index_uint", "gles2 16-bit RGBA16F", 0, NULL,
+        { &render_backend_osmesa, NULL, "osmesa walk RGBA16F", 0, NULL, NULL },
+        { &render_backend_osmesa, "GL_EXT_color_buffer_half_float", "osmesa walk RGBA8", 1, NULL,
           NULL },
-        { &render_backend_osmesa, NULL, "osmesa 32-bit RGBA16F", 0, NULL, NULL },
-        { &render_backend_osmesa, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
-          "osmesa 16-bit RGBA8", 1, NULL, NULL },
         { &render_backend_gles2, NULL, "gles2 boxes 32-bit RGBA16F", 0, "boxes", NULL },
         { &render_backend_gles2, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
           "gles2 boxes 16-bit RGBA8", 1, "boxes", NULL },
@@ -294,7 +293,7 @@ int main(int argc, char **argv)
             return 1;
         }
         for (c = 0; c < sizeof all / sizeof all[0]; c++) {
-            /* softpipe: the EGL backend on both index paths */
+            /* softpipe: the EGL backend with RGBA16F (walk, its tiles, boxes) */
             if (softpipe && (all[c].be != &render_backend_gles2 || all[c].rgba8))
                 continue;
             /* every configuration on the phantom and the RGBA one; the grey
@@ -309,7 +308,7 @@ int main(int argc, char **argv)
                 return 1;
             check_generating_view(&all[0], img, raycast, bytes, size, 1);
             check_generating_view(&all[1], img, raycast, bytes, size, 0);
-            check_generating_view(&all[5], img, raycast, bytes, size, 1);
+            check_generating_view(&all[4], img, raycast, bytes, size, 1);
             free(raycast);
         }
         free(ref);
