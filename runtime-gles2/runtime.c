@@ -659,9 +659,9 @@ static void put24(uint8_t *o, uint64_t v)
 /* The walk's textures (shaders/walk.frag): per texel a supersegment's
  * depth codes and colour (grey layout: L, A), each list followed by its
  * sentinel; per slab entry (slabs.h) the texel of its first supersegment
- * (RGB); per tile its first entry, K, zlo and zr (two RGBA texels).
- * 4 + 4 (grey: 2) bytes per supersegment, 8 (6) per non-empty list, 3 per
- * slab entry and 8 per tile. */
+ * (RGB) and a lower bound of its front (A); per tile its first entry, K,
+ * zlo and zr (two RGBA texels). 4 + 4 (grey: 2) bytes per supersegment, 8
+ * (6) per non-empty list, 4 per slab entry and 8 per tile. */
 static vdi_gles2_result upload_textures(vdi_gles2 *r)
 {
     texel_writer w;
@@ -1282,8 +1282,6 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
      * (orthographic), the form box.frag scales by. */
     r->u_near = (GLfloat)zn;
     r->u_far = (GLfloat)(ortho ? zf - zn : zf / zn);
-    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
-                    (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
     {
         /* the walk's rays (walk.frag): NDC -> the new eye space, that ->
          * Q, and the ray parameter at the true far plane (NDC z = +1; 0 at
@@ -1306,6 +1304,8 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
         r->st.upload_ms = 0.0;
         return VDI_GLES2_OK;   /* no order: each ray composites its own */
     }
+    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
+                    (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
     /* Only the work the view change needs: the order depends on the eye's
      * cell, its side of the generating eye plane and its depth code. */
     if (r->have_key && key.r0 == r->key.r0 && key.c0 == r->key.c0 &&

@@ -22,7 +22,9 @@ precision highp int;
 //   u_tiles   per tile two texels: its first slab entry (RGB, 24 bits) and
 //             log2 K + 1 (A; 0: an empty tile); zlo (RG) and zr (BA)
 //   u_slabs   per slab and column: the texel of its first supersegment to
-//             read (RGB, 24 bits; slabs.h)
+//             read (RGB, 24 bits; slabs.h) and a lower bound of that
+//             supersegment's front (A, in 1/255 of the tile's range; 255:
+//             none)
 //   u_segdep  per texel: front code (hi, lo bytes), back code (hi, lo);
 //             each list is followed by a sentinel texel, front > back
 //   u_segcol  per texel: r, g, b, opacity code (grey layout: L, L, L, A)
@@ -31,7 +33,7 @@ uniform highp sampler2D u_slabs;
 uniform highp sampler2D u_segdep;
 uniform highp sampler2D u_segcol;
 uniform vec3 u_texdim;    // supersegment textures: TW (a power of two), 1 / TW, 1 / rows
-uniform vec3 u_slabdim;   // slab texture: the same
+uniform vec3 u_slabdim;   // slab entry texture: the same
 uniform vec2 u_tiledim;   // tile texture: 1 / its width, 1 / its height
 uniform vec4 u_grid;      // W, H of the generating image, depth of code 0, depth per code
 uniform vec4 u_bbox;      // the columns of the non-empty lists: first x, y, last x, y + 1
