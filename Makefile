@@ -43,6 +43,7 @@ include encoder/module.mk
 include runtime-cpu/module.mk
 include runtime-gles2/module.mk
 include samples/module.mk
+include samples/web/module.mk
 include tests/module.mk
 include bench/module.mk
 include fuzz/module.mk

@@ -7,7 +7,7 @@ ENCODER_LDLIBS := -lz -lpthread -lm
 
 $(ENCODER_LIB): $(ENCODER_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
 ALL_TARGETS += $(ENCODER_LIB)
 INSTALL_LIBS += encoder

@@ -6,7 +6,7 @@ FORMAT_LDLIBS := -lz -lm
 
 $(FORMAT_LIB): $(FORMAT_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
 ALL_TARGETS += $(FORMAT_LIB)
 INSTALL_LIBS += format

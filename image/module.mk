@@ -7,6 +7,6 @@ IMAGE_LDLIBS := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng) -lz 
 
 $(IMAGE_LIB): $(IMAGE_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
 ALL_TARGETS += $(IMAGE_LIB)

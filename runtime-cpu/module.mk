@@ -6,7 +6,7 @@ CPU_LDLIBS := -lpthread -lm
 
 $(CPU_LIB): $(CPU_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
 ALL_TARGETS += $(CPU_LIB)
 INSTALL_LIBS += cpu

@@ -24,7 +24,7 @@ $(OBJ)/runtime-gles2/shaders.o: CPPFLAGS += -I$(OBJ)/runtime-gles2/gen
 
 $(GLES2_LIB): $(GLES2_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
 ALL_TARGETS += $(GLES2_LIB)
 INSTALL_LIBS += gles2
