@@ -5,7 +5,8 @@
 GLES2_LIB := $(LIB)/libvdi_gles2.a
 GLES2_LDLIBS := -lGLESv2 -lm
 GLES2_SRC := runtime-gles2/slabs.c runtime-gles2/gl.c runtime-gles2/order.c runtime-gles2/shaders.c \
-             runtime-gles2/runtime.c
+             runtime-gles2/program.c runtime-gles2/boxes.c runtime-gles2/walk.c \
+             runtime-gles2/target.c runtime-gles2/runtime.c
 GLES2_OBJ := $(GLES2_SRC:%.c=$(OBJ)/%.o)
 GLES2_SHADERS := $(sort $(wildcard runtime-gles2/shaders/*.vert runtime-gles2/shaders/*.frag))
 GLES2_GEN := $(OBJ)/runtime-gles2/gen/shaders_gen.h

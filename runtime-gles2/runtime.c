@@ -1,29 +1,22 @@
-/* runtime.c — the GLES2 runtime: load (codes -> device geometry and
- * textures), per-view uniforms and order, draw, statistics,
- * release/restore.
+/* runtime.c — the GLES2 runtime's lifecycle and public API: create (the
+ * codes in list order, the path, then the GL objects), per-view uniforms,
+ * draw, fragment counts, statistics, release/restore, destroy.
  *
- * The box path draws one box per supersegment on the pixel grid (order.h).
- * Per box: 8 vertices (its corners) of 12 bytes (RGBA layout) or 10
- * (grey): the cell and corner bits (2 x u16), the corner's depth code and
- * the other face's code (2 x u16; front and back are their min and max)
- * and the colour bytes (4 or 2 x u8). Without vertex texture fetch
- * (optional in ES 2.0) every corner must carry its box's data. The index
- * stream, rewritten per view in back-to-front order, has 12 indices for
- * the usual box (its silhouette hexagon).
- * The walk path draws one triangle over the viewport; each fragment walks
- * its ray through the lists' columns and reads the supersegments from
- * textures, with a depth index per tile (slabs.h): no geometry and no
- * order per view. */
-#include "vdi_gles2.h"
-#include "gl.h"
-#include "order.h"
-#include "shaders.h"
-#include "slabs.h"
+ * The jobs it calls live in files of their own (internal.h): the box path
+ * (boxes.c: geometry, order, program, draw), the walk path (walk.c:
+ * textures, program, draw), the offscreen target and its resolve
+ * (target.c), and program building and the context probe (program.c).
+ * The path is chosen once per context (choose_path); a change to one path's
+ * file cannot reach the other path. */
+#include "internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#define VDI__DEFAULT_TILE 8u
+#define VDI__MAX_TILE 64u
 
 static const char *const result_strings[] = {
     "ok",
@@ -47,102 +40,6 @@ const char *vdi_gles2_result_string(vdi_gles2_result r)
     return result_strings[r];
 }
 
-/* GL tokens of desktop GL used on a desktop context (OSMesa) only. */
-#define VDI__GL_RGBA16F 0x881A
-#define VDI__GL_HALF_FLOAT 0x140B
-
-#define VDI__MAX_BLOCK_BOXES 8192u   /* 8192 boxes x 8 corners = 65536 */
-#define VDI__STAGING_BOXES 16384u
-
-#define VDI__DEFAULT_TILE 8u
-#define VDI__MAX_TILE 64u
-/* Texels per row of the walk's supersegment textures (a power of two, so
- * that the shader's texel addressing is exact). */
-#define VDI__SEG_ROW 4096u
-#define VDI__TEX_CHUNK_ROWS 64u
-
-enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
-
-typedef struct box_program {
-    GLuint prog;
-    GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near, u_far;
-} box_program;
-
-typedef struct walk_program {
-    GLuint prog;
-    GLint u_ndceye, u_eyeq, u_geye, u_tfar;
-} walk_program;
-
-/* The walk's texture units (walk.frag's samplers, set once per program). */
-enum { UNIT_TILES = 0, UNIT_SLABS = 1, UNIT_SEGDEP = 2, UNIT_SEGCOL = 3 };
-
-struct vdi_gles2 {
-    vdi__gl gl;
-    char *ignore;                 /* copy of options.ignore_extensions */
-    int direct_opt;
-    uint32_t block_opt;
-
-    /* CPU side: the codes in row-major list order (vdi_image layout). */
-    vdi_header h;
-    uint32_t width, height;
-    uint64_t lists;
-    uint64_t *offsets;
-    vdi_qsegment *qs;
-    uint64_t total;
-    int grey, gen_ortho;
-
-    uint32_t maxlist;             /* the longest list */
-    uint64_t nonempty;            /* lists with a supersegment */
-    int path_opt;
-    uint32_t tile_opt;
-
-    /* The walk path's depth index (built once, when first needed). */
-    vdi__slabs slabs;
-    int have_slabs;
-
-    /* Capabilities of the context. */
-    int desktop, idx32, half, half_linear, highp;
-    uint32_t scale;                /* draw at 1 / scale of the viewport (set_scale) */
-    int target_half;               /* the offscreen target is RGBA16F */
-    GLint max_tex, max_viewport[2];
-    uint32_t stride, block_boxes;
-
-    /* The path of this context: boxes (one per supersegment) or the walk. */
-    int walk;
-    uint32_t seg_w, seg_h;         /* walk: supersegment texture size */
-    uint32_t slab_h;               /* walk: slab entry texture rows (of seg_w texels) */
-    uint16_t zmin, zmax;           /* walk: the smallest front, largest back */
-    uint32_t bbox[4];              /* walk: first column, row, last + 1 of the non-empty lists */
-    vdi__shader_defs defs;         /* walk: tile side, loop bounds */
-
-    /* GL objects. */
-    int released;
-    GLuint vbo, ibo, quad;
-    GLuint tex_tiles, tex_slabs, tex_segdep, tex_segcol;   /* walk */
-    box_program box[2], count[2];  /* [new camera orthographic] */
-    walk_program walkp[2], walkcount[2];   /* [new camera orthographic] */
-    GLuint resolve, countres;
-    GLint resolve_tex, countres_tex;
-    GLuint acc_tex, acc_fbo;       /* RGBA16F accumulation target */
-    uint32_t acc_w, acc_h;
-
-    /* Per view. */
-    void *indices;
-    uint64_t nindices, index_cap;   /* indices written / the arrays hold */
-    vdi__run *runs;
-    uint64_t nruns, max_runs;
-    uint32_t *rows, *cols;
-    vdi__order_key key;
-    int have_key, have_view, new_ortho;
-    double view[16], proj[16];
-    int32_t vx, vy;
-    uint32_t vw, vh;
-    GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near, u_far;
-    GLfloat u_ndceye[16], u_eyeq[16], u_tfar;
-
-    vdi_gles2_stats st;
-};
-
 /* ---- small helpers ------------------------------------------------------ */
 
 /* The boxes drawn: one per supersegment on the box path, none on the walk. */
@@ -151,14 +48,14 @@ static uint64_t boxes(const vdi_gles2 *r)
     return r->walk ? 0u : r->total;
 }
 
-static double now_ms(void)
+double vdi__now_ms(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-static vdi_gles2_result gl_result(vdi_gles2 *r)
+vdi_gles2_result vdi__gl_result(vdi_gles2 *r)
 {
     GLenum e, first = GL_NO_ERROR;
     int guard = 0;
@@ -172,14 +69,6 @@ static vdi_gles2_result gl_result(vdi_gles2 *r)
     return first == GL_OUT_OF_MEMORY ? VDI_GLES2_ERR_GL_OUT_OF_MEMORY : VDI_GLES2_ERR_GL;
 }
 
-/* Debug builds check GL errors after every phase; release builds only
- * where GL_OUT_OF_MEMORY can come (buffer and texture allocation). */
-#ifdef NDEBUG
-#define DEBUG_CHECK(r) VDI_GLES2_OK
-#else
-#define DEBUG_CHECK(r) gl_result(r)
-#endif
-
 static void to_float16(const double *m, GLfloat *out)
 {
     int i;
@@ -187,387 +76,14 @@ static void to_float16(const double *m, GLfloat *out)
         out[i] = (GLfloat)m[i];
 }
 
-static int ignored(const vdi_gles2 *r, const char *name)
-{
-    return vdi__has_token(r->ignore, name);
-}
-
-static int has_ext(const vdi_gles2 *r, const char *exts, const char *name)
-{
-    return vdi__has_token(exts, name) && !ignored(r, name);
-}
-
-/* ---- shaders ------------------------------------------------------------ */
-
-static GLuint compile(vdi_gles2 *r, vdi__shader_id id, unsigned variant)
-{
-    const char *strs[VDI__SH_MAX_STRINGS];
-    GLsizei n = (GLsizei)vdi__shader_strings(id, variant, &r->defs, strs);
-    GLuint s = r->gl.CreateShader(vdi__shader_is_vertex(id) ? GL_VERTEX_SHADER
-                                                             : GL_FRAGMENT_SHADER);
-    GLint ok = 0;
-    if (!s)
-        return 0;
-    r->gl.ShaderSource(s, n, strs, NULL);
-    r->gl.CompileShader(s);
-    r->gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        r->gl.DeleteShader(s);
-        return 0;
-    }
-    return s;
-}
-
-static GLuint link(vdi_gles2 *r, vdi__shader_id vs_id, vdi__shader_id fs_id,
-                   unsigned variant, int resolve)
-{
-    GLuint vs = compile(r, vs_id, variant), fs = compile(r, fs_id, variant), p = 0;
-    GLint ok = 0;
-    if (vs && fs && (p = r->gl.CreateProgram()) != 0) {
-        r->gl.AttachShader(p, vs);
-        r->gl.AttachShader(p, fs);
-        if (resolve) {
-            r->gl.BindAttribLocation(p, 0, "a_pos");
-        } else {
-            r->gl.BindAttribLocation(p, ATTR_PIX, "a_pix");
-            r->gl.BindAttribLocation(p, ATTR_DEPTH, "a_depth");
-            r->gl.BindAttribLocation(p, ATTR_COL, "a_col");
-        }
-        r->gl.LinkProgram(p);
-        r->gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
-        if (!ok) {
-            r->gl.DeleteProgram(p);
-            p = 0;
-        }
-    }
-    if (vs)
-        r->gl.DeleteShader(vs);
-    if (fs)
-        r->gl.DeleteShader(fs);
-    return p;
-}
-
-static int make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
-                            unsigned variant)
-{
-    bp->prog = link(r, VDI__SH_BOX_VERT, fs, variant, 0);
-    if (!bp->prog)
-        return 0;
-    bp->u_clip = r->gl.GetUniformLocation(bp->prog, "u_clip");
-    bp->u_eye = r->gl.GetUniformLocation(bp->prog, "u_eye");
-    bp->u_geye = r->gl.GetUniformLocation(bp->prog, "u_geye");
-    bp->u_k = r->gl.GetUniformLocation(bp->prog, "u_k");
-    bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
-    bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
-    bp->u_far = r->gl.GetUniformLocation(bp->prog, "u_far");
-    return 1;
-}
-
-/* The walk program; what does not change per view is set once: the
- * samplers' units, the textures' sizes, the image and its depth range. */
-static int make_walk_program(vdi_gles2 *r, walk_program *wp, unsigned variant)
-{
-    GLint loc;
-    const vdi__slabs *sl = &r->slabs;
-    wp->prog = link(r, VDI__SH_WALK_VERT, VDI__SH_WALK_FRAG, variant, 1);
-    if (!wp->prog)
-        return 0;
-    wp->u_ndceye = r->gl.GetUniformLocation(wp->prog, "u_ndceye");
-    wp->u_eyeq = r->gl.GetUniformLocation(wp->prog, "u_eyeq");
-    wp->u_geye = r->gl.GetUniformLocation(wp->prog, "u_geye");
-    wp->u_tfar = r->gl.GetUniformLocation(wp->prog, "u_tfar");
-    r->gl.UseProgram(wp->prog);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_tiles")) >= 0)
-        r->gl.Uniform1i(loc, UNIT_TILES);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_slabs")) >= 0)
-        r->gl.Uniform1i(loc, UNIT_SLABS);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_segdep")) >= 0)
-        r->gl.Uniform1i(loc, UNIT_SEGDEP);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_segcol")) >= 0)
-        r->gl.Uniform1i(loc, UNIT_SEGCOL);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_texdim")) >= 0)
-        r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
-                        1.0f / (GLfloat)r->seg_h);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_slabdim")) >= 0)
-        r->gl.Uniform3f(loc, (GLfloat)r->seg_w, 1.0f / (GLfloat)r->seg_w,
-                        1.0f / (GLfloat)r->slab_h);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_tiledim")) >= 0)
-        r->gl.Uniform2f(loc, 1.0f / (GLfloat)(2u * sl->tiles_x), 1.0f / (GLfloat)sl->tiles_y);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_grid")) >= 0)
-        r->gl.Uniform4f(loc, (GLfloat)r->width, (GLfloat)r->height, (GLfloat)r->h.depth_near,
-                        (GLfloat)((r->h.depth_far - r->h.depth_near) / 65535.0));
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_bbox")) >= 0)
-        r->gl.Uniform4f(loc, (GLfloat)r->bbox[0], (GLfloat)r->bbox[1], (GLfloat)r->bbox[2],
-                        (GLfloat)r->bbox[3]);
-    if ((loc = r->gl.GetUniformLocation(wp->prog, "u_zrange")) >= 0)
-        r->gl.Uniform2f(loc, (GLfloat)r->zmin, (GLfloat)r->zmax);
-    return 1;
-}
-
-/* ---- capabilities --------------------------------------------------------- */
-
-static vdi_gles2_result probe(vdi_gles2 *r)
-{
-    const char *ver = (const char *)r->gl.GetString(GL_VERSION);
-    const char *exts = (const char *)r->gl.GetString(GL_EXTENSIONS);
-    GLint range[2] = { 0, 0 }, prec = 0;
-    if (!ver)
-        return VDI_GLES2_ERR_UNSUPPORTED;
-    r->desktop = strncmp(ver, "OpenGL ES", 9) != 0;
-    if (r->desktop) {
-        /* GLSL ES 1.00 shaders on desktop GL need ES2 compatibility. */
-        if (!vdi__has_token(exts, "GL_ARB_ES2_compatibility"))
-            return VDI_GLES2_ERR_UNSUPPORTED;
-        /* 32-bit indices are core desktop GL; the ES names still switch
-         * the paths off so the fallbacks are testable there too. */
-        r->idx32 = !ignored(r, "GL_OES_element_index_uint");
-        r->half = atoi(ver) >= 3 && !ignored(r, "GL_OES_texture_half_float") &&
-                  !ignored(r, "GL_EXT_color_buffer_half_float");
-        r->half_linear = !ignored(r, "GL_OES_texture_half_float_linear");
-    } else {
-        r->idx32 = has_ext(r, exts, "GL_OES_element_index_uint");
-        r->half = has_ext(r, exts, "GL_OES_texture_half_float") &&
-                  has_ext(r, exts, "GL_EXT_color_buffer_half_float");
-        r->half_linear = has_ext(r, exts, "GL_OES_texture_half_float_linear");
-    }
-    if (r->direct_opt)
-        r->half = 0;
-    r->gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &r->max_tex);
-    r->gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, r->max_viewport);
-    r->gl.GetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &prec);
-    r->highp = prec > 0;
-    r->block_boxes = r->block_opt && r->block_opt < VDI__MAX_BLOCK_BOXES
-                         ? r->block_opt : VDI__MAX_BLOCK_BOXES;
-    (void)gl_result(r);   /* a desktop context may flag the ES-only query */
-    return VDI_GLES2_OK;
-}
-
-/* ---- geometry -------------------------------------------------------------- */
-
-/* Writes the 8 corners of every box of cells [p0, p1) (spec §5: list p is
- * pixel (p mod W, p div W); tile p likewise on the tile grid). */
-static void write_vertices(const vdi_gles2 *r, uint64_t p0, uint64_t p1,
-                           uint8_t *out)
-{
-    uint64_t p, i;
-    unsigned c;
-    for (p = p0; p < p1; p++) {
-        uint16_t px = (uint16_t)(p % r->width), py = (uint16_t)(p / r->width);
-        for (i = r->offsets[p]; i < r->offsets[p + 1]; i++) {
-            const vdi_qsegment *q = &r->qs[i];
-            for (c = 0; c < VDI__VERTICES_PER_BOX; c++) {
-                uint16_t v[4];
-                v[0] = (uint16_t)(px | ((c & 1u) << 15));
-                v[1] = (uint16_t)(py | (((c >> 1) & 1u) << 15));
-                v[2] = (c & 4u) ? q->back : q->front;
-                v[3] = (c & 4u) ? q->front : q->back;
-                memcpy(out, v, sizeof v);
-                out[8] = q->r;   /* grey: L == r == g == b */
-                out[9] = r->grey ? q->a : q->g;
-                if (!r->grey) {
-                    out[10] = q->b;
-                    out[11] = q->a;
-                }
-                out += r->stride;
-            }
-        }
-    }
-}
-
-static vdi_gles2_result upload_geometry(vdi_gles2 *r)
-{
-    uint64_t vbytes = r->total * VDI__VERTICES_PER_BOX * r->stride;
-    uint64_t ibytes = r->index_cap * (r->idx32 ? 4u : 2u);
-    uint64_t cap = VDI__STAGING_BOXES, p = 0, done = 0;
-    uint8_t *staging;
-    vdi_gles2_result res;
-    /* The staging buffer must hold the boxes of the fullest list. */
-    for (p = 0; p < r->lists; p++)
-        if (r->offsets[p + 1] - r->offsets[p] > cap)
-            cap = r->offsets[p + 1] - r->offsets[p];
-    p = 0;
-    if (vbytes > 0x7fffffffu || ibytes > 0x7fffffffu)
-        return VDI_GLES2_ERR_LIMIT;   /* GLsizeiptr of a 32-bit device */
-    staging = (uint8_t *)malloc((size_t)(cap * VDI__VERTICES_PER_BOX * r->stride) + 1);
-    if (!staging)
-        return VDI_GLES2_ERR_NOMEM;
-    r->gl.GenBuffers(1, &r->vbo);
-    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->vbo);
-    r->gl.BufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(vbytes ? vbytes : 1), NULL, GL_STATIC_DRAW);
-    if ((res = gl_result(r)) != VDI_GLES2_OK) {
-        free(staging);
-        return res;
-    }
-    while (p < r->lists) {
-        uint64_t p1 = p, n = 0;
-        while (p1 < r->lists && n + (r->offsets[p1 + 1] - r->offsets[p1]) <= cap) {
-            n += r->offsets[p1 + 1] - r->offsets[p1];
-            p1++;
-        }
-        write_vertices(r, p, p1, staging);
-        if (n)
-            r->gl.BufferSubData(GL_ARRAY_BUFFER,
-                                (GLintptr)(done * VDI__VERTICES_PER_BOX * r->stride),
-                                (GLsizeiptr)(n * VDI__VERTICES_PER_BOX * r->stride), staging);
-        done += n;
-        p = p1;
-    }
-    free(staging);
-    /* The index buffer is allocated once; each view rewrites it in place
-     * (a fresh glBufferData per frame is what is slow). */
-    r->gl.GenBuffers(1, &r->ibo);
-    r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
-    r->gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(ibytes ? ibytes : 1), NULL,
-                     GL_DYNAMIC_DRAW);
-    return gl_result(r);
-}
-
-/* ---- the accumulation target ----------------------------------------------- */
-
-static void delete_target(vdi_gles2 *r)
-{
-    if (r->acc_fbo)
-        r->gl.DeleteFramebuffers(1, &r->acc_fbo);
-    if (r->acc_tex)
-        r->gl.DeleteTextures(1, &r->acc_tex);
-    r->acc_fbo = r->acc_tex = 0;
-    r->acc_w = r->acc_h = 0;
-    r->target_half = 0;
-}
-
-/* (Re)allocates the offscreen target when the viewport size or the draw
- * scale changes (never per frame): RGBA16F where it is renderable (and,
- * drawn at a scale, filterable: OES_texture_half_float_linear), else at a
- * scale RGBA8; at scale 1 without RGBA16F there is none (direct drawing).
- * Viewport w x h at scale s: ceil(w / s) x ceil(h / s), upsampled by the
- * resolve pass with GL_LINEAR (bilinear). Falls back to RGBA8, then to
- * direct drawing at scale 1, when a format is not renderable. */
-static vdi_gles2_result ensure_target(vdi_gles2 *r, uint32_t vw, uint32_t vh)
-{
-    GLint prev = 0;
-    GLenum status;
-    vdi_gles2_result res;
-    uint32_t w = (vw + r->scale - 1) / r->scale, h = (vh + r->scale - 1) / r->scale;
-    int fhalf = r->half && (r->scale == 1 || r->half_linear);
-    if (!fhalf && r->scale == 1) {
-        delete_target(r);
-        return VDI_GLES2_OK;
-    }
-    if (r->acc_tex && r->acc_w == w && r->acc_h == h && r->target_half == fhalf)
-        return VDI_GLES2_OK;
-    delete_target(r);
-    if (w > (uint32_t)r->max_tex || h > (uint32_t)r->max_tex) {
-        r->half = 0;
-        r->scale = 1;
-        return VDI_GLES2_OK;
-    }
-    r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
-    r->gl.GenTextures(1, &r->acc_tex);
-    r->gl.ActiveTexture(GL_TEXTURE0);
-    r->gl.BindTexture(GL_TEXTURE_2D, r->acc_tex);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                        r->scale > 1 ? GL_LINEAR : GL_NEAREST);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER,
-                        r->scale > 1 ? GL_LINEAR : GL_NEAREST);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    if (!fhalf)
-        r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)w, (GLsizei)h, 0, GL_RGBA,
-                         GL_UNSIGNED_BYTE, NULL);
-    else if (r->desktop)
-        r->gl.TexImage2D(GL_TEXTURE_2D, 0, VDI__GL_RGBA16F, (GLsizei)w, (GLsizei)h, 0,
-                         GL_RGBA, VDI__GL_HALF_FLOAT, NULL);
-    else
-        r->gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, (GLsizei)w, (GLsizei)h, 0, GL_RGBA,
-                         GL_HALF_FLOAT_OES, NULL);
-    if ((res = gl_result(r)) != VDI_GLES2_OK) {
-        delete_target(r);
-        r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
-        if (res == VDI_GLES2_ERR_GL_OUT_OF_MEMORY)
-            return res;
-        if (fhalf)
-            r->half = 0;
-        else
-            r->scale = 1;
-        return ensure_target(r, vw, vh);
-    }
-    r->gl.GenFramebuffers(1, &r->acc_fbo);
-    r->gl.BindFramebuffer(GL_FRAMEBUFFER, r->acc_fbo);
-    r->gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
-                               r->acc_tex, 0);
-    status = r->gl.CheckFramebufferStatus(GL_FRAMEBUFFER);
-    r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-        delete_target(r);
-        /* the tested fallbacks: RGBA8 at a scale, else direct drawing */
-        if (fhalf)
-            r->half = 0;
-        else
-            r->scale = 1;
-        (void)gl_result(r);
-        return ensure_target(r, vw, vh);
-    }
-    r->acc_w = w;
-    r->acc_h = h;
-    r->target_half = fhalf;
-    return gl_result(r);
-}
-
-/* ---- the walk path's index and textures ------------------------------------ */
-
-/* Texels of the supersegment textures: a shared sentinel (texel 0, the
- * list of every empty pixel), then each non-empty list and its sentinel. */
-static uint64_t walk_texels(const vdi_gles2 *r)
-{
-    return 1 + r->total + r->nonempty;
-}
-
-/* Rows of a texture of w texels per row holding n texels, or 0 when it
- * exceeds GL_MAX_TEXTURE_SIZE. */
-static uint32_t texture_rows(const vdi_gles2 *r, uint64_t n, uint32_t w)
-{
-    uint64_t rows = (n + w - 1) / w;
-    return rows > (uint64_t)r->max_tex ? 0u : (uint32_t)(rows ? rows : 1u);
-}
-
-/* Whether this context can run the walk: highp fragments (24-bit texel
- * indices and 16-bit depth codes must be exact), lists of at most 65535
- * (R-0213; a loop index within highp int) and textures within
- * GL_MAX_TEXTURE_SIZE; builds the depth index when first needed and sets
- * the textures' sizes. */
-static vdi_gles2_result walk_fits(vdi_gles2 *r, int *fits)
-{
-    uint64_t n = walk_texels(r);
-    uint32_t w = VDI__SEG_ROW;
-    *fits = 0;
-    if (!r->highp || r->max_tex < 1 || r->maxlist > 65535u || n >= (UINT64_C(1) << 24) ||
-        r->width + (uint64_t)r->height > 65536u)
-        return VDI_GLES2_OK;
-    if (!r->have_slabs) {
-        if (vdi__slabs_build(r->width, r->height, r->tile_opt, r->offsets, r->qs,
-                             &r->slabs) != 0)
-            return VDI_GLES2_ERR_NOMEM;
-        r->have_slabs = 1;
-    }
-    while (w > (uint32_t)r->max_tex)
-        w /= 2u;
-    if (r->slabs.entries >= (UINT64_C(1) << 24) ||
-        2u * r->slabs.tiles_x > (uint32_t)r->max_tex ||
-        r->slabs.tiles_y > (uint32_t)r->max_tex)
-        return VDI_GLES2_OK;
-    r->seg_w = w;
-    r->seg_h = texture_rows(r, n, w);
-    r->slab_h = texture_rows(r, r->slabs.entries, w);
-    *fits = r->seg_h && r->slab_h;
-    return VDI_GLES2_OK;
-}
-
+/* The path of this context (options.path; auto: the walk where it fits)
+ * and the per-view sizes that follow from it. */
 static vdi_gles2_result choose_path(vdi_gles2 *r)
 {
     int walk = 0, sized = r->index_cap != 0;
     vdi_gles2_result res;
     if (r->path_opt != VDI_GLES2_PATH_BOXES) {
-        if ((res = walk_fits(r, &walk)) != VDI_GLES2_OK)
+        if ((res = vdi__walk_fits(r, &walk)) != VDI_GLES2_OK)
             return res;
         if (!walk && r->path_opt == VDI_GLES2_PATH_WALK)
             return VDI_GLES2_ERR_UNSUPPORTED;
@@ -584,161 +100,6 @@ static vdi_gles2_result choose_path(vdi_gles2 *r)
     return VDI_GLES2_OK;
 }
 
-static GLuint new_texture(vdi_gles2 *r, GLenum format, uint32_t w, uint32_t h,
-                          const void *data)
-{
-    GLuint t = 0;
-    r->gl.GenTextures(1, &t);
-    r->gl.BindTexture(GL_TEXTURE_2D, t);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    r->gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    r->gl.TexImage2D(GL_TEXTURE_2D, 0, (GLint)format, (GLsizei)w, (GLsizei)h, 0, format,
-                     GL_UNSIGNED_BYTE, data);
-    return t;
-}
-
-typedef struct texel_writer {
-    vdi_gles2 *r;
-    uint8_t *dep, *col;    /* VDI__TEX_CHUNK_ROWS rows of each */
-    uint64_t base, n;      /* first texel of the chunk; texels written */
-    unsigned cb;           /* colour bytes per texel */
-} texel_writer;
-
-static void flush_texels(texel_writer *w)
-{
-    vdi_gles2 *r = w->r;
-    uint32_t rows = (uint32_t)((w->n - w->base + r->seg_w - 1) / r->seg_w);
-    GLint y = (GLint)(w->base / r->seg_w);
-    if (!rows)
-        return;
-    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
-    r->gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, y, (GLsizei)r->seg_w, (GLsizei)rows, GL_RGBA,
-                        GL_UNSIGNED_BYTE, w->dep);
-    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
-    r->gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, y, (GLsizei)r->seg_w, (GLsizei)rows,
-                        r->grey ? GL_LUMINANCE_ALPHA : GL_RGBA, GL_UNSIGNED_BYTE, w->col);
-    w->base += (uint64_t)rows * r->seg_w;
-    memset(w->dep, 0, (size_t)r->seg_w * VDI__TEX_CHUNK_ROWS * 4u);
-    memset(w->col, 0, (size_t)r->seg_w * VDI__TEX_CHUNK_ROWS * w->cb);
-}
-
-/* Appends one texel: a supersegment's codes, or (q NULL) a sentinel,
- * front 65535 > back 0, which no supersegment is (R-0301). */
-static void put_texel(texel_writer *w, const vdi_qsegment *q)
-{
-    uint64_t i = w->n - w->base;
-    uint8_t *d = w->dep + 4u * i, *c = w->col + w->cb * i;
-    if (q) {
-        d[0] = (uint8_t)(q->front >> 8);
-        d[1] = (uint8_t)(q->front & 255u);
-        d[2] = (uint8_t)(q->back >> 8);
-        d[3] = (uint8_t)(q->back & 255u);
-        c[0] = q->r;
-        c[1] = w->cb == 2u ? q->a : q->g;
-        if (w->cb == 4u) {
-            c[2] = q->b;
-            c[3] = q->a;
-        }
-    } else {
-        d[0] = d[1] = 255u;
-    }
-    w->n++;
-    if (w->n - w->base == (uint64_t)w->r->seg_w * VDI__TEX_CHUNK_ROWS)
-        flush_texels(w);
-}
-
-static void put24(uint8_t *o, uint64_t v)
-{
-    o[0] = (uint8_t)(v >> 16);
-    o[1] = (uint8_t)((v >> 8) & 255u);
-    o[2] = (uint8_t)(v & 255u);
-}
-
-/* The walk's textures (shaders/walk.frag): per texel a supersegment's
- * depth codes and colour (grey layout: L, A), each list followed by its
- * sentinel; per slab entry (slabs.h) the texel of its first supersegment
- * (RGB) and a lower bound of its front (A); per tile its first entry, K,
- * zlo and zr (two RGBA texels). 4 + 4 (grey: 2) bytes per supersegment, 8
- * (6) per non-empty list, 4 per slab entry and 8 per tile. */
-static vdi_gles2_result upload_textures(vdi_gles2 *r)
-{
-    texel_writer w;
-    const vdi__slabs *sl = &r->slabs;
-    uint32_t span = sl->span, tw = sl->tiles_x;
-    uint64_t ntiles = (uint64_t)tw * sl->tiles_y;
-    uint32_t *lf = (uint32_t *)malloc((size_t)r->lists * sizeof *lf);
-    uint8_t *st = (uint8_t *)calloc((size_t)r->seg_w * r->slab_h, 4u);
-    uint8_t *tt = (uint8_t *)calloc((size_t)ntiles, 8u);
-    uint64_t p, i, t;
-    vdi_gles2_result res;
-    w.r = r;
-    w.cb = r->grey ? 2u : 4u;
-    w.base = w.n = 0;
-    w.dep = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, 4u);
-    w.col = (uint8_t *)calloc((size_t)r->seg_w * VDI__TEX_CHUNK_ROWS, w.cb);
-    if (!lf || !st || !tt || !w.dep || !w.col) {
-        res = VDI_GLES2_ERR_NOMEM;
-        goto done;
-    }
-    r->gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    r->gl.ActiveTexture(GL_TEXTURE0);
-    r->tex_segdep = new_texture(r, GL_RGBA, r->seg_w, r->seg_h, NULL);
-    r->tex_segcol = new_texture(r, r->grey ? GL_LUMINANCE_ALPHA : GL_RGBA, r->seg_w,
-                                r->seg_h, NULL);
-    if ((res = gl_result(r)) != VDI_GLES2_OK)
-        goto done;
-    put_texel(&w, NULL);
-    for (p = 0; p < r->lists; p++) {
-        uint64_t b = r->offsets[p], e = r->offsets[p + 1];
-        lf[p] = 0;   /* an empty list: the shared sentinel */
-        if (b == e)
-            continue;
-        lf[p] = (uint32_t)w.n;   /* < 2^24: walk_fits */
-        for (i = b; i < e; i++)
-            put_texel(&w, &r->qs[i]);
-        put_texel(&w, NULL);
-    }
-    flush_texels(&w);
-    for (t = 0; t < ntiles; t++) {
-        const vdi__slab_tile *tl = &sl->tile[t];
-        uint32_t x0 = (uint32_t)(t % tw) * span, y0 = (uint32_t)(t / tw) * span;
-        uint64_t kk = tl->logk ? (uint64_t)1 << (tl->logk - 1) : 0, e;
-        uint8_t *o = tt + 8u * t;
-        put24(o, tl->base);
-        o[3] = tl->logk;
-        o[4] = (uint8_t)(tl->zlo >> 8);
-        o[5] = (uint8_t)(tl->zlo & 255u);
-        o[6] = (uint8_t)(tl->zr >> 8);
-        o[7] = (uint8_t)(tl->zr & 255u);
-        for (e = 0; e < kk * span * span; e++) {
-            uint32_t c = (uint32_t)(e % ((uint64_t)span * span));
-            uint32_t x = x0 + c % span, y = y0 + c / span;
-            if (x < r->width && y < r->height) {
-                uint64_t q = (uint64_t)y * r->width + x, j = sl->entry[tl->base + e];
-                uint8_t *o4 = st + 4u * (tl->base + e);
-                put24(o4, lf[q] + j);
-                /* a lower bound of the entry's front: 255 for none */
-                o4[3] = 255u;
-                if (r->offsets[q] + j < r->offsets[q + 1])
-                    o4[3] = (uint8_t)(((uint64_t)r->qs[r->offsets[q] + j].front - tl->zlo) * 255u /
-                                      ((uint64_t)tl->zr + 1u));
-            }
-        }
-    }
-    r->tex_slabs = new_texture(r, GL_RGBA, r->seg_w, r->slab_h, st);
-    r->tex_tiles = new_texture(r, GL_RGBA, 2u * tw, sl->tiles_y, tt);
-    res = gl_result(r);
-done:
-    free(lf);
-    free(st);
-    free(tt);
-    free(w.dep);
-    free(w.col);
-    return res;
-}
-
 /* ---- creation ---------------------------------------------------------------- */
 
 static vdi_gles2_result build_gl(vdi_gles2 *r)
@@ -746,25 +107,25 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
     unsigned variant;
     vdi_gles2_result res;
     int i;
-    if ((res = probe(r)) != VDI_GLES2_OK || (res = choose_path(r)) != VDI_GLES2_OK)
+    if ((res = vdi__probe(r)) != VDI_GLES2_OK || (res = choose_path(r)) != VDI_GLES2_OK)
         return res;
     variant = (r->gen_ortho ? VDI__SH_GEN_ORTHO : 0u) | (r->grey ? VDI__SH_GREY : 0u);
     r->stride = r->walk ? 0u : (r->grey ? 10u : 12u);
     for (i = 0; !r->walk && i < 2; i++) {
         unsigned v = variant | (i ? VDI__SH_NEW_ORTHO : 0u);
-        if (!make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
-            !make_box_program(r, &r->count[i], VDI__SH_COUNT_FRAG, v))
+        if (!vdi__make_box_program(r, &r->box[i], VDI__SH_BOX_FRAG, v) ||
+            !vdi__make_box_program(r, &r->count[i], VDI__SH_COUNT_FRAG, v))
             return VDI_GLES2_ERR_SHADER;
     }
     /* the walk's texture sizes go into its programs' uniforms */
     for (i = 0; r->walk && i < 2; i++) {
         unsigned v = (variant & VDI__SH_GEN_ORTHO) | (i ? VDI__SH_NEW_ORTHO : 0u);
-        if (!make_walk_program(r, &r->walkp[i], v) ||
-            !make_walk_program(r, &r->walkcount[i], v | VDI__SH_COUNT_CELLS))
+        if (!vdi__make_walk_program(r, &r->walkp[i], v) ||
+            !vdi__make_walk_program(r, &r->walkcount[i], v | VDI__SH_COUNT_CELLS))
             return VDI_GLES2_ERR_SHADER;
     }
-    r->resolve = link(r, VDI__SH_RESOLVE_VERT, VDI__SH_RESOLVE_FRAG, 0, 1);
-    r->countres = link(r, VDI__SH_RESOLVE_VERT, VDI__SH_COUNTRES_FRAG, 0, 1);
+    r->resolve = vdi__link(r, VDI__SH_RESOLVE_VERT, VDI__SH_RESOLVE_FRAG, 0, 1);
+    r->countres = vdi__link(r, VDI__SH_RESOLVE_VERT, VDI__SH_COUNTRES_FRAG, 0, 1);
     if (!r->resolve || !r->countres)
         return VDI_GLES2_ERR_SHADER;
     r->resolve_tex = r->gl.GetUniformLocation(r->resolve, "u_tex");
@@ -776,7 +137,7 @@ static vdi_gles2_result build_gl(vdi_gles2 *r)
         r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
         r->gl.BufferData(GL_ARRAY_BUFFER, sizeof tri, tri, GL_STATIC_DRAW);
     }
-    res = r->walk ? upload_textures(r) : upload_geometry(r);
+    res = r->walk ? vdi__upload_textures(r) : vdi__upload_geometry(r);
     if (res != VDI_GLES2_OK)
         return res;
     return DEBUG_CHECK(r);
@@ -815,7 +176,7 @@ static void delete_gl(vdi_gles2 *r)
         r->gl.DeleteProgram(r->resolve);
     if (r->countres)
         r->gl.DeleteProgram(r->countres);
-    delete_target(r);
+    vdi__delete_target(r);
 }
 
 static void forget_gl(vdi_gles2 *r)
@@ -985,7 +346,7 @@ vdi_gles2_result vdi_gles2_create(const vdi_image *img, const vdi_gles2_options 
     vdi_gles2 *r;
     vdi_gles2_result res;
     uint64_t i, lists;
-    double t0 = now_ms();
+    double t0 = vdi__now_ms();
     if (!img || !out || !img->offsets || (!img->qseg && !img->seg && img->count))
         return VDI_GLES2_ERR_ARG;
     *out = NULL;
@@ -1022,7 +383,7 @@ vdi_gles2_result vdi_gles2_create(const vdi_image *img, const vdi_gles2_options 
         vdi_gles2_destroy(r);
         return res;
     }
-    r->st.load_ms = now_ms() - t0;
+    r->st.load_ms = vdi__now_ms() - t0;
     *out = r;
     return VDI_GLES2_OK;
 }
@@ -1040,7 +401,7 @@ vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
     vdi_qsegment *tmp = NULL;
     uint64_t total, lists, cursor = 0, p;
     uint32_t nt, i;
-    double t0 = now_ms();
+    double t0 = vdi__now_ms();
     if (!data || !out)
         return VDI_GLES2_ERR_ARG;
     *out = NULL;
@@ -1112,7 +473,7 @@ vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
         vdi_gles2_destroy(r);
         return res;
     }
-    r->st.load_ms = now_ms() - t0;
+    r->st.load_ms = vdi__now_ms() - t0;
     *out = r;
     return VDI_GLES2_OK;
 fail:
@@ -1127,70 +488,11 @@ fail:
 
 /* ---- per view ------------------------------------------------------------------- */
 
-/* Grows the index arrays (CPU and GPU) to hold `need` indices: only when
- * a view sees more than 3 faces of many boxes (the eye inside their slabs),
- * never per frame once grown. */
-static vdi_gles2_result grow_indices(vdi_gles2 *r, uint64_t need)
-{
-    uint64_t cap = need + need / 4;
-    size_t bytes;
-    void *p;
-    vdi_gles2_result res;
-    if (cap > r->total * VDI__MAX_INDICES_PER_BOX)
-        cap = r->total * VDI__MAX_INDICES_PER_BOX;
-    bytes = (size_t)(cap * (r->idx32 ? 4u : 2u));
-    if ((uint64_t)bytes != cap * (r->idx32 ? 4u : 2u) || bytes > 0x7fffffffu)
-        return VDI_GLES2_ERR_LIMIT;
-    p = realloc(r->indices, bytes ? bytes : 1);
-    if (!p)
-        return VDI_GLES2_ERR_NOMEM;
-    r->indices = p;
-    r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
-    r->gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)bytes, NULL, GL_DYNAMIC_DRAW);
-    if ((res = gl_result(r)) != VDI_GLES2_OK)
-        return res;
-    r->index_cap = cap;
-    return VDI_GLES2_OK;
-}
-
-static vdi_gles2_result write_order(vdi_gles2 *r)
-{
-    double t0 = now_ms(), t1;
-    uint64_t need;
-    vdi_gles2_result res;
-    vdi__order_axis((int32_t)r->height, r->key.r0, r->key.reverse, r->rows);
-    vdi__order_axis((int32_t)r->width, r->key.c0, r->key.reverse, r->cols);
-    for (;;) {
-        need = vdi__order_write(r->width, r->height, r->offsets, r->qs, r->rows, r->cols,
-                                &r->key, r->idx32 ? NULL : (uint16_t *)r->indices,
-                                r->idx32 ? (uint32_t *)r->indices : NULL, r->index_cap,
-                                r->block_boxes, r->runs, &r->nruns);
-        if (need <= r->index_cap)
-            break;
-        if ((res = grow_indices(r, need)) != VDI_GLES2_OK) {
-            r->nindices = 0;
-            r->nruns = 0;
-            return res;
-        }
-    }
-    r->nindices = need;
-    t1 = now_ms();
-    if (r->nindices) {
-        r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
-        r->gl.BufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0,
-                            (GLsizeiptr)(r->nindices * (r->idx32 ? 4u : 2u)), r->indices);
-    }
-    r->st.order_ms = t1 - t0;
-    r->st.upload_ms = now_ms() - t1;
-    return DEBUG_CHECK(r);
-}
-
 vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
                                     const double proj[16], int32_t x, int32_t y,
                                     uint32_t width, uint32_t height)
 {
     double qeye[16], qworld[16], m[16], pv[16], pz[16], k[4], e[4], c[4], zn, zf, zc;
-    vdi__order_key key;
     vdi_gles2_result res;
     int i, ortho;
     if (!r || !view || !proj || width == 0 || height == 0)
@@ -1296,7 +598,7 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
         r->u_tfar = (GLfloat)(ortho ? zf - zn : (zf - zn) / zn);
     }
     r->have_view = 1;
-    if ((res = ensure_target(r, width, height)) != VDI_GLES2_OK)
+    if ((res = vdi__ensure_target(r, width, height)) != VDI_GLES2_OK)
         return res;
     if (r->walk) {
         r->st.reordered = 0;
@@ -1304,101 +606,7 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
         r->st.upload_ms = 0.0;
         return VDI_GLES2_OK;   /* no order: each ray composites its own */
     }
-    vdi__order_plan(k, r->gen_ortho, r->width, r->height, r->h.depth_near,
-                    (r->h.depth_far - r->h.depth_near) / 65535.0, &key);
-    /* Only the work the view change needs: the order depends on the eye's
-     * cell, its side of the generating eye plane and its depth code. */
-    if (r->have_key && key.r0 == r->key.r0 && key.c0 == r->key.c0 &&
-        key.reverse == r->key.reverse && key.t == r->key.t) {
-        r->st.reordered = 0;
-        r->st.order_ms = 0.0;
-        r->st.upload_ms = 0.0;
-        return VDI_GLES2_OK;
-    }
-    r->key = key;
-    r->have_key = 1;
-    r->st.reordered = 1;
-    return write_order(r);
-}
-
-static void bind_box_program(vdi_gles2 *r, const box_program *bp)
-{
-    r->gl.UseProgram(bp->prog);
-    r->gl.UniformMatrix4fv(bp->u_clip, 1, GL_FALSE, r->u_clip);
-    r->gl.UniformMatrix4fv(bp->u_eye, 1, GL_FALSE, r->u_eye);
-    r->gl.UniformMatrix4fv(bp->u_geye, 1, GL_FALSE, r->u_geye);
-    r->gl.Uniform4f(bp->u_k, r->u_k[0], r->u_k[1], r->u_k[2], r->u_k[3]);
-    r->gl.Uniform4f(bp->u_grid, r->u_grid[0], r->u_grid[1], r->u_grid[2], r->u_grid[3]);
-    if (bp->u_near >= 0)
-        r->gl.Uniform1f(bp->u_near, r->u_near);
-    if (bp->u_far >= 0)
-        r->gl.Uniform1f(bp->u_far, r->u_far);
-}
-
-/* The walk: one triangle over the viewport with the walk program wp. */
-static void draw_walk(vdi_gles2 *r, const walk_program *wp)
-{
-    r->gl.UseProgram(wp->prog);
-    r->gl.UniformMatrix4fv(wp->u_ndceye, 1, GL_FALSE, r->u_ndceye);
-    r->gl.UniformMatrix4fv(wp->u_eyeq, 1, GL_FALSE, r->u_eyeq);
-    r->gl.UniformMatrix4fv(wp->u_geye, 1, GL_FALSE, r->u_geye);
-    r->gl.Uniform1f(wp->u_tfar, r->u_tfar);
-    /* bound per draw: the caller may have changed the units between */
-    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGCOL);
-    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segcol);
-    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SEGDEP);
-    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_segdep);
-    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_SLABS);
-    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_slabs);
-    r->gl.ActiveTexture(GL_TEXTURE0 + UNIT_TILES);
-    r->gl.BindTexture(GL_TEXTURE_2D, r->tex_tiles);
-    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
-    r->gl.EnableVertexAttribArray(0);
-    r->gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, 0);
-    r->gl.DrawArrays(GL_TRIANGLES, 0, 3);
-    r->gl.DisableVertexAttribArray(0);
-    r->st.draw_calls = 1;
-}
-
-static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)
-{
-    uintptr_t base = (uintptr_t)(first_box * VDI__VERTICES_PER_BOX * r->stride);
-    GLsizei s = (GLsizei)r->stride;
-    r->gl.VertexAttribPointer(ATTR_PIX, 2, GL_UNSIGNED_SHORT, GL_FALSE, s, (const void *)base);
-    r->gl.VertexAttribPointer(ATTR_DEPTH, 2, GL_UNSIGNED_SHORT, GL_FALSE, s,
-                              (const void *)(base + 4));
-    r->gl.VertexAttribPointer(ATTR_COL, r->grey ? 2 : 4, GL_UNSIGNED_BYTE, GL_TRUE, s,
-                              (const void *)(base + 8));
-}
-
-/* The boxes with the bound program, in the current order. */
-static void draw_boxes(vdi_gles2 *r)
-{
-    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->vbo);
-    r->gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
-    r->gl.EnableVertexAttribArray(ATTR_PIX);
-    r->gl.EnableVertexAttribArray(ATTR_DEPTH);
-    r->gl.EnableVertexAttribArray(ATTR_COL);
-    r->st.draw_calls = 0;
-    if (r->nindices == 0) {
-        /* nothing */
-    } else if (r->idx32) {
-        attrib_pointers(r, 0);
-        r->gl.DrawElements(GL_TRIANGLES, (GLsizei)r->nindices, GL_UNSIGNED_INT, 0);
-        r->st.draw_calls = 1;
-    } else {
-        uint64_t i;
-        for (i = 0; i < r->nruns; i++) {
-            const vdi__run *run = &r->runs[i];
-            attrib_pointers(r, (uint64_t)run->block * r->block_boxes);
-            r->gl.DrawElements(GL_TRIANGLES, (GLsizei)run->count, GL_UNSIGNED_SHORT,
-                               (const void *)(uintptr_t)(run->first * 2u));
-        }
-        r->st.draw_calls = (uint32_t)r->nruns;
-    }
-    r->gl.DisableVertexAttribArray(ATTR_PIX);
-    r->gl.DisableVertexAttribArray(ATTR_DEPTH);
-    r->gl.DisableVertexAttribArray(ATTR_COL);
+    return vdi__boxes_order(r, k);
 }
 
 static void common_state(vdi_gles2 *r)
@@ -1412,23 +620,10 @@ static void common_state(vdi_gles2 *r)
     r->gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
 }
 
-static void fullscreen(vdi_gles2 *r, GLuint prog, GLint tex_loc, GLuint tex)
-{
-    r->gl.UseProgram(prog);
-    r->gl.ActiveTexture(GL_TEXTURE0);
-    r->gl.BindTexture(GL_TEXTURE_2D, tex);
-    r->gl.Uniform1i(tex_loc, 0);
-    r->gl.BindBuffer(GL_ARRAY_BUFFER, r->quad);
-    r->gl.EnableVertexAttribArray(0);
-    r->gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, 0);
-    r->gl.DrawArrays(GL_TRIANGLES, 0, 3);
-    r->gl.DisableVertexAttribArray(0);
-}
-
 vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
 {
     GLint prev = 0;
-    double t0 = now_ms();
+    double t0 = vdi__now_ms();
     vdi_gles2_result res;
     if (!r)
         return VDI_GLES2_ERR_ARG;
@@ -1450,19 +645,19 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
     /* Only back faces are in the index stream: no face culling. */
     r->gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     if (r->walk) {
-        draw_walk(r, &r->walkp[r->new_ortho]);
+        vdi__draw_walk(r, &r->walkp[r->new_ortho]);
     } else {
-        bind_box_program(r, &r->box[r->new_ortho]);
-        draw_boxes(r);
+        vdi__bind_box_program(r, &r->box[r->new_ortho]);
+        vdi__draw_boxes(r);
     }
     if (r->acc_fbo) {
         uint32_t calls = r->st.draw_calls;
         r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
         r->gl.Viewport(r->vx, r->vy, (GLsizei)r->vw, (GLsizei)r->vh);
-        fullscreen(r, r->resolve, r->resolve_tex, r->acc_tex);
+        vdi__fullscreen(r, r->resolve, r->resolve_tex, r->acc_tex);
         r->st.draw_calls = calls + 1;
     }
-    r->st.draw_ms = now_ms() - t0;
+    r->st.draw_ms = vdi__now_ms() - t0;
     res = DEBUG_CHECK(r);
     return res;
 }
@@ -1495,10 +690,10 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     r->gl.Clear(GL_COLOR_BUFFER_BIT);
     r->gl.BlendFunc(GL_ONE, GL_ONE);
     if (r->walk) {
-        draw_walk(r, &r->walkcount[r->new_ortho]);
+        vdi__draw_walk(r, &r->walkcount[r->new_ortho]);
     } else {
-        bind_box_program(r, &r->count[r->new_ortho]);
-        draw_boxes(r);
+        vdi__bind_box_program(r, &r->count[r->new_ortho]);
+        vdi__draw_boxes(r);
     }
     /* Counts (exact up to 2048) into two bytes of an RGBA8 texture. */
     r->gl.GenTextures(1, &tex8);
@@ -1511,7 +706,7 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, fbo8);
     r->gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex8, 0);
     r->gl.Disable(GL_BLEND);
-    fullscreen(r, r->countres, r->countres_tex, r->acc_tex);
+    vdi__fullscreen(r, r->countres, r->countres_tex, r->acc_tex);
     r->gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
     r->gl.ReadPixels(0, 0, (GLsizei)r->acc_w, (GLsizei)r->acc_h, GL_RGBA, GL_UNSIGNED_BYTE, px);
     r->gl.BindFramebuffer(GL_FRAMEBUFFER, (GLuint)prev);
@@ -1526,7 +721,7 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
     free(px);
     *fragments = f;
     *covered_pixels = cov;
-    res = gl_result(r);
+    res = vdi__gl_result(r);
     return res;
 }
 
@@ -1537,7 +732,7 @@ vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor)
     if (r->released)
         return VDI_GLES2_ERR_RELEASED;
     r->scale = divisor;
-    return r->have_view ? ensure_target(r, r->vw, r->vh) : VDI_GLES2_OK;
+    return r->have_view ? vdi__ensure_target(r, r->vw, r->vh) : VDI_GLES2_OK;
 }
 
 vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)

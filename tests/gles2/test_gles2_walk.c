@@ -74,7 +74,7 @@ static void q_maps(const vdi_header *h, int ortho, double qeye[16], double qworl
     vdi_mat4_mul(vinv, qeye, qworld);
 }
 
-/* upload_textures() of runtime.c, as arrays. Returns 0. */
+/* vdi__upload_textures() of walk.c, as arrays. Returns 0. */
 static int gpu_init(gpu *G, const vdi_image *img, uint32_t T)
 {
     const vdi_header *g = &img->h;
