@@ -3,7 +3,7 @@
  * nifti1.h, either byte order, datatypes uint8, int16, uint16 and float32,
  * 3 dimensions (a 4th of size 1 is accepted), spacing from pixdim[1..3],
  * scl_slope / scl_inter applied when the slope is non-zero. */
-#include "internal.h"
+#include "reader.h"
 
 #include <math.h>
 #include <stdlib.h>

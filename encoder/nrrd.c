@@ -3,7 +3,7 @@
  * uchar, short, ushort and float, 3 dimensions, spacing from `spacings` or
  * the lengths of the `space directions` vectors (a rotation in the
  * directions is ignored: the volume is axis-aligned in world space). */
-#include "internal.h"
+#include "reader.h"
 
 #include <ctype.h>
 #include <math.h>
