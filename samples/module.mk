@@ -1,10 +1,13 @@
 # samples/ — the vdi tool (samples/vdi), the viewer, the kiosk and the
 # headless example. The tool links every library; each library's module.mk
 # sets its *_LIB and *_LDLIBS.
-VDI_TOOL_SRC := $(wildcard samples/vdi/*.c) bench/bench.c
+# `vdi bench` (bench/bench.c and one file per stage, bench/bench.h) is a
+# subcommand like the others in samples/vdi.
+VDI_BENCH_SRC := bench/bench.c bench/timing.c bench/sweep.c bench/footprint.c \
+                 bench/metrics.c bench/csv.c bench/plots.c bench/summary.c bench/out.c
+VDI_TOOL_SRC := $(wildcard samples/vdi/*.c) $(VDI_BENCH_SRC)
 VDI_TOOL_OBJ := $(VDI_TOOL_SRC:%.c=$(OBJ)/%.o)
-# `vdi bench` (bench/bench.c) is a subcommand like the others in samples/vdi.
-$(OBJ)/bench/bench.o: CPPFLAGS += -Isamples/vdi
+$(VDI_BENCH_SRC:%.c=$(OBJ)/%.o): CPPFLAGS += -Isamples/vdi
 VDI_TOOL_LIBS := $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
 VDI_TOOL_LDLIBS := $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) \
                    $(FORMAT_LDLIBS) -lpthread -lm
