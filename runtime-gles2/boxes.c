@@ -17,7 +17,7 @@
 #define VDI__STAGING_BOXES 16384u
 
 int vdi__make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
-                            unsigned variant)
+                          unsigned variant)
 {
     bp->prog = vdi__link(r, VDI__SH_BOX_VERT, fs, variant, 0);
     if (!bp->prog)

@@ -41,7 +41,7 @@ static GLuint compile(vdi_gles2 *r, vdi__shader_id id, unsigned variant)
 }
 
 GLuint vdi__link(vdi_gles2 *r, vdi__shader_id vs_id, vdi__shader_id fs_id,
-                   unsigned variant, int resolve)
+                 unsigned variant, int resolve)
 {
     GLuint vs = compile(r, vs_id, variant), fs = compile(r, fs_id, variant), p = 0;
     GLint ok = 0;
