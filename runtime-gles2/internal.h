@@ -15,6 +15,8 @@
 #include "shaders.h"
 #include "slabs.h"
 
+#include <time.h>
+
 enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
 
 typedef struct box_program {
@@ -94,10 +96,29 @@ struct vdi_gles2 {
     vdi_gles2_stats st;
 };
 
-/* runtime.c */
-double vdi__now_ms(void);
+/* ---- what every file uses (beneath them all) --------------------------- */
+
+static inline double vdi__now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 /* Drains the context's GL error flags; the worst as a result. */
-vdi_gles2_result vdi__gl_result(vdi_gles2 *r);
+static inline vdi_gles2_result vdi__gl_result(vdi_gles2 *r)
+{
+    GLenum e, first = GL_NO_ERROR;
+    int guard = 0;
+    /* Drain every flag (a context may hold several), keep the worst. */
+    while ((e = r->gl.GetError()) != GL_NO_ERROR && guard++ < 16) {
+        if (first == GL_NO_ERROR || e == GL_OUT_OF_MEMORY)
+            first = e;
+    }
+    if (first == GL_NO_ERROR)
+        return VDI_GLES2_OK;
+    return first == GL_OUT_OF_MEMORY ? VDI_GLES2_ERR_GL_OUT_OF_MEMORY : VDI_GLES2_ERR_GL;
+}
 
 /* Debug builds check GL errors after every phase; release builds only
  * where GL_OUT_OF_MEMORY can come (buffer and texture allocation). */

@@ -13,7 +13,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define VDI__DEFAULT_TILE 8u
 #define VDI__MAX_TILE 64u
@@ -46,27 +45,6 @@ const char *vdi_gles2_result_string(vdi_gles2_result r)
 static uint64_t boxes(const vdi_gles2 *r)
 {
     return r->walk ? 0u : r->total;
-}
-
-double vdi__now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
-vdi_gles2_result vdi__gl_result(vdi_gles2 *r)
-{
-    GLenum e, first = GL_NO_ERROR;
-    int guard = 0;
-    /* Drain every flag (a context may hold several), keep the worst. */
-    while ((e = r->gl.GetError()) != GL_NO_ERROR && guard++ < 16) {
-        if (first == GL_NO_ERROR || e == GL_OUT_OF_MEMORY)
-            first = e;
-    }
-    if (first == GL_NO_ERROR)
-        return VDI_GLES2_OK;
-    return first == GL_OUT_OF_MEMORY ? VDI_GLES2_ERR_GL_OUT_OF_MEMORY : VDI_GLES2_ERR_GL;
 }
 
 static void to_float16(const double *m, GLfloat *out)
