@@ -1711,7 +1711,6 @@ int cmd_bench(int argc, char **argv)
                 return CLI_USAGE;
         } else {
             cli_error(CLI_USAGE, CMD, "unknown argument '%s'", argv[i]);
-            usage(stderr);
             return CLI_USAGE;
         }
     }
@@ -1739,6 +1738,19 @@ int cmd_bench(int argc, char **argv)
         p.subset = full_subset;
         p.nsubset = (int)(sizeof full_subset / sizeof full_subset[0]);
         p.ref_gamma = 0.03;
+    }
+    /* Every name of --only must be a dataset of this plan: an unknown one
+     * is a usage error, before anything is written. */
+    for (i = 0; only && only[i];) {
+        size_t k = strcspn(only + i, ","), m;
+        int known = 0;
+        for (m = 0; m < (size_t)p.nsets; m++)
+            known |= strlen(p.sets[m].name) == k && strncmp(only + i, p.sets[m].name, k) == 0;
+        if (!known)
+            return cli_error(CLI_USAGE, CMD, "--only: unknown dataset '%.*s' (%s)", (int)k,
+                             only + i, quick ? "with --quick: shepp-logan-64"
+                                             : "shepp-logan, marschner-lobb, lidc2, headsq");
+        i += (int)k + (only[i + k] == ',');
     }
     memset(&res, 0, sizeof res);
     res.subset = p.subset;

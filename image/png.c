@@ -156,6 +156,23 @@ static vdi_img_result write_stream(write_state *s, const vdi_rgb8 *img)
     return VDI_IMG_OK;
 }
 
+vdi_img_result vdi_png_write_file(FILE *f, const vdi_rgb8 *img)
+{
+    write_state s;
+    vdi_img_result res;
+    if (!f || !img || !img->pixels || img->width == 0 || img->height == 0 ||
+        img->width > VDI_IMG_MAX_DIM || img->height > VDI_IMG_MAX_DIM)
+        return VDI_IMG_ERR_ARG;
+    memset(&s, 0, sizeof s);
+    s.f = f;
+    res = write_stream(&s, img);
+    if (s.png)
+        png_destroy_write_struct(&s.png, s.info ? &s.info : NULL);
+    if (fflush(f) != 0 && res == VDI_IMG_OK)
+        res = VDI_IMG_ERR_IO;
+    return res;
+}
+
 vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img)
 {
     write_state s;

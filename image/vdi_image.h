@@ -17,6 +17,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -53,6 +54,8 @@ void vdi_rgb8_free(vdi_rgb8 *img);
 vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out);
 /* Writes 8-bit RGB through a temporary file renamed on success. */
 vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img);
+/* Writes 8-bit RGB to an open stream (stdout for `-o -`), then flushes it. */
+vdi_img_result vdi_png_write_file(FILE *f, const vdi_rgb8 *img);
 
 /* Premultiplied float RGBA (row 0 at the top) composited over an 8-bit
  * background: out = c + (1 - a) bg, rounded to nearest, clamped (NaN -> 0).

@@ -5,6 +5,8 @@ VDI_TOOL_SRC := $(wildcard samples/vdi/*.c) bench/bench.c
 VDI_TOOL_OBJ := $(VDI_TOOL_SRC:%.c=$(OBJ)/%.o)
 # `vdi bench` (bench/bench.c) is a subcommand like the others in samples/vdi.
 $(OBJ)/bench/bench.o: CPPFLAGS += -Isamples/vdi
+# `vdi dump` prints the canonical dump that spec/conformance/dump.h defines.
+$(OBJ)/samples/vdi/cmd_dump.o: CPPFLAGS += -Ispec/conformance
 VDI_TOOL_LIBS := $(GLES2_LIB) $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
 VDI_TOOL_LDLIBS := $(GLES2_LDLIBS) -lEGL -ldl $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) \
                    $(FORMAT_LDLIBS) -lpthread -lm

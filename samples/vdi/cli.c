@@ -2,12 +2,39 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+const char *cli_command = "";
+
+char **cli_split_flags(int argc, char **argv, int *out_argc)
+{
+    char **out = (char **)malloc(((size_t)argc * 2 + 1) * sizeof *out);
+    int i, n = 0;
+    if (!out)
+        return NULL;
+    for (i = 0; i < argc; i++) {
+        char *eq = strncmp(argv[i], "--", 2) == 0 ? strchr(argv[i], '=') : NULL;
+        if (eq && eq > argv[i] + 2) {
+            /* The name is cut off in place; the value follows it. */
+            *eq = '\0';
+            out[n++] = argv[i];
+            out[n++] = eq + 1;
+        } else {
+            out[n++] = argv[i];
+        }
+    }
+    out[n] = NULL;
+    *out_argc = n;
+    return out;
+}
 
 void cli_camera_defaults(cli_camera *c)
 {
@@ -93,7 +120,7 @@ int cli_parse_rgb(const char *s, uint8_t rgb[3])
 const char *cli_value(int argc, char **argv, int *i)
 {
     if (*i + 1 >= argc) {
-        fprintf(stderr, "vdi: %s needs a value\n", argv[*i]);
+        cli_error(CLI_USAGE, cli_command, "%s needs a value", argv[*i]);
         return NULL;
     }
     (*i)++;
@@ -137,7 +164,7 @@ int cli_camera_flag(cli_camera *c, int argc, char **argv, int *i)
         return -1;
     if (strcmp(f, "--size") == 0) {
         if (!cli_parse_size(v, &c->width, &c->height)) {
-            fprintf(stderr, "vdi: --size wants WxH (1..65536 each), got '%s'\n", v);
+            cli_error(CLI_USAGE, cli_command, "--size wants WxH (1..65536 each), got '%s'", v);
             return -1;
         }
         c->size_given = 1;
@@ -145,23 +172,23 @@ int cli_camera_flag(cli_camera *c, int argc, char **argv, int *i)
     }
     if (strcmp(f, "--up") == 0) {
         if (!parse_axis(v, &c->orbit.up)) {
-            fprintf(stderr, "vdi: --up wants x, y, z, -x, -y or -z, got '%s'\n", v);
+            cli_error(CLI_USAGE, cli_command, "--up wants x, y, z, -x, -y or -z, got '%s'", v);
             return -1;
         }
         return 1;
     }
     if (!cli_parse_double(v, target)) {
-        fprintf(stderr, "vdi: %s wants a number, got '%s'\n", f, v);
+        cli_error(CLI_USAGE, cli_command, "%s wants a number, got '%s'", f, v);
         return -1;
     }
     if (target == &c->orbit.orbit_deg)
         c->orbit_given = 1;
     if (target == &c->orbit.distance && !(c->orbit.distance > 0.0)) {
-        fprintf(stderr, "vdi: --distance must be > 0\n");
+        cli_error(CLI_USAGE, cli_command, "--distance must be > 0");
         return -1;
     }
     if (target == &c->orbit.fov_deg && !(c->orbit.fov_deg > 0.0 && c->orbit.fov_deg < 180.0)) {
-        fprintf(stderr, "vdi: --fov must be in (0, 180)\n");
+        cli_error(CLI_USAGE, cli_command, "--fov must be in (0, 180)");
         return -1;
     }
     return 1;
@@ -174,31 +201,142 @@ int cli_error(int code, const char *cmd, const char *fmt, ...)
     va_start(ap, fmt);
     vfprintf(stderr, fmt, ap);
     va_end(ap);
+    if (code == CLI_USAGE)
+        fprintf(stderr, "; see vdi %s --help", cmd);
     fputc('\n', stderr);
     return code;
 }
 
+int cli_io_error(const char *cmd, const char *path)
+{
+    return cli_error(CLI_FAIL, cmd, "%s: %s", path, strerror(errno));
+}
+
+int cli_check_input(const char *cmd, const char *path)
+{
+    struct stat st;
+    int fd, e;
+    if (strcmp(path, "-") == 0)
+        return 0;
+    fd = open(path, O_RDONLY);
+    if (fd < 0)
+        return cli_io_error(cmd, path);
+    e = fstat(fd, &st) != 0 ? errno : S_ISDIR(st.st_mode) ? EISDIR : 0;
+    close(fd);
+    errno = e;
+    return e ? cli_io_error(cmd, path) : 0;
+}
+
+/* ---- reader limits ----------------------------------------------------- */
+
+const char cli_limit_usage[] =
+    "reader limits (spec section 12; N is a number or 'max'):\n"
+    "  --max-width N  --max-height N  --max-pixels N  --max-per-list N\n"
+    "  --max-supersegments N  --max-unpacked-bytes N  --max-meta-bytes N\n"
+    "  --max-all        every limit at its largest value\n";
+
+int cli_limit_flag(vdi_limits *lim, int argc, char **argv, int *i)
+{
+    static const struct { const char *flag; int wide; size_t off; } flags[] = {
+        { "--max-width", 0, offsetof(vdi_limits, max_width) },
+        { "--max-height", 0, offsetof(vdi_limits, max_height) },
+        { "--max-per-list", 0, offsetof(vdi_limits, max_per_list) },
+        { "--max-supersegments", 1, offsetof(vdi_limits, max_supersegments) },
+        { "--max-unpacked-bytes", 1, offsetof(vdi_limits, max_unpacked_bytes) },
+        { "--max-meta-bytes", 0, offsetof(vdi_limits, max_meta_bytes) },
+        { "--max-pixels", 1, offsetof(vdi_limits, max_pixels) },
+    };
+    const char *v;
+    size_t k;
+    if (strcmp(argv[*i], "--max-all") == 0) {
+        for (k = 0; k < sizeof flags / sizeof flags[0]; k++) {
+            char *field = (char *)lim + flags[k].off;
+            if (flags[k].wide)
+                *(uint64_t *)(void *)field = UINT64_MAX;
+            else
+                *(uint32_t *)(void *)field = UINT32_MAX;
+        }
+        return 1;
+    }
+    for (k = 0; k < sizeof flags / sizeof flags[0]; k++)
+        if (strcmp(argv[*i], flags[k].flag) == 0)
+            break;
+    if (k == sizeof flags / sizeof flags[0])
+        return 0;
+    if (!(v = cli_value(argc, argv, i)))
+        return -1;
+    {
+        char *field = (char *)lim + flags[k].off, *end;
+        uint64_t top = flags[k].wide ? UINT64_MAX : UINT32_MAX;
+        unsigned long long n;
+        errno = 0;
+        n = strcmp(v, "max") == 0 ? top : strtoull(v, &end, 10);
+        if (strcmp(v, "max") != 0 && (v[0] < '0' || v[0] > '9' || *end || errno == ERANGE ||
+                                      n == 0 || n > top)) {
+            cli_error(CLI_USAGE, cli_command, "%s wants 1..%llu or max, got '%s'",
+                      flags[k].flag, (unsigned long long)top, v);
+            return -1;
+        }
+        if (flags[k].wide)
+            *(uint64_t *)(void *)field = (uint64_t)n;
+        else
+            *(uint32_t *)(void *)field = (uint32_t)n;
+    }
+    return 1;
+}
+
+/* ---- progress ---------------------------------------------------------- */
+
+void cli_progress_show(void *user, double fraction)
+{
+    cli_progress *p = (cli_progress *)user;
+    int pct = (int)(fraction * 100.0), bars, i;
+    char bar[26];
+    pct = pct < 0 ? 0 : pct > 100 ? 100 : pct;
+    if (pct == p->last)
+        return;
+    p->last = pct;
+    bars = pct / 4;
+    for (i = 0; i < 25; i++)
+        bar[i] = i < bars ? '#' : ' ';
+    bar[25] = '\0';
+    fprintf(stderr, "\rvdi %s: [%s] %3d%%", p->cmd, bar, pct);
+    fflush(stderr);
+}
+
+void cli_progress_end(cli_progress *p)
+{
+    if (p->last >= 0)
+        fputc('\n', stderr);
+    p->last = -1;
+}
+
 int cli_read_file(const char *path, unsigned char **data, size_t *size)
 {
-    FILE *f = fopen(path, "rb");
+    int is_stdin = strcmp(path, "-") == 0, e;
+    FILE *f = is_stdin ? stdin : fopen(path, "rb");
     unsigned char *buf = NULL;
     size_t cap = 0, len = 0;
+    struct stat st;
     if (!f)
         return -1;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        if (!is_stdin)
+            fclose(f);
+        errno = EISDIR;
+        return -1;
+    }
+    errno = 0;
     for (;;) {
         size_t n;
         if (len == cap) {
             size_t ncap = cap ? cap * 2 : 65536;
             unsigned char *nb;
-            if (ncap < cap) {
+            if (ncap < cap || !(nb = (unsigned char *)realloc(buf, ncap))) {
                 free(buf);
-                fclose(f);
-                return -1;
-            }
-            nb = (unsigned char *)realloc(buf, ncap);
-            if (!nb) {
-                free(buf);
-                fclose(f);
+                if (!is_stdin)
+                    fclose(f);
+                errno = ENOMEM;
                 return -1;
             }
             buf = nb;
@@ -209,12 +347,16 @@ int cli_read_file(const char *path, unsigned char **data, size_t *size)
         if (n == 0)
             break;
     }
+    e = errno;
     if (ferror(f)) {
         free(buf);
-        fclose(f);
+        if (!is_stdin)
+            fclose(f);
+        errno = e ? e : EIO;
         return -1;
     }
-    fclose(f);
+    if (!is_stdin)
+        fclose(f);
     *data = buf;
     *size = len;
     return 0;
@@ -248,15 +390,6 @@ int cli_stderr_is_tty(void)
 
 /* ---- JSON -------------------------------------------------------------- */
 
-static void json_key(cli_json *j, const char *key)
-{
-    if (!j->first)
-        fputc(',', j->f);
-    j->first = 0;
-    if (key)
-        fprintf(j->f, "\"%s\":", key);
-}
-
 static void json_string(FILE *f, const char *s)
 {
     fputc('"', f);
@@ -270,6 +403,17 @@ static void json_string(FILE *f, const char *s)
             fputc(ch, f);
     }
     fputc('"', f);
+}
+
+static void json_key(cli_json *j, const char *key)
+{
+    if (!j->first)
+        fputc(',', j->f);
+    j->first = 0;
+    if (key) {
+        json_string(j->f, key);
+        fputc(':', j->f);
+    }
 }
 
 void cli_json_begin(cli_json *j, FILE *f)
@@ -337,6 +481,33 @@ void cli_json_object_end(cli_json *j)
     fputc('}', j->f);
     j->first = 0;
     j->depth--;
+}
+
+void cli_json_object_key(cli_json *j, const char *key)
+{
+    json_key(j, key);
+    fputc('{', j->f);
+    j->first = 1;
+    j->depth++;
+}
+
+void cli_json_num_array(cli_json *j, const char *key, const double *v, int n)
+{
+    int k;
+    cli_json_array_begin(j, key);
+    for (k = 0; k < n; k++)
+        cli_json_exact(j, NULL, v[k]);
+    cli_json_array_end(j);
+}
+
+void cli_json_exact(cli_json *j, const char *key, double v)
+{
+    /* %.17g: a value read back from the JSON is the file's to the last bit. */
+    json_key(j, key);
+    if (isfinite(v))
+        fprintf(j->f, "%.17g", v);
+    else
+        fputs("null", j->f);
 }
 
 void cli_json_end(cli_json *j)

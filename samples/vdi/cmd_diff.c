@@ -35,19 +35,16 @@ int cmd_diff(int argc, char **argv)
             json = 1;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             cli_error(CLI_USAGE, "diff", "unknown flag '%s'", argv[i]);
-            usage(stderr);
             return CLI_USAGE;
         } else if (np < 2) {
             path[np++] = argv[i];
         } else {
             cli_error(CLI_USAGE, "diff", "too many arguments ('%s')", argv[i]);
-            usage(stderr);
             return CLI_USAGE;
         }
     }
     if (np != 2) {
         cli_error(CLI_USAGE, "diff", "needs two PNG files");
-        usage(stderr);
         return CLI_USAGE;
     }
     for (k = 0; k < 2; k++) {
@@ -55,7 +52,7 @@ int cmd_diff(int argc, char **argv)
         if (r != VDI_IMG_OK) {
             if (k == 1)
                 vdi_rgb8_free(&img[0]);
-            return cli_error(CLI_FAIL, "diff", "%s: %s", path[k], vdi_img_result_string(r));
+            return cli_error(CLI_FAIL, "diff", "%s: %s", path[k], cli_img_message(r));
         }
     }
     r = vdi_metrics_compute(&img[0], &img[1], &m);

@@ -8,9 +8,10 @@
 #include "vdi_encoder.h"
 #include "vdi_image.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
+#include <unistd.h>
 
 /* Within 0.2 dB of gamma 0 at 10 and 45 degrees on headsq, lidc2 and the
  * Shepp-Logan phantom, with 25-35% fewer bytes than gamma 0.02
@@ -69,32 +70,30 @@ static void usage(FILE *f, int want_vdi)
                    "                   samples\n");
 }
 
-typedef struct progress {
-    int last;
-    const char *cmd;
-} progress;
-
-/* Called serialised by the raycaster's workers. */
-static void show_progress(void *user, double fraction)
-{
-    progress *p = (progress *)user;
-    int pct = (int)(fraction * 100.0), bars = pct / 4, i;
-    char bar[26];
-    if (pct == p->last)
-        return;
-    p->last = pct;
-    for (i = 0; i < 25; i++)
-        bar[i] = i < bars ? '#' : ' ';
-    bar[25] = '\0';
-    fprintf(stderr, "\rvdi %s: [%s] %3d%%", p->cmd, bar, pct);
-    fflush(stderr);
-}
-
+/* One line on stderr (CLI.md); want_vdi is kept so that every call site
+ * reads alike for encode and raycast. */
 static int usage_error(const char *cmd, int want_vdi, const char *fmt, const char *arg)
 {
-    cli_error(CLI_USAGE, cmd, fmt, arg);
-    usage(stderr, want_vdi);
-    return CLI_USAGE;
+    (void)want_vdi;
+    return cli_error(CLI_USAGE, cmd, fmt, arg);
+}
+
+/* The file that INPUT names (FILE, or raw:PATH:...) must be readable and
+ * not a directory, before the volume reader starts. */
+static int input_check(const char *cmd, const char *input)
+{
+    char path[4096];
+    const char *end;
+    if (strncmp(input, "phantom:", 8) == 0)
+        return CLI_OK;
+    if (strncmp(input, "raw:", 4) != 0)
+        return cli_check_input(cmd, input) ? CLI_FAIL : CLI_OK;
+    end = strchr(input + 4, ':');
+    if (!end || (size_t)(end - input - 4) >= sizeof path)
+        return CLI_OK; /* the reader names what is wrong with the form */
+    memcpy(path, input + 4, (size_t)(end - input - 4));
+    path[end - input - 4] = '\0';
+    return cli_check_input(cmd, path) ? CLI_FAIL : CLI_OK;
 }
 
 static const char *default_tf(const char *input)
@@ -114,10 +113,10 @@ static int write_png(const char *cmd, const char *path, const float *rgba, uint3
     if (ir == VDI_IMG_OK)
         ir = vdi_rgba_to_rgb8(rgba, w, h, bg, &img);
     if (ir == VDI_IMG_OK)
-        ir = vdi_png_write(path, &img);
+        ir = cli_png_write(path, &img);
     vdi_rgb8_free(&img);
     if (ir != VDI_IMG_OK)
-        return cli_error(CLI_FAIL, cmd, "%s: %s", path, vdi_img_result_string(ir));
+        return cli_error(CLI_FAIL, cmd, "%s: %s", path, cli_img_message(ir));
     return CLI_OK;
 }
 
@@ -137,7 +136,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     double bmin[3], bmax[3], t0, ms, write_ms = 0.0, d;
     int json = 0, i, rc = CLI_FAIL, gamma_given = 0;
     long n;
-    progress prog = { -1, NULL };
+    cli_progress prog = { -1, NULL };
     uint64_t bytes = 0;
 
     cli_camera_defaults(&cam);
@@ -230,14 +229,31 @@ int encode_main(int argc, char **argv, int want_vdi)
         return usage_error(cmd, want_vdi, "needs an INPUT volume%s", "");
     if (!out)
         return usage_error(cmd, want_vdi, want_vdi ? "needs -o OUT.vdi%s" : "needs -o OUT.png%s", "");
+    if (json && (strcmp(out, "-") == 0 || (image && strcmp(image, "-") == 0)))
+        return usage_error(cmd, want_vdi, "--json and an output '-' both want stdout%s", "");
     if (gamma_given && ro.budget > 0.0 && !json)
         fprintf(stderr, "vdi %s: --budget chooses gamma; --gamma is ignored\n", cmd);
+    if (!tfname)
+        tfname = default_tf(input);
+    /* A bare word that is no preset and no file is a misspelt preset (a
+     * usage error); a name with '/' or '.' is a file, and its I/O error is
+     * errno's. */
+    if (vdi_tf_preset(tfname, &tf) != VDI_ENC_OK) {
+        if (!strpbrk(tfname, "/.") && access(tfname, F_OK) != 0 && errno == ENOENT)
+            return usage_error(cmd, want_vdi, "--tf '%s' is neither a preset (ct-bone, "
+                               "ct-soft, mri, phantom, ml) nor a file", tfname);
+        if (cli_check_input(cmd, tfname) != 0)
+            return CLI_FAIL;
+    }
+    if (strcmp(input, "-") == 0)
+        return usage_error(cmd, want_vdi, "INPUT '-': volumes are read from files "
+                           "(a .nhdr names its data file, NIfTI is seeked)%s", "");
+    if (input_check(cmd, input) != CLI_OK)
+        return CLI_FAIL;
 
     er = vdi_volume_load(input, NULL, &vol, &ee);
     if (er != VDI_ENC_OK)
         return cli_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, "%s", ee.message);
-    if (!tfname)
-        tfname = default_tf(input);
     if (vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
         cli_error(CLI_FAIL, cmd, "%s", ee.message);
         goto done;
@@ -252,17 +268,16 @@ int encode_main(int argc, char **argv, int want_vdi)
     hdr.height = cam.height;
     ro.want_vdi = want_vdi;
     ro.no_image = want_vdi && !image;
-    if (cli_stderr_is_tty() && !json) {
+    if (cli_stderr_is_tty()) {
         prog.cmd = cmd;
-        ro.progress = show_progress;
+        ro.progress = cli_progress_show;
         ro.progress_user = &prog;
     }
 
     t0 = cli_now_ms();
     er = vdi_raycast(vol, &tf, &hdr, &ro, &res, &ee);
     ms = cli_now_ms() - t0;
-    if (ro.progress)
-        fputc('\n', stderr);
+    cli_progress_end(&prog);
     if (er != VDI_ENC_OK) {
         cli_error(CLI_FAIL, cmd, "%s: %s", input, ee.message);
         goto done;
@@ -271,22 +286,19 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (want_vdi) {
         vdi_error fe;
         vdi_result fr;
-        struct stat st;
         fr = vdi_image_set_meta(res.vdi, "source", input);
         if (fr != VDI_OK) {
             cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
             goto done;
         }
         t0 = cli_now_ms();
-        fr = vdi_write_path(res.vdi, NULL, out, &fe);
+        fr = cli_vdi_write(res.vdi, out, &bytes, &fe);
         write_ms = cli_now_ms() - t0;
         if (fr != VDI_OK) {
             cli_error(CLI_FAIL, cmd, "%s: %s%s%s", out, fe.rule[0] ? fe.rule : "",
                       fe.rule[0] ? " " : "", fe.message[0] ? fe.message : vdi_result_string(fr));
             goto done;
         }
-        if (stat(out, &st) == 0)
-            bytes = (uint64_t)st.st_size;
         if (image && write_png(cmd, image, res.rgba, hdr.width, hdr.height, bg) != CLI_OK)
             goto done;
     } else if (write_png(cmd, out, res.rgba, hdr.width, hdr.height, bg) != CLI_OK) {
@@ -295,7 +307,8 @@ int encode_main(int argc, char **argv, int want_vdi)
 
     {
         /* The one-line summary: stdout, or stderr when stdout is JSON. */
-        FILE *f = json ? stderr : stdout;
+        FILE *f = json || strcmp(out, "-") == 0 || (image && strcmp(image, "-") == 0)
+                      ? stderr : stdout;
         d = want_vdi && res.nonempty_lists ? (double)res.vdi->count / res.nonempty_lists : 0.0;
         char gs[32];
         if (res.gamma == res.gamma)

@@ -17,9 +17,15 @@ static void usage(FILE *f)
             "per supersegment) and every chunk with its packed and unpacked size.\n"
             "The file is validated first (as by vdi validate): a file that breaks a\n"
             "rule exits 2 with the rule on stderr.\n"
+            "FILE '-' reads stdin.\n"
             "  --json   one JSON object: width, height, lists, nonempty_lists,\n"
             "           supersegments, max_per_list, bytes, bytes_per_supersegment,\n"
-            "           layout, projection, version, chunks [{type, packed, unpacked}]\n");
+            "           layout, projection, version (\"MAJOR.MINOR\" of the file),\n"
+            "           tile_width, tile_height, tiles, depth_near, depth_far,\n"
+            "           camera {view, proj (16 numbers each, column-major), bounds_min,\n"
+            "           bounds_max, up}, meta {KEY: VALUE}, chunks [{type, packed,\n"
+            "           unpacked}]\n");
+    fputs(cli_limit_usage, f);
 }
 
 static const char *layout_name(uint32_t layout)
@@ -44,7 +50,8 @@ static int fail(const char *cmd, const char *path, const vdi_error *e, vdi_resul
 int cmd_info(int argc, char **argv)
 {
     const char *path = NULL;
-    int json = 0, i;
+    vdi_read_options opt;
+    int json = 0, i, lf;
     unsigned char *data;
     size_t size, c;
     vdi_reader *rd;
@@ -54,37 +61,38 @@ int cmd_info(int argc, char **argv)
     const vdi_header *h;
     uint32_t t;
 
+    memset(&opt, 0, sizeof opt);
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
             return CLI_OK;
         } else if (strcmp(argv[i], "--json") == 0) {
             json = 1;
+        } else if ((lf = cli_limit_flag(&opt.limits, argc, argv, &i)) != 0) {
+            if (lf < 0)
+                return CLI_USAGE;
         } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
             cli_error(CLI_USAGE, "info", "unknown flag '%s'", argv[i]);
-            usage(stderr);
             return CLI_USAGE;
         } else if (!path) {
             path = argv[i];
         } else {
             cli_error(CLI_USAGE, "info", "too many arguments ('%s')", argv[i]);
-            usage(stderr);
             return CLI_USAGE;
         }
     }
     if (!path) {
         cli_error(CLI_USAGE, "info", "needs a .vdi file");
-        usage(stderr);
         return CLI_USAGE;
     }
     if (cli_read_file(path, &data, &size) != 0)
-        return cli_error(CLI_FAIL, "info", "%s: cannot read the file", path);
+        return cli_io_error("info", path);
     /* A file that breaks any rule is bad input (exit 2, CLI.md), even when
      * it would parse: info never describes an invalid file as if it were
      * fine. */
-    r = vdi_validate_memory(data, size, NULL, &err);
+    r = vdi_validate_memory(data, size, &opt, &err);
     if (r == VDI_OK)
-        r = vdi_reader_open(data, size, NULL, &rd, &err);
+        r = vdi_reader_open(data, size, &opt, &rd, &err);
     if (r != VDI_OK) {
         free(data);
         return fail("info", path, &err, r);
@@ -122,6 +130,27 @@ int cmd_info(int argc, char **argv)
         cli_json_int(&j, "tile_width", h->tile_width);
         cli_json_int(&j, "tile_height", h->tile_height);
         cli_json_int(&j, "tiles", vdi_reader_tile_count(rd));
+        {
+            /* HEAD is the first chunk (R-0106): its payload starts at byte
+             * 16 with u16 version_major, u16 version_minor (spec §4.1). */
+            char version[16];
+            snprintf(version, sizeof version, "%u.%u", data[16] | data[17] << 8,
+                     data[18] | data[19] << 8);
+            cli_json_str(&j, "version", version);
+        }
+        cli_json_exact(&j, "depth_near", h->depth_near);
+        cli_json_exact(&j, "depth_far", h->depth_far);
+        cli_json_object_key(&j, "camera");
+        cli_json_num_array(&j, "view", h->view, 16);
+        cli_json_num_array(&j, "proj", h->proj, 16);
+        cli_json_num_array(&j, "bounds_min", h->bounds_min, 3);
+        cli_json_num_array(&j, "bounds_max", h->bounds_max, 3);
+        cli_json_num_array(&j, "up", h->up, 3);
+        cli_json_object_end(&j);
+        cli_json_object_key(&j, "meta");
+        for (c = 0; c < vdi_reader_meta_count(rd); c++)
+            cli_json_str(&j, vdi_reader_meta(rd, c)->key, vdi_reader_meta(rd, c)->value);
+        cli_json_object_end(&j);
         cli_json_array_begin(&j, "chunks");
         for (c = 0; c < vdi_reader_chunk_count(rd); c++) {
             const vdi_chunk_info *ci = vdi_reader_chunk(rd, c);

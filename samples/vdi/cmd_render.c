@@ -40,7 +40,6 @@ static void usage(FILE *f)
 static int usage_error(const char *fmt, const char *arg)
 {
     cli_error(CLI_USAGE, "render", fmt, arg);
-    usage(stderr);
     return CLI_USAGE;
 }
 
@@ -68,6 +67,7 @@ int cmd_render(int argc, char **argv)
     vdi_rgb8 img = { 0, 0, NULL };
     vdi_img_result ir;
     long f;
+    cli_progress prog = { -1, "render" };
 
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -114,6 +114,8 @@ int cmd_render(int argc, char **argv)
         return usage_error("needs a .vdi file%s", "");
     if (!out)
         return usage_error("needs -o OUT.png%s", "");
+    if (json && strcmp(out, "-") == 0)
+        return usage_error("--json and -o - both want stdout%s", "");
     if (strcmp(bname, "cpu") == 0)
         be = &render_backend_cpu;
     else if (strcmp(bname, "gles2") == 0)
@@ -126,7 +128,7 @@ int cmd_render(int argc, char **argv)
     /* load_ms runs from the file read to a backend ready to draw. */
     t0 = cli_now_ms();
     if (cli_read_file(in, &data, &size) != 0)
-        return cli_error(CLI_FAIL, "render", "%s: cannot read the file", in);
+        return cli_io_error("render", in);
     memset(&e, 0, sizeof e);
     vr = vdi_reader_open(data, size, NULL, &rd, &e);
     if (vr != VDI_OK) {
@@ -190,18 +192,17 @@ int cmd_render(int argc, char **argv)
                 memcpy(first, rgba, (size_t)width * height * 4 * sizeof *rgba);
         }
         if (repeat > 1 && cli_stderr_is_tty())
-            fprintf(stderr, "\rvdi render: frame %ld/%ld", f + 1, repeat);
+            cli_progress_show(&prog, (double)(f + 1) / (double)repeat);
     }
-    if (repeat > 1 && cli_stderr_is_tty())
-        fputc('\n', stderr);
+    cli_progress_end(&prog);
 
     ir = vdi_rgb8_alloc(&img, width, height);
     if (ir == VDI_IMG_OK)
         ir = vdi_rgba_to_rgb8(first ? first : rgba, width, height, bg, &img);
     if (ir == VDI_IMG_OK)
-        ir = vdi_png_write(out, &img);
+        ir = cli_png_write(out, &img);
     if (ir != VDI_IMG_OK) {
-        cli_error(CLI_FAIL, "render", "%s: %s", out, vdi_img_result_string(ir));
+        cli_error(CLI_FAIL, "render", "%s: %s", out, cli_img_message(ir));
         goto done;
     }
     {
@@ -224,7 +225,7 @@ int cmd_render(int argc, char **argv)
             cli_json_str(&j, "backend", be->name);
             cli_json_end(&j);
         } else {
-            printf("%s: %ux%u, %s backend, %llu supersegments, %llu fragments; load "
+            fprintf(strcmp(out, "-") == 0 ? stderr : stdout, "%s: %ux%u, %s backend, %llu supersegments, %llu fragments; load "
                    "%.1f ms, frame %.1f ms (order %.1f, draw %.1f)%s\n",
                    out, width, height, be->name, (unsigned long long)li.supersegments,
                    (unsigned long long)fragments, load_ms, fm, om, dm,

@@ -1,6 +1,7 @@
 /* main.c — `vdi`, the command-line tool (contract: ../shared/CLI.md). */
 #include "cli.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 static const struct {
@@ -12,7 +13,8 @@ static const struct {
     { "raycast", cmd_raycast, "the ground-truth raycast, with no VDI output" },
     { "render", cmd_render, "draw a VDI with the GLES2, OSMesa or CPU backend" },
     { "info", cmd_info, "describe a .vdi file" },
-    { "validate", cmd_validate, "check a .vdi file against spec/vdi-format.md" },
+    { "validate", cmd_validate, "check .vdi files against spec/vdi-format.md" },
+    { "dump", cmd_dump, "the canonical text dump of a .vdi file (spec/conformance)" },
     { "diff", cmd_diff, "RMSE, PSNR, SSIM and max error of two PNG images" },
     { "bench", cmd_bench, "the error-against-run-time report" },
 };
@@ -26,13 +28,24 @@ static void usage(FILE *f)
     fprintf(f, "\n  vdi --version   prints the version\n");
 }
 
+/* A usage error of `vdi` itself: two lines on stderr (CLI.md). */
+static int usage_error(const char *what)
+{
+    size_t i;
+    fprintf(stderr, "vdi: %s; commands:", what);
+    for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(stderr, " %s", commands[i].name);
+    fprintf(stderr, "\nsee vdi --help\n");
+    return CLI_USAGE;
+}
+
 int main(int argc, char **argv)
 {
     size_t i;
-    if (argc < 2) {
-        usage(stderr);
-        return CLI_USAGE;
-    }
+    char **args;
+    int rc;
+    if (argc < 2)
+        return usage_error("no command");
     if (strcmp(argv[1], "--version") == 0) {
         printf("vdi %s (format %d.%d)\n", VDI_VERSION_STRING, VDI_VERSION_MAJOR,
                VDI_VERSION_MINOR);
@@ -44,8 +57,23 @@ int main(int argc, char **argv)
     }
     for (i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)
-            return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "vdi: unknown command '%s'\n", argv[1]);
-    usage(stderr);
-    return CLI_USAGE;
+            break;
+    if (i == sizeof commands / sizeof commands[0]) {
+        fprintf(stderr, "vdi: unknown command '%s'; see vdi --help\n", argv[1]);
+        return CLI_USAGE;
+    }
+    /* Every subcommand sees `--flag=value` as `--flag value`. */
+    cli_command = commands[i].name;
+    args = cli_split_flags(argc - 1, argv + 1, &argc);
+    if (!args) {
+        fprintf(stderr, "vdi: out of memory\n");
+        return CLI_FAIL;
+    }
+    rc = commands[i].run(argc, args);
+    free(args);
+    /* What stdout could not take (a full disk, a closed pipe) is an error,
+     * as for any tool whose output is its result. */
+    if ((fflush(stdout) != 0 || ferror(stdout)) && rc == CLI_OK)
+        rc = cli_io_error(cli_command, "stdout");
+    return rc;
 }

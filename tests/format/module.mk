@@ -1,5 +1,5 @@
 # tests/format/ — the format library's tests and the conformance runner.
-FORMAT_TEST_CFLAGS := -Itests/format
+FORMAT_TEST_CFLAGS := -Itests/format -Ispec/conformance
 
 $(TBIN)/test_roundtrip: $(OBJ)/tests/format/test_roundtrip.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
