@@ -1,5 +1,5 @@
 # tests/format/ — the format library's tests and the conformance runner.
-FORMAT_TEST_CFLAGS := -Itests/format -Ispec/conformance
+FORMAT_TEST_CFLAGS := -Itests/format
 
 $(TBIN)/test_roundtrip: $(OBJ)/tests/format/test_roundtrip.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
@@ -18,6 +18,7 @@ $(TBIN)/conformance_gen: $(OBJ)/spec/conformance/gen.o $(FORMAT_LIB)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 $(OBJ)/spec/conformance/gen.o: CPPFLAGS += -Itests/format
 
+$(OBJ)/tests/format/test_conformance.o: CPPFLAGS += -Ispec/conformance
 $(TBIN)/test_conformance: $(OBJ)/tests/format/test_conformance.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
