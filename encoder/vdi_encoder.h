@@ -131,8 +131,10 @@ typedef enum vdi_enc_result {
 const char *vdi_enc_result_string(vdi_enc_result r);
 
 /* Caller-owned detail of one failure: "FILE: field 'sizes': ..." */
+/* `vdi_enc_error err = {0};` works in C and C++: code is an int (a
+ * vdi_enc_result), as in vdi_error. */
 typedef struct vdi_enc_error {
-    vdi_enc_result code;
+    int code;              /* a vdi_enc_result */
     char message[512];
 } vdi_enc_error;
 

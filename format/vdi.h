@@ -75,8 +75,11 @@ typedef enum vdi_result {
 const char *vdi_result_string(vdi_result r);
 
 /* Caller-owned detail of the last failure of one call. */
+/* `vdi_error err = {0};` zero-initialises it in C and in C++ (where a
+ * first member of enum type would refuse the 0): code is an int that holds
+ * a vdi_result. */
 typedef struct vdi_error {
-    vdi_result code;
+    int code;              /* a vdi_result */
     char rule[8];          /* "R-0301", or "" when no spec rule applies */
     int64_t chunk;         /* index of the chunk in the file, -1 if none */
     int64_t pixel;         /* pixel index y * width + x, -1 if none */

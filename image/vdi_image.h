@@ -65,6 +65,15 @@ vdi_img_result vdi_rgba_to_rgb8(const float *rgba, uint32_t width,
                                 uint32_t height, const uint8_t background[3],
                                 vdi_rgb8 *out);
 
+/* Text in a 6x10 bitmap font (printable ASCII; anything else draws '?'):
+ * vdi_rgb8_text draws `text` with its top-left corner at (x, y), each font
+ * pixel a scale x scale square of colour rgb, clipped to the image. */
+#define VDI_FONT_W 6
+#define VDI_FONT_H 10
+void vdi_font_glyph(int c, uint8_t rows[VDI_FONT_H]);
+void vdi_rgb8_text(vdi_rgb8 *img, int x, int y, int scale, const uint8_t rgb[3],
+                   const char *text);
+
 typedef struct vdi_metrics {
     double rmse;     /* 8-bit units, over all R, G, B samples */
     double psnr;     /* dB, peak 255, capped at 100 (identical images: 100) */

@@ -24,6 +24,11 @@ ALL_TARGETS += $(BIN)/vdi
 # samples/install/vdi-N.pc.in; and bin/vdi. Headers go to include/vdi/ so
 # that the generic name vdi.h cannot collide; the .pc files' Cflags point
 # there, so the same #include "vdi_gles2.h" builds in and out of the tree.
+# Also bin/vdi-viewer and bin/vdi-kiosk, share/man/man1/vdi.1, and the
+# magic(5) entry of .vdi files: share/vdi/vdi.magic, and added (between
+# marker lines, replacing an earlier copy) to MAGIC_LOCAL, the local magic
+# file that file(1) reads (Debian's file: /etc/magic).
+MAGIC_LOCAL ?= /etc/magic
 VDI_VERSION := $(shell sed -n 's/^\#define VDI_VERSION_STRING "\(.*\)"$$/\1/p' format/vdi.h)
 VDI_SOMAJOR := $(firstword $(subst ., ,$(VDI_VERSION)))
 
@@ -66,18 +71,26 @@ define vdi_install_lib
 
 endef
 
-# Everything under the directory $(1) for the prefix $(2).
+# Everything under the directory $(1) for the prefix $(2), the magic entry
+# added to the file $(3).
 define vdi_install_all
-	install -d $(1)/lib/pkgconfig $(1)/include/vdi $(1)/bin
+	install -d $(1)/lib/pkgconfig $(1)/include/vdi $(1)/bin $(1)/share/man/man1 \
+	    $(1)/share/vdi $(dir $(3))
 	$(foreach n,$(INSTALL_LIBS),$(call vdi_install_lib,$(n),$(1),$(2)))
-	install -m 755 $(BIN)/vdi $(1)/bin/
+	install -m 755 $(BIN)/vdi $(BIN)/vdi-viewer $(BIN)/vdi-kiosk $(1)/bin/
+	sed -e 's|@VERSION@|$(VDI_VERSION)|' samples/install/vdi.1 > $(1)/share/man/man1/vdi.1
+	install -m 644 samples/install/vdi.magic $(1)/share/vdi/
+	{ if [ -f $(3) ]; then sed '/^# >>> vdi$$/,/^# <<< vdi$$/d' $(3); fi; \
+	  echo '# >>> vdi'; cat samples/install/vdi.magic; echo '# <<< vdi'; } > $(3).vdi-new
+	cp $(3).vdi-new $(3) && rm -f $(3).vdi-new
 endef
 
 VDI_INSTALL_INPUTS = $(foreach n,$(INSTALL_LIBS),$(LIB)/libvdi_$(n).a \
-    $(VDI_HEADER_$(n)) samples/install/vdi-$(n).pc.in) $(VDI_SHARED_LIBS) $(BIN)/vdi
+    $(VDI_HEADER_$(n)) samples/install/vdi-$(n).pc.in) $(VDI_SHARED_LIBS) $(BIN)/vdi \
+    $(BIN)/vdi-viewer $(BIN)/vdi-kiosk samples/install/vdi.1 samples/install/vdi.magic
 
 install: $(VDI_INSTALL_INPUTS)
-	$(call vdi_install_all,$(DESTDIR)$(PREFIX),$(PREFIX))
+	$(call vdi_install_all,$(DESTDIR)$(PREFIX),$(PREFIX),$(DESTDIR)$(MAGIC_LOCAL))
 
 # ---- the samples ------------------------------------------------------------
 # vdi-contact: the contact sheet of `make demo` (image/ only).

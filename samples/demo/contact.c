@@ -2,11 +2,13 @@
  * the contact sheet of `make demo` (VDI renders in the top row, raycasts of
  * the same views below).
  *
- *   vdi-contact -o SHEET.png --cols N [--gap PX] [--background R,G,B] IMG.png...
+ *   vdi-contact -o SHEET.png --cols N [--gap PX] [--background R,G,B]
+ *               [--row-labels A,B,...] [--col-labels A,B,...] IMG.png...
  *
  * Every cell is as large as the largest input; an image smaller than its
- * cell sits in the cell's top-left corner. Exit 0, 1 on a usage error, 2
- * when an image cannot be read or written. */
+ * cell sits in the cell's top-left corner. Row labels go in a column on the
+ * left, column labels in a row on top (image/font.c's 6x10 font). Exit 0,
+ * 1 on a usage error, 2 when an image cannot be read or written. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,7 +18,8 @@
 static int usage(void)
 {
     fprintf(stderr, "usage: vdi-contact -o SHEET.png --cols N [--gap PX] "
-                    "[--background R,G,B] IMG.png...\n");
+                    "[--background R,G,B] [--row-labels A,B,...] [--col-labels A,B,...] "
+                    "IMG.png...\n");
     return 1;
 }
 
@@ -30,14 +33,46 @@ static long parse_count(const char *s, long max)
     return v;
 }
 
+/* Label k (from 0) of the comma-separated list, into buf; "" past its end. */
+static const char *label(const char *list, long k, char *buf, size_t cap)
+{
+    size_t n;
+    buf[0] = '\0';
+    for (; list && k > 0; k--) {
+        list = strchr(list, ',');
+        list = list ? list + 1 : NULL;
+    }
+    if (!list)
+        return buf;
+    n = strcspn(list, ",");
+    n = n < cap - 1 ? n : cap - 1;
+    memcpy(buf, list, n);
+    buf[n] = '\0';
+    return buf;
+}
+
+/* The longest label of a list, in characters. */
+static size_t longest(const char *list)
+{
+    size_t m = 0;
+    while (list && *list) {
+        size_t n = strcspn(list, ",");
+        m = n > m ? n : m;
+        list += n + (list[n] == ',');
+    }
+    return m;
+}
+
 int main(int argc, char **argv)
 {
-    const char *out = NULL;
+    const char *out = NULL, *row_labels = NULL, *col_labels = NULL;
+    static const uint8_t ink[3] = {230, 230, 230};
+    char buf[128];
     long cols = 0, gap = 4;
     uint8_t bg[3] = {32, 32, 32};
     int first = 0, n, i, rc = 0;
     vdi_rgb8 *img, sheet = {0, 0, NULL};
-    uint32_t cw = 0, ch = 0, rows;
+    uint32_t cw = 0, ch = 0, rows, lx = 0, ly = 0;
     vdi_img_result r;
 
     for (i = 1; i < argc; i++) {
@@ -56,6 +91,10 @@ int main(int argc, char **argv)
                 c[0] > 255 || c[1] > 255 || c[2] > 255)
                 return usage();
             bg[0] = (uint8_t)c[0], bg[1] = (uint8_t)c[1], bg[2] = (uint8_t)c[2];
+        } else if (strcmp(argv[i], "--row-labels") == 0 && i + 1 < argc) {
+            row_labels = argv[++i];
+        } else if (strcmp(argv[i], "--col-labels") == 0 && i + 1 < argc) {
+            col_labels = argv[++i];
         } else if (argv[i][0] == '-') {
             return usage();
         } else {
@@ -83,12 +122,19 @@ int main(int argc, char **argv)
         if (img[i].height > ch) ch = img[i].height;
     }
     rows = (uint32_t)((n + cols - 1) / cols);
+    /* The label column and row: the longest label, one line of text. */
+    if (longest(row_labels) > 100 || longest(col_labels) > 100)
+        return usage();
+    if (row_labels)
+        lx = (uint32_t)(longest(row_labels) * VDI_FONT_W + (size_t)gap);
+    if (col_labels)
+        ly = VDI_FONT_H + (uint32_t)gap;
     /* Inputs are PNGs that libpng accepted, at most 2^31 pixels a side; the
      * sheet of at most 64 columns of them can still overflow 32 bits, so the
      * size is checked in 64 bits before it is allocated. */
     {
-        uint64_t sw = (uint64_t)cols * cw + (uint64_t)(cols + 1) * (uint64_t)gap;
-        uint64_t sh = (uint64_t)rows * ch + (uint64_t)(rows + 1) * (uint64_t)gap;
+        uint64_t sw = lx + (uint64_t)cols * cw + (uint64_t)(cols + 1) * (uint64_t)gap;
+        uint64_t sh = ly + (uint64_t)rows * ch + (uint64_t)(rows + 1) * (uint64_t)gap;
         if (sw > 16384 || sh > 16384) {
             fprintf(stderr, "vdi-contact: sheet of %llux%llu pixels is too large\n",
                     (unsigned long long)sw, (unsigned long long)sh);
@@ -104,14 +150,21 @@ int main(int argc, char **argv)
     for (i = 0; i < (int)(sheet.width * sheet.height); i++)
         memcpy(sheet.pixels + (size_t)i * 3, bg, 3);
     for (i = 0; i < n; i++) {
-        uint32_t x0 = (uint32_t)gap + (uint32_t)(i % cols) * (cw + (uint32_t)gap);
-        uint32_t y0 = (uint32_t)gap + (uint32_t)(i / cols) * (ch + (uint32_t)gap);
+        uint32_t x0 = lx + (uint32_t)gap + (uint32_t)(i % cols) * (cw + (uint32_t)gap);
+        uint32_t y0 = ly + (uint32_t)gap + (uint32_t)(i / cols) * (ch + (uint32_t)gap);
         uint32_t y;
         for (y = 0; y < img[i].height; y++)
             memcpy(sheet.pixels + ((size_t)(y0 + y) * sheet.width + x0) * 3,
                    img[i].pixels + (size_t)y * img[i].width * 3,
                    (size_t)img[i].width * 3);
     }
+    for (i = 0; row_labels && i < (int)rows; i++)
+        vdi_rgb8_text(&sheet, (int)gap, (int)(ly + (uint32_t)gap + (uint32_t)i * (ch + (uint32_t)gap) +
+                                            (ch > VDI_FONT_H ? (ch - VDI_FONT_H) / 2 : 0)),
+                      1, ink, label(row_labels, i, buf, sizeof buf));
+    for (i = 0; col_labels && i < cols; i++)
+        vdi_rgb8_text(&sheet, (int)(lx + (uint32_t)gap + (uint32_t)i * (cw + (uint32_t)gap)),
+                      (int)gap, 1, ink, label(col_labels, i, buf, sizeof buf));
     r = vdi_png_write(out, &sheet);
     if (r != VDI_IMG_OK) {
         fprintf(stderr, "vdi-contact: %s: %s\n", out, vdi_img_result_string(r));

@@ -99,8 +99,13 @@ for d in $VIEWS; do
 done
 
 # ---- 6. contact sheet and table ---------------------------------------------
-# shellcheck disable=SC2086 # the rows are lists of paths without spaces
-run "$BUILD/bin/vdi-contact" -o "$OUT/contact.png" --cols 4 $row_vdi $row_ray
+# The columns are the orbit angles from the generating view, the rows the
+# VDI render and the raycast of the same view.
+# shellcheck disable=SC2086 # VIEWS and the rows are lists without spaces
+cols=$(printf '+%s deg,' $VIEWS)
+# shellcheck disable=SC2086
+run "$BUILD/bin/vdi-contact" -o "$OUT/contact.png" --cols 4 --row-labels "VDI,raycast" \
+    --col-labels "${cols%,}" $row_vdi $row_ray
 
 echo "demo: $IN at $SIZE -> $OUT/phantom.vdi ($bytes bytes, $segs supersegments, encode $enc_ms ms)"
 printf '%-6s %14s %12s %10s %11s %9s %7s\n' view supersegments "file bytes" \

@@ -26,7 +26,7 @@ VDI_STAGE = $(abspath $(BUILD))/stage
 $(TBIN)/test_install.sh: tests/samples/test_install.sh $(VDI_INSTALL_INPUTS) \
         samples/headless/headless.c
 	rm -rf $(VDI_STAGE)
-	$(call vdi_install_all,$(VDI_STAGE),$(VDI_STAGE))
+	$(call vdi_install_all,$(VDI_STAGE),$(VDI_STAGE),$(VDI_STAGE)/etc/magic)
 	@mkdir -p $(dir $@)
 	printf 'STAGE=%s\nSTAGE_LDFLAGS="%s"\n' '$(VDI_STAGE)' '$(strip $(LDFLAGS))' \
 	    > $(TBIN)/install.env
