@@ -16,7 +16,9 @@
  * starts at the generating view turned by DEG, as `vdi render --orbit`.
  * --screenshot writes the first frame's pixels (glReadPixels of the back
  * buffer) as an RGB PNG and exits: 0 on success, 2 when the file could not
- * be shown. That is how tests/samples compares it with `vdi render`. */
+ * be shown. That is how tests/samples compares it with `vdi render`.
+ * With no file (or one that could not be shown) the window says how to
+ * open one, in image/font.c's font; --help lists the controls. */
 #include <GLES2/gl2.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -26,6 +28,55 @@
 
 #include "orbit.h"
 #include "scene.h"
+#include "vdi_image.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: vdi-viewer [FILE.vdi] [--size WxH] [--orbit DEG] [--screenshot OUT.png]\n\n"
+            "Shows a VDI in a window (GLES2 through EGL) and lets you move around it.\n"
+            "A file comes from the argument or by dropping it on the window.\n\n"
+            "controls:\n"
+            "  left drag       orbit about the file's up axis\n"
+            "  right drag      pan\n"
+            "  wheel           zoom\n"
+            "  R               back to the generating view\n"
+            "  F               fullscreen on/off\n"
+            "  Esc, Q          quit\n\n"
+            "  --size WxH          window size (default: the file's, else 768x768)\n"
+            "  --orbit DEG         start at the generating view turned by DEG\n"
+            "  --screenshot OUT    write the first frame as PNG and exit\n");
+}
+
+/* Text lines centred in the window, each font pixel a scissored clear
+ * (gl2.h only, no shader and no texture): the hint of a window with
+ * nothing to show. */
+static void draw_text(const char *const *lines, int n, int fw, int fh)
+{
+    int scale = fw >= 640 && fh >= 320 ? 2 : 1, i, r, c;
+    int y0 = fh / 2 - n * (VDI_FONT_H + 4) * scale / 2;
+    glEnable(GL_SCISSOR_TEST);
+    glClearColor(0.85f, 0.85f, 0.85f, 1.0f);
+    for (i = 0; i < n; i++) {
+        const char *t = lines[i];
+        int len = (int)strlen(t), x0 = (fw - len * VDI_FONT_W * scale) / 2, k;
+        int top = y0 + i * (VDI_FONT_H + 4) * scale;
+        for (k = 0; k < len; k++) {
+            uint8_t rows[VDI_FONT_H];
+            vdi_font_glyph((unsigned char)t[k], rows);
+            for (r = 0; r < VDI_FONT_H; r++)
+                for (c = 0; c < VDI_FONT_W; c++)
+                    if (rows[r] >> (VDI_FONT_W - 1 - c) & 1) {
+                        /* GL's y runs up from the bottom row */
+                        glScissor(x0 + (k * VDI_FONT_W + c) * scale,
+                                  fh - top - (r + 1) * scale, scale, scale);
+                        glClear(GL_COLOR_BUFFER_BIT);
+                    }
+        }
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0, 0, 0, 1);
+}
 
 typedef struct viewer {
     GLFWwindow *win;
@@ -188,7 +239,10 @@ int main(int argc, char **argv)
     memset(&v, 0, sizeof v);
     v.button = -1;
     for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--size") == 0 && i + 1 < argc && parse_size(argv[i + 1], &w, &h))
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--size") == 0 && i + 1 < argc && parse_size(argv[i + 1], &w, &h))
             i++;
         else if (strcmp(argv[i], "--orbit") == 0 && i + 1 < argc)
             v.start_yaw = atof(argv[++i]);
@@ -197,8 +251,7 @@ int main(int argc, char **argv)
         else if (argv[i][0] != '-' && !file)
             file = argv[i];
         else {
-            fprintf(stderr, "usage: vdi-viewer [FILE.vdi] [--size WxH] [--orbit DEG] "
-                            "[--screenshot OUT.png]\n");
+            fprintf(stderr, "vdi-viewer: bad argument '%s'; see vdi-viewer --help\n", argv[i]);
             return 1;
         }
     }
@@ -254,6 +307,11 @@ int main(int argc, char **argv)
                     rc = 2;
                     break;
                 }
+            }
+            if (!v.sc.r) {
+                const char *hint[3] = { "Drop a .vdi file on this window",
+                                        "or run: vdi-viewer FILE.vdi", v.err };
+                draw_text(hint, v.err[0] ? 3 : 2, fw, fh);
             }
             glFinish();
             v.last_ms = (glfwGetTime() - t0) * 1e3;

@@ -4,7 +4,8 @@
 # same view within the runtime tests' tolerance, PSNR >= 45 dB, at the
 # generating view and at --orbit 30, and in a window of another aspect;
 # the two views differ (PSNR < 35), so that a blank window cannot pass; a
-# file that is not a .vdi ends a --screenshot run with exit 2.
+# file that is not a .vdi ends a --screenshot run with exit 2; --help lists
+# the controls; with no file the window shows how to open one.
 set -eu
 BUILD=${BUILD:-build}
 . tests/samples/lib.sh
@@ -47,4 +48,22 @@ gl_run "$tmp/bad.err" xvfb_run 320x240 "$BUILD/bin/vdi-viewer" "$tmp/bad.vdi" \
     --screenshot "$tmp/bad.png" || rc=$?
 [ "$rc" = 2 ] || fail "bad file: exit $rc, want 2"
 grep -q 'bad.vdi' "$tmp/bad.err" || fail "bad file: no message naming it"
-echo "viewer: screenshots match vdi render"
+# --help: exit 0, the controls on stdout (no display needed)
+"$BUILD/bin/vdi-viewer" --help > "$tmp/help" || fail "vdi-viewer --help: exit $?"
+for k in "left drag" "wheel" "Esc"; do
+    grep -q "$k" "$tmp/help" || fail "vdi-viewer --help does not list '$k'"
+done
+rc=0
+"$BUILD/bin/vdi-viewer" --bogus 2>"$tmp/err" >/dev/null || rc=$?
+[ "$rc" = 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "bad argument: exit $rc, want 1 and one line"
+
+# no file: the window says how to open one (light text in the middle, black
+# corners); with a file, the same place shows no such text
+if command -v convert >/dev/null 2>&1; then
+    gl_run "$tmp/viewer.err" xvfb_run 640x480 "$BUILD/bin/vdi-viewer" --size 400x200 \
+        --screenshot "$tmp/hint.png" || { cat "$tmp/viewer.err"; fail "vdi-viewer with no file"; }
+    ink() { convert "$1" -crop "$2" +repage -format '%[fx:int(maxima.r*255)]' info:; }
+    [ "$(ink "$tmp/hint.png" 300x40+50+80)" -ge 200 ] || fail "no hint in an empty window"
+    [ "$(ink "$tmp/hint.png" 40x40+0+0)" -eq 0 ] || fail "ink in the empty window's corner"
+fi
+echo "viewer: screenshots match vdi render; --help; the hint of an empty window"
