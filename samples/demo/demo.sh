@@ -1,8 +1,9 @@
 #!/bin/sh
 # demo.sh — `make demo`: from a fresh clone to a table of measured numbers.
-#   1. the Debian packages of .ci/packages: installed when run as root,
-#      otherwise the exact apt-get line is printed and the demo stops;
-#   2. builds;
+#   1. the Debian packages of .ci/packages-run (what the demo runs, no test
+#      tool): installed when run as root, otherwise the exact apt-get line is
+#      printed and the demo stops;
+#   2. builds the programs it runs: vdi and vdi-contact;
 #   3. encodes the Shepp-Logan phantom into out/phantom.vdi;
 #   4. renders the generating view and the views rotated by 10, 45 and 90
 #      degrees with the GLES2 runtime (`vdi render --backend gles2`);
@@ -14,7 +15,8 @@
 # voxels per side, default 128), DEMO_SIZE (default 256x256: with the build
 # from a fresh clone the demo stays under a minute on 2 cores), DEMO_OUT
 # (default out). For tests/samples/test_demo.sh: DEMO_PACKAGES (the package
-# list file, default .ci/packages) and DEMO_SKIP_BUILD=1 (BUILD is built).
+# list file, default .ci/packages-run) and DEMO_SKIP_BUILD=1 (BUILD is
+# built).
 set -eu
 cd "$(dirname "$0")/../.."
 
@@ -26,7 +28,7 @@ VIEWS="0 10 45 90"
 OUT=${DEMO_OUT:-out}
 
 # ---- 1. packages ------------------------------------------------------------
-PKGS=$(cat "${DEMO_PACKAGES:-.ci/packages}")
+PKGS=$(cat "${DEMO_PACKAGES:-.ci/packages-run}")
 if command -v dpkg-query >/dev/null 2>&1; then
     missing=""
     for p in $PKGS; do
@@ -50,7 +52,8 @@ fi
 
 # ---- 2. build ---------------------------------------------------------------
 if [ "${DEMO_SKIP_BUILD:-0}" != 1 ]; then
-    "$MAKE" --no-print-directory -j2 BUILD="$BUILD" all >/dev/null
+    "$MAKE" --no-print-directory -j2 BUILD="$BUILD" "$BUILD/bin/vdi" "$BUILD/bin/vdi-contact" \
+        >/dev/null
 fi
 VDI=$BUILD/bin/vdi
 mkdir -p "$OUT"

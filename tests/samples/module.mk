@@ -47,3 +47,6 @@ tests/samples/test_demo.sh: $(TBIN)/png_probe $(BIN)/vdi-contact $(BIN)/vdi
 
 UNIT_TESTS += tests/samples/test_viewer.sh tests/samples/test_kiosk.sh \
               tests/samples/test_demo.sh
+
+# the demo's packages: .ci/packages-run covers the headers of its build
+UNIT_TESTS += tests/samples/test_packages.sh
