@@ -131,8 +131,10 @@ typedef enum vdi_enc_result {
 const char *vdi_enc_result_string(vdi_enc_result r);
 
 /* Caller-owned detail of one failure: "FILE: field 'sizes': ..." */
-/* `vdi_enc_error err = {0};` works in C and C++: code is an int (a
- * vdi_enc_result), as in vdi_error. */
+/* `vdi_enc_error err = {0};` works in C and C++: code is an int that holds
+ * a vdi_enc_result (C++ refuses a 0 for a first member of enum type; the
+ * struct has no other scalar to lead with). Compare it with a result
+ * variable as (int)r, or with the constants directly. */
 typedef struct vdi_enc_error {
     int code;              /* a vdi_enc_result */
     char message[512];

@@ -74,15 +74,14 @@ typedef enum vdi_result {
 /* A string for every code; "unknown result code" for anything else. */
 const char *vdi_result_string(vdi_result r);
 
-/* Caller-owned detail of the last failure of one call. */
-/* `vdi_error err = {0};` zero-initialises it in C and in C++ (where a
- * first member of enum type would refuse the 0): code is an int that holds
- * a vdi_result. */
+/* Caller-owned detail of the last failure of one call. `vdi_error err =
+ * {0};` zero-initialises it in C and in C++: the first member is an integer
+ * (C++ refuses a 0 for a first member of enum type). */
 typedef struct vdi_error {
-    int code;              /* a vdi_result */
-    char rule[8];          /* "R-0301", or "" when no spec rule applies */
     int64_t chunk;         /* index of the chunk in the file, -1 if none */
     int64_t pixel;         /* pixel index y * width + x, -1 if none */
+    vdi_result code;
+    char rule[8];          /* "R-0301", or "" when no spec rule applies */
     char message[256];
 } vdi_error;
 

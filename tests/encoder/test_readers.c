@@ -65,7 +65,7 @@ static void bad(const char *input, const vdi_volume_limits *lim, vdi_enc_result 
     r = vdi_volume_load(input, lim, &v, &e);
     CHECK(r == code && v == NULL, "%s: got %d (%s), want %d", input, r, e.message, code);
     if (r != VDI_ENC_OK)
-        CHECK(e.code == r && strstr(e.message, field) != NULL,
+        CHECK(e.code == (int)r && strstr(e.message, field) != NULL,
               "%s: message '%s' does not name '%s'", input, e.message, field);
     if (strncmp(input, "raw:", 4) != 0 && strncmp(input, "phantom:", 8) != 0 && r != VDI_ENC_OK)
         CHECK(strstr(e.message, input) != NULL, "message '%s' does not name the file",
