@@ -25,6 +25,7 @@ static void png_warning_fn(png_structp png, png_const_charp msg)
 
 typedef struct read_state {
     FILE *f;
+    int owned;             /* f was opened here (closed by read_cleanup) */
     png_structp png;
     png_infop info;
     uint8_t *rgba;         /* the decoded RGBA8 image */
@@ -36,27 +37,29 @@ static void read_cleanup(read_state *s)
 {
     if (s->png)
         png_destroy_read_struct(&s->png, s->info ? &s->info : NULL, NULL);
-    if (s->f)
+    if (s->f && s->owned)
         fclose(s->f);
     free(s->rgba);
     free(s->rows);
 }
 
-vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out)
+/* Reads from f (path NULL) or from the file at path. */
+static vdi_img_result read_png(const char *path, FILE *f, vdi_rgb8 *out)
 {
     read_state *s;
     unsigned char sig[8];
     vdi_img_result res = VDI_IMG_ERR_PNG;
     png_uint_32 w, h, y, x;
 
-    if (!path || !out)
+    if ((!path && !f) || !out)
         return VDI_IMG_ERR_ARG;
     out->width = out->height = 0;
     out->pixels = NULL;
     s = calloc(1, sizeof *s);
     if (!s)
         return VDI_IMG_ERR_NOMEM;
-    s->f = fopen(path, "rb");
+    s->owned = path != NULL;
+    s->f = path ? fopen(path, "rb") : f;
     if (!s->f) {
         free(s);
         return VDI_IMG_ERR_IO;
@@ -125,6 +128,16 @@ done:
     read_cleanup(s);
     free(s);
     return res;
+}
+
+vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out)
+{
+    return path ? read_png(path, NULL, out) : VDI_IMG_ERR_ARG;
+}
+
+vdi_img_result vdi_png_read_file(FILE *f, vdi_rgb8 *out)
+{
+    return f ? read_png(NULL, f, out) : VDI_IMG_ERR_ARG;
 }
 
 typedef struct write_state {

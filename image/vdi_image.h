@@ -52,6 +52,8 @@ void vdi_rgb8_free(vdi_rgb8 *img);
  * swallowed; errors come back as VDI_IMG_ERR_PNG. `out` is overwritten
  * (free it with vdi_rgb8_free). */
 vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out);
+/* The same from an open stream (stdin for `-`); the stream stays open. */
+vdi_img_result vdi_png_read_file(FILE *f, vdi_rgb8 *out);
 /* Writes 8-bit RGB through a temporary file renamed on success. */
 vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img);
 /* Writes 8-bit RGB to an open stream (stdout for `-o -`), then flushes it. */

@@ -72,6 +72,8 @@ int cli_check_input(const char *cmd, const char *path);
  * through a temporary file renamed on success (vdi_png_write,
  * vdi_write_path). *bytes (may be NULL) gets the bytes written. */
 vdi_img_result cli_png_write(const char *path, const vdi_rgb8 *img);
+/* A PNG input: "-" reads stdin; a directory is EISDIR. */
+vdi_img_result cli_png_read(const char *path, vdi_rgb8 *img);
 vdi_result cli_vdi_write(const vdi_image *img, const char *path, uint64_t *bytes,
                          vdi_error *err);
 /* The reason of a failed image call: errno's words for VDI_IMG_ERR_IO. */

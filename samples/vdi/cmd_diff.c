@@ -10,7 +10,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: vdi diff A.png B.png [--json]\n\n"
             "Compares two PNG images of the same size (any PNG: converted to 8-bit\n"
-            "RGB, alpha over black) and prints\n"
+            "RGB, alpha over black; one of them may be '-', stdin) and prints\n"
             "  rmse     root mean square error over all R, G, B samples, 8-bit units\n"
             "  psnr     10 log10(255^2 / MSE) in dB, at most 100 (identical: 100)\n"
             "  ssim     Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01,\n"
@@ -47,8 +47,10 @@ int cmd_diff(int argc, char **argv)
         cli_error(CLI_USAGE, "diff", "needs two PNG files");
         return CLI_USAGE;
     }
+    if (strcmp(path[0], "-") == 0 && strcmp(path[1], "-") == 0)
+        return cli_error(CLI_USAGE, "diff", "only one of A and B can be '-' (stdin)");
     for (k = 0; k < 2; k++) {
-        r = vdi_png_read(path[k], &img[k]);
+        r = cli_png_read(path[k], &img[k]);
         if (r != VDI_IMG_OK) {
             if (k == 1)
                 vdi_rgb8_free(&img[0]);

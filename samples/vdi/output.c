@@ -1,10 +1,24 @@
-/* output.c — where the vdi tool writes its results: "-" is stdout, any
- * other path goes through a temporary file renamed on success (cli.h). */
+/* output.c — where the vdi tool writes its results ("-" is stdout, any
+ * other path goes through a temporary file renamed on success) and reads
+ * its PNG inputs ("-" is stdin) (cli.h). */
 #include "cli.h"
 
 #include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
+
+vdi_img_result cli_png_read(const char *path, vdi_rgb8 *img)
+{
+    struct stat st;
+    if (strcmp(path, "-") == 0)
+        return vdi_png_read_file(stdin, img);
+    /* a directory opens for reading; say what it is */
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        errno = EISDIR;
+        return VDI_IMG_ERR_IO;
+    }
+    return vdi_png_read(path, img);
+}
 
 vdi_img_result cli_png_write(const char *path, const vdi_rgb8 *img)
 {

@@ -89,6 +89,13 @@ run 0 sh -c "\"$VDI\" render - --backend=cpu -o - <\"$tmp/sp.vdi\""
 cmp -s "$out" "$tmp/sp.png" || fail "render - -o - differs from render FILE -o FILE"
 run 0 sh -c "\"$VDI\" info --json - <\"$tmp/sp.vdi\""
 grep -q '"width":24' "$out" || fail "info - (stdin)"
+run 0 sh -c "\"$VDI\" render \"$tmp/sp.vdi\" --backend cpu --orbit 5 -o - |
+             \"$VDI\" diff - \"$tmp/sp.png\" --json"
+grep -q '"psnr"' "$out" || fail "diff - (stdin)"
+grep -q '"psnr":100' "$out" && fail "diff -: the piped image is not the --orbit 5 one"
+run 2 "$VDI" diff "$tmp/d.vdi" "$tmp/sp.png"
+has "$tmp/d.vdi: Is a directory"
+usage_error "$VDI" diff - -
 usage_error "$VDI" render "$tmp/sp.vdi" -o - --json
 usage_error "$VDI" encode - -o "$tmp/x.vdi"
 
