@@ -17,6 +17,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,8 +52,12 @@ void vdi_rgb8_free(vdi_rgb8 *img);
  * swallowed; errors come back as VDI_IMG_ERR_PNG. `out` is overwritten
  * (free it with vdi_rgb8_free). */
 vdi_img_result vdi_png_read(const char *path, vdi_rgb8 *out);
+/* The same from an open stream (stdin for `-`); the stream stays open. */
+vdi_img_result vdi_png_read_file(FILE *f, vdi_rgb8 *out);
 /* Writes 8-bit RGB through a temporary file renamed on success. */
 vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img);
+/* Writes 8-bit RGB to an open stream (stdout for `-o -`), then flushes it. */
+vdi_img_result vdi_png_write_file(FILE *f, const vdi_rgb8 *img);
 
 /* Premultiplied float RGBA (row 0 at the top) composited over an 8-bit
  * background: out = c + (1 - a) bg, rounded to nearest, clamped (NaN -> 0).
@@ -61,6 +66,15 @@ vdi_img_result vdi_png_write(const char *path, const vdi_rgb8 *img);
 vdi_img_result vdi_rgba_to_rgb8(const float *rgba, uint32_t width,
                                 uint32_t height, const uint8_t background[3],
                                 vdi_rgb8 *out);
+
+/* Text in a 6x10 bitmap font (printable ASCII; anything else draws '?'):
+ * vdi_rgb8_text draws `text` with its top-left corner at (x, y), each font
+ * pixel a scale x scale square of colour rgb, clipped to the image. */
+#define VDI_FONT_W 6
+#define VDI_FONT_H 10
+void vdi_font_glyph(int c, uint8_t rows[VDI_FONT_H]);
+void vdi_rgb8_text(vdi_rgb8 *img, int x, int y, int scale, const uint8_t rgb[3],
+                   const char *text);
 
 typedef struct vdi_metrics {
     double rmse;     /* 8-bit units, over all R, G, B samples */

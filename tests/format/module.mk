@@ -18,6 +18,7 @@ $(TBIN)/conformance_gen: $(OBJ)/spec/conformance/gen.o $(FORMAT_LIB)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 $(OBJ)/spec/conformance/gen.o: CPPFLAGS += -Itests/format
 
+$(OBJ)/tests/format/test_conformance.o: CPPFLAGS += -Ispec/conformance
 $(TBIN)/test_conformance: $(OBJ)/tests/format/test_conformance.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
