@@ -65,4 +65,22 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step);
 
+/* Where the voxels of an uncompressed input lie, so that brick.c can read a
+ * box of them without the rest (raw inputs and raw-encoded NRRD). */
+typedef struct vdi__stored {
+    char path[2048];        /* the file holding the voxels; "" when not stored */
+    uint64_t offset;        /* byte of voxel (0, 0, 0) in it */
+    int type, big_endian;   /* vdi__convert_voxels' codes */
+    uint32_t dim[3];
+    double spacing[3];
+} vdi__stored;
+/* vdi_volume_load, except that with st non-NULL a raw or uncompressed NRRD
+ * input is only located (*st filled, *out NULL); any other input is loaded
+ * whole into *out (st->path ""). */
+vdi_enc_result vdi__volume_locate(const char *input, const vdi_volume_limits *lim,
+                                  vdi__stored *st, vdi_volume **out, vdi_enc_error *err);
+/* The NRRD reader, locating as vdi__volume_locate says when st is non-NULL. */
+vdi_enc_result vdi__nrrd_read(const char *path, const vdi_volume_limits *lim,
+                              vdi__stored *st, vdi_volume **out, vdi_enc_error *err);
+
 #endif

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
 #include <zlib.h>
 
 typedef struct nrrd_hdr {
@@ -241,6 +242,12 @@ static vdi_enc_result inflate_file(FILE *f, unsigned char *out, size_t size,
 vdi_enc_result vdi_volume_read_nrrd(const char *path, const vdi_volume_limits *lim,
                                     vdi_volume **out, vdi_enc_error *err)
 {
+    return vdi__nrrd_read(path, lim, NULL, out, err);
+}
+
+vdi_enc_result vdi__nrrd_read(const char *path, const vdi_volume_limits *lim,
+                              vdi__stored *st, vdi_volume **out, vdi_enc_error *err)
+{
     vdi_volume_limits l;
     nrrd_hdr h;
     FILE *f, *df = NULL;
@@ -355,6 +362,22 @@ vdi_enc_result vdi_volume_read_nrrd(const char *path, const vdi_volume_limits *l
         goto done;
     }
 
+    if (st && h.encoding == 0) {
+        /* Uncompressed: say where the voxels are; brick.c reads boxes. */
+        off_t at = ftello(df ? df : f);
+        if (at < 0 || strlen(dfile) >= sizeof st->path) {
+            r = bad(err, path, "data file", "cannot locate the voxels");
+            goto done;
+        }
+        strcpy(st->path, dfile);
+        st->offset = (uint64_t)at;
+        st->type = h.type;
+        st->big_endian = h.endian == 1;
+        memcpy(st->dim, h.dim, sizeof h.dim);
+        memcpy(st->spacing, h.spacing, sizeof h.spacing);
+        r = VDI_ENC_OK;
+        goto done;
+    }
     r = vdi_volume_create(h.dim, h.spacing, &l, &vol, err);
     if (r != VDI_ENC_OK)
         goto done;

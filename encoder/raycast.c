@@ -43,6 +43,10 @@ typedef struct rc {
     double inv[16];         /* inverse(proj view) */
     uint32_t W, H;
     double bmin[3];
+    /* a brick (spec §15): the whole volume's size, the brick volume's place
+     * in it, and the box of samples it owns; without one, the volume's own */
+    const vdi_brick *brick;
+    uint32_t gdim[3], off[3];
     /* transfer function: r, g, b, alpha of one step (Eq. 2) */
     float (*lut)[4];
     double (*bounds)[3];    /* the segmenter's Eq. 5 bounds per entry */
@@ -229,8 +233,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                  float out[4], uint64_t *samples_out)
 {
     const vdi_volume *v = c->vol;
-    const uint32_t nx = v->dim[0], ny = v->dim[1], nz = v->dim[2];
-    const size_t sy = nx, sz = (size_t)nx * ny;
+    const vdi_brick *br = c->brick;
+    const uint32_t nx = c->gdim[0], ny = c->gdim[1], nz = c->gdim[2];
+    const size_t sy = v->dim[0], sz = (size_t)v->dim[0] * v->dim[1];
     double o[3], d[3], cth, ov[3], dv[3], lo[3] = { 0, 0, 0 }, hi[3], t0, t1;
     double dnear, sc;
     float C0 = 0.0f, C1 = 0.0f, C2 = 0.0f, A = 0.0f;
@@ -251,12 +256,27 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     for (i = 0; i < 3; i++) {
         ov[i] = (o[i] - c->bmin[i]) / v->spacing[i];
         dv[i] = d[i] / v->spacing[i];
-        hi[i] = (double)(v->dim[i] - 1);
+        hi[i] = (double)(c->gdim[i] - 1);
     }
     if (!slab(ov, dv, lo, hi, &t0, &t1) || t1 < 0.0)
         return 1;
     k = t0 > 0.0 ? (int64_t)ceil(t0 / c->step) : 0;
     kend = (int64_t)floor(t1 / c->step);
+    if (br) {
+        /* Only the brick's stretch of the ray, one step of margin each side;
+         * the test per sample below decides exactly. */
+        double blo[3], bhi[3], u0, u1;
+        for (i = 0; i < 3; i++) {
+            blo[i] = br->lo[i] > 0 ? (double)br->lo[i] : lo[i];
+            bhi[i] = br->hi[i] < c->gdim[i] ? (double)br->hi[i] : hi[i];
+        }
+        if (!slab(ov, dv, blo, bhi, &u0, &u1))
+            return 1;
+        if ((int64_t)ceil(u0 / c->step) - 1 > k)
+            k = (int64_t)ceil(u0 / c->step) - 1;
+        if ((int64_t)floor(u1 / c->step) + 1 < kend)
+            kend = (int64_t)floor(u1 / c->step) + 1;
+    }
     sc = c->step * cth;
     if (sg && kend >= k) {
         size_t need = (size_t)(kend - k + 1);
@@ -282,6 +302,21 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         if (ix < 0) ix = 0;
         if (iy < 0) iy = 0;
         if (iz < 0) iz = 0;
+        if (br) {
+            /* The sample is the brick's when lo <= p < hi on every axis, a
+             * face of the volume standing for -inf or +inf: disjoint bricks
+             * that cover the volume take each sample exactly once. */
+            if ((br->lo[0] > 0 && !(px >= br->lo[0])) || (br->hi[0] < nx && !(px < br->hi[0])) ||
+                (br->lo[1] > 0 && !(py >= br->lo[1])) || (br->hi[1] < ny && !(py < br->hi[1])) ||
+                (br->lo[2] > 0 && !(pz >= br->lo[2])) || (br->hi[2] < nz && !(pz < br->hi[2])))
+                continue;
+            ix -= (int)c->off[0];
+            iy -= (int)c->off[1];
+            iz -= (int)c->off[2];
+            px -= c->off[0];
+            py -= c->off[1];
+            pz -= c->off[2];
+        }
         if (c->skip &&
             c->empty[(((size_t)(iz >> c->bshift) * c->nb[1]) + (size_t)(iy >> c->bshift)) *
                          c->nb[0] + (size_t)(ix >> c->bshift)]) {
@@ -293,8 +328,10 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             for (i = 0; i < 3; i++) {
                 blo[i] = (double)((uint32_t)b3[i] << c->bshift);
                 bhi[i] = blo[i] + (double)(1u << c->bshift);
-                if (bhi[i] > hi[i])
-                    bhi[i] = hi[i];
+                if (bhi[i] > (double)(v->dim[i] - 1))
+                    bhi[i] = (double)(v->dim[i] - 1);
+                blo[i] += c->off[i];   /* back to the whole volume's voxels */
+                bhi[i] += c->off[i];
             }
             if (slab(ov, dv, blo, bhi, &u0, &u1)) {
                 kn = (int64_t)ceil(u1 / c->step) - 1;  /* the loop adds 1 */
@@ -706,6 +743,25 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
     c.W = cam->width;
     c.H = cam->height;
     vdi_volume_bounds(vol, c.bmin, pv);
+    memcpy(c.gdim, vol->dim, sizeof c.gdim);
+    if (o.brick) {
+        vdi_volume whole;
+        const vdi_brick *b = o.brick;
+        for (i = 0; i < 3; i++)
+            if (!(b->lo[i] < b->hi[i] && b->hi[i] <= b->full[i] && b->origin[i] <= b->lo[i] &&
+                  (uint64_t)b->origin[i] + vol->dim[i] <= b->full[i] &&
+                  (b->hi[i] == b->full[i] || (uint64_t)b->origin[i] + vol->dim[i] > b->hi[i]) &&
+                  b->spacing[i] == vol->spacing[i]))
+                return vdi__enc_fail(err, VDI_ENC_ERR_ARG,
+                                     "raycast: the brick does not fit its volume (axis %d)", i);
+        memset(&whole, 0, sizeof whole);
+        memcpy(whole.dim, b->full, sizeof whole.dim);
+        memcpy(whole.spacing, b->spacing, sizeof whole.spacing);
+        vdi_volume_bounds(&whole, c.bmin, pv);
+        memcpy(c.gdim, b->full, sizeof c.gdim);
+        memcpy(c.off, b->origin, sizeof c.off);
+        c.brick = b;
+    }
     voxel = vol->spacing[0];
     for (i = 1; i < 3; i++)
         if (vol->spacing[i] < voxel)

@@ -284,6 +284,9 @@ typedef struct vdi_raycast_options {
     vdi_budget_strategy budget_mode;
     vdi_progress_fn progress;  /* optional; called serialised, from workers */
     void *progress_user;
+    const struct vdi_brick *brick;  /* NULL: vol is the whole volume; else vol
+                               holds one brick (vdi_volume_load_brick) and
+                               only the samples it owns are taken */
 } vdi_raycast_options;
 
 typedef struct vdi_raycast_output {
@@ -305,6 +308,104 @@ void vdi_raycast_output_free(vdi_raycast_output *out);
 /* Composites lists of float supersegments front to back at the generating
  * view into premultiplied RGBA (W*H*4), the check of Eq. 4. */
 void vdi_enc_composite(const vdi_image *img, float *rgba);
+
+/* ---- bricks, partial VDIs and their merge (spec §15) -------------------- *
+ * A brick is a half-open voxel index box [lo, hi) of a volume. Raycast with
+ * opt.brick, it gives a partial VDI: the whole volume's camera, transfer
+ * function and normalisation, with the samples whose position lies in the
+ * brick. A sample at voxel coordinates p belongs to the brick with
+ * lo <= p < hi on every axis (lo = 0 and hi = the volume's size reach out to
+ * the volume's faces), so disjoint bricks that cover the volume take every
+ * sample of the single-process raycast exactly once, at the same depths.
+ * vdi_merge_pixel() interleaves the bricks' lists of one pixel by depth,
+ * merges pieces that touch at a brick face again by Eq. 5, applies early
+ * ray termination and the cap; vdi_merge_images() does it for whole
+ * partial VDIs (`vdi merge`), vdi-mpi per tile. */
+
+typedef struct vdi_brick {
+    uint32_t lo[3], hi[3];  /* the box it owns, half-open, in voxels */
+    uint32_t full[3];       /* the whole volume's size in voxels */
+    uint32_t origin[3];     /* whole-volume index of the brick volume's
+                               voxel (0, 0, 0): lo less its ghost layer */
+    double spacing[3];      /* the whole volume's spacing */
+} vdi_brick;
+
+/* The size and spacing of INPUT. Raw and uncompressed NRRD inputs: the
+ * header only; phantoms, NIfTI and gzip NRRD are loaded whole. */
+vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
+                                uint32_t dim[3], double spacing[3], vdi_enc_error *err);
+/* Loads the voxels [lo - 1, hi + 1) of INPUT (clipped to the volume): the
+ * brick and the ghost layer that trilinear interpolation and the skipping
+ * blocks' apron need. Raw and uncompressed NRRD read only those bytes, row
+ * by row; the other inputs are read whole and cropped. vmin/vmax are the
+ * brick's own; set them to the whole volume's (vdi_volume_range) before
+ * raycasting. */
+vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits *lim,
+                                     const uint32_t lo[3], const uint32_t hi[3],
+                                     vdi_volume **out, vdi_brick *brick,
+                                     vdi_enc_error *err);
+/* The whole volume's value range in one streamed pass that holds 64 Ki
+ * voxels at a time (raw and uncompressed NRRD; others are loaded whole). */
+vdi_enc_result vdi_volume_range(const char *input, const vdi_volume_limits *lim,
+                                float *vmin, float *vmax, vdi_enc_error *err);
+/* 1 when the transfer function has non-zero opacity somewhere in the data
+ * values [lo, hi] (normalised over vmin..vmax unless in data units). */
+int vdi_tf_visible(const vdi_tf *tf, double lo, double hi, double vmin, double vmax);
+/* k-d split of a volume into n bricks, balanced by weight: w[] holds one
+ * weight per block of `block` cells (nb[0] x nb[1] x nb[2], x fastest; the
+ * caller weighs non-empty blocks), cuts lie on block faces. Each cell along
+ * the longest axis that can be cut splits n into n/2 and n - n/2 with the
+ * weights in that ratio. Fails (ARG) when the volume has fewer blocks than
+ * n. Deterministic: every rank computes the same split. */
+vdi_enc_result vdi_brick_split(const uint32_t dim[3], uint32_t block, const uint32_t nb[3],
+                               const uint64_t *w, uint32_t n, uint32_t (*lo)[3],
+                               uint32_t (*hi)[3], vdi_enc_error *err);
+
+/* What a partial VDI's meta says (spec §15.1). */
+typedef struct vdi_partial {
+    uint32_t lo[3], hi[3], full[3];
+    double vmin, vmax;       /* the normalisation (the whole volume's range) */
+    double sample_length;    /* the step in world units (Eq. 5's l_ref) */
+    double ert;              /* early ray termination threshold */
+    double gamma;            /* Eq. 5 threshold */
+    uint32_t max_per_list;   /* 0: no cap */
+} vdi_partial;
+
+/* Writes the keys of spec §15.1 (brick, volume, range, sample-length, ert,
+ * max-per-list; gamma is the encoder's own key). */
+vdi_enc_result vdi_partial_set_meta(vdi_image *img, const vdi_partial *p);
+/* Reads them back; ERR_ARG with a message naming the key when one is
+ * missing or malformed (`name` is the file, for the message). */
+vdi_enc_result vdi_partial_get_meta(const vdi_meta *meta, size_t n, const char *name,
+                                    vdi_partial *p, vdi_enc_error *err);
+
+typedef struct vdi_merger vdi_merger;
+/* A merger for images of header h with the encoding p (gamma, sample
+ * length, ert, cap); scratch for one pixel at a time. */
+vdi_enc_result vdi_merger_create(const vdi_header *h, const vdi_partial *p,
+                                 vdi_merger **out);
+void vdi_merger_destroy(vdi_merger *m);
+/* Merges the lists of pixel (x, y) of n bricks (lists[i] has counts[i]
+ * quantized supersegments, in the bricks' canonical order: see
+ * vdi_brick_order) into *out (valid until the next call). Pieces that are
+ * not merged keep their codes bit for bit. */
+vdi_enc_result vdi_merge_pixel(vdi_merger *m, uint32_t x, uint32_t y,
+                               const vdi_qsegment *const *lists, const uint32_t *counts,
+                               uint32_t n, const vdi_qsegment **out, uint32_t *nout);
+/* Orders bricks canonically (by lo z, then y, then x): idx[] gets a
+ * permutation of 0..n-1. The merge's result does not depend on the
+ * inputs' order because it sees them in this one. */
+void vdi_brick_order(const vdi_partial *p, size_t n, size_t *idx);
+/* The merged image's meta: first's pairs but the brick's own (`brick`),
+ * then `bricks` = n. */
+vdi_enc_result vdi_merge_meta(vdi_image *out, const vdi_image *first, size_t n);
+/* Checks that n partial VDIs (names[] for messages) can be merged (spec
+ * §15.2: one camera, one volume, one encoding, disjoint bricks that cover
+ * it) and merges them into a new quantized image. Every error names the
+ * two files that disagree (a missing brick: the first file and the
+ * voxel no brick covers). */
+vdi_enc_result vdi_merge_images(const vdi_image *const *in, const char *const *names,
+                                size_t n, vdi_image **out, vdi_enc_error *err);
 
 #ifdef __cplusplus
 }

@@ -387,7 +387,7 @@ static int parse_u32(const char *s, uint32_t *out)
 
 /* raw:PATH:WxHxD:TYPE[:SX,SY,SZ], parsed from the right so PATH may hold ':'. */
 static vdi_enc_result load_raw_spec(const char *spec, const vdi_volume_limits *lim,
-                                    vdi_volume **out, vdi_enc_error *err)
+                                    vdi__stored *st, vdi_volume **out, vdi_enc_error *err)
 {
     char buf[4096], *parts[3] = { NULL, NULL, NULL }, *c, *x1, *x2;
     uint32_t dim[3];
@@ -433,15 +433,42 @@ static vdi_enc_result load_raw_spec(const char *spec, const vdi_volume_limits *l
                              "%s: field 'size': want three positive integers", spec);
     if (!*buf)
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "%s: no path", spec);
+    if (st) {
+        vdi_volume_limits l;
+        vdi__limits_resolve(&l, lim);
+        if (type_code(parts[0]) < 0)
+            return vdi__enc_fail(err, VDI_ENC_ERR_HEADER,
+                                 "%s: field 'type': '%s' is not u8, i16, u16 or f32", buf,
+                                 parts[0]);
+        if (strlen(buf) >= sizeof st->path)
+            return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "%s: path too long", spec);
+        strcpy(st->path, buf);
+        st->offset = 0;
+        st->type = type_code(parts[0]);
+        st->big_endian = 0;
+        memcpy(st->dim, dim, sizeof dim);
+        st->spacing[0] = spp ? spp[0] : 1.0;
+        st->spacing[1] = spp ? spp[1] : 1.0;
+        st->spacing[2] = spp ? spp[2] : 1.0;
+        return vdi__check_dims(dim, &l, buf, "size", err);
+    }
     return vdi_volume_read_raw(buf, dim, parts[0], spp, lim, out, err);
 }
 
 vdi_enc_result vdi_volume_load(const char *input, const vdi_volume_limits *lim,
                                vdi_volume **out, vdi_enc_error *err)
 {
+    return vdi__volume_locate(input, lim, NULL, out, err);
+}
+
+vdi_enc_result vdi__volume_locate(const char *input, const vdi_volume_limits *lim,
+                                  vdi__stored *st, vdi_volume **out, vdi_enc_error *err)
+{
     if (!input || !out)
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "no input");
     *out = NULL;
+    if (st)
+        st->path[0] = '\0';
     if (strncmp(input, "phantom:", 8) == 0) {
         const char *name = input + 8, *colon = strchr(name, ':');
         size_t len = colon ? (size_t)(colon - name) : strlen(name);
@@ -463,9 +490,9 @@ vdi_enc_result vdi_volume_load(const char *input, const vdi_volume_limits *lim,
         return vdi_volume_phantom(kind, n, out, err);
     }
     if (strncmp(input, "raw:", 4) == 0)
-        return load_raw_spec(input, lim, out, err);
+        return load_raw_spec(input, lim, st, out, err);
     if (ends_with(input, ".nrrd") || ends_with(input, ".nhdr"))
-        return vdi_volume_read_nrrd(input, lim, out, err);
+        return vdi__nrrd_read(input, lim, st, out, err);
     if (ends_with(input, ".nii") || ends_with(input, ".nii.gz"))
         return vdi_volume_read_nifti(input, lim, out, err);
     return vdi__enc_fail(err, VDI_ENC_ERR_ARG,

@@ -4,6 +4,7 @@
  * One raycast of the encoder library makes the image and the VDI; `ms` is
  * that call alone (no loading, no writing), the same call for both. */
 #include "cli.h"
+#include "encode_brick.h"
 #include "encode_cli.h"
 #include "vdi_encoder.h"
 #include "vdi_image.h"
@@ -24,7 +25,8 @@ static void usage(FILE *f, int want_vdi)
                 "usage: vdi encode INPUT -o OUT.vdi [camera] [--tf NAME|FILE] [--step S]\n"
                 "                  [--gamma G] [--max-per-list K] [--cap merge|resegment|smear]\n"
                 "                  [--budget B] [--budget-mode global|per-ray]\n"
-                "                  [--image GT.png] [--background R,G,B] [--threads N] [--json]\n\n"
+                "                  [--image GT.png] [--background R,G,B] [--threads N] [--json]\n"
+                "                  [--brick X0,Y0,Z0,X1,Y1,Z1] [--range MIN,MAX]\n\n"
                 "Raycasts INPUT once and writes the VDI of that view.\n");
     else
         fprintf(f,
@@ -60,6 +62,12 @@ static void usage(FILE *f, int want_vdi)
                 "                   gamma is chosen (--gamma is ignored)\n"
                 "  --budget-mode M  global (default: one gamma for the image) or per-ray\n"
                 "  --image GT.png   also write the plain raycast image of the same pass\n"
+                "  --brick BOX      a partial VDI of the half-open voxel box [X0,X1)x[Y0,Y1)x\n"
+                "                   [Z0,Z1) with the whole volume's camera and normalisation,\n"
+                "                   for `vdi merge` (spec §15; raw and uncompressed NRRD read\n"
+                "                   only the box; not with --budget)\n"
+                "  --range MIN,MAX  normalise the TF over MIN..MAX (default: the volume's range;\n"
+                "                   with --brick, found by a streamed pass over the input)\n"
                 "  --json           width, height, lists, nonempty_lists, supersegments,\n"
                 "                   bytes, ms (raycast and supersegments only), write_ms,\n"
                 "                   gamma (null for a per-ray budget), samples\n",
@@ -129,6 +137,8 @@ int encode_main(int argc, char **argv, int want_vdi)
     vdi_raycast_options ro;
     vdi_raycast_output res;
     vdi_volume *vol = NULL;
+    vdi_brick brick;
+    encode_brick eb;
     vdi_tf tf;
     vdi_header hdr;
     vdi_enc_error ee;
@@ -141,6 +151,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     uint64_t bytes = 0;
 
     cli_camera_defaults(&cam);
+    memset(&eb, 0, sizeof eb);
     memset(&ro, 0, sizeof ro);
     memset(&res, 0, sizeof res);
     ro.seg.gamma = DEFAULT_GAMMA;
@@ -151,6 +162,11 @@ int encode_main(int argc, char **argv, int want_vdi)
             return CLI_USAGE;
         if (c > 0)
             continue;
+        if (want_vdi && (c = encode_brick_flag(&eb, cmd, argc, argv, &i)) != 0) {
+            if (c < 0)
+                return CLI_USAGE;
+            continue;
+        }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout, want_vdi);
             return CLI_OK;
@@ -233,16 +249,19 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (gamma_given && ro.budget > 0.0 && !json)
         fprintf(stderr, "vdi %s: --budget chooses gamma; --gamma is ignored\n", cmd);
 
-    er = vdi_volume_load(input, NULL, &vol, &ee);
-    if (er != VDI_ENC_OK)
-        return cli_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, "%s", ee.message);
+    if (eb.given && ro.budget > 0.0)
+        return usage_error(cmd, want_vdi, "--brick needs one gamma for every brick: "
+                                          "give --gamma, not --budget%s", "");
+    if ((rc = encode_brick_load(&eb, cmd, input, &vol, &brick, bmin, bmax)) != CLI_OK)
+        return rc;
+    rc = CLI_FAIL;
+    ro.brick = eb.given ? &brick : NULL;
     if (!tfname)
         tfname = default_tf(input);
     if (vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
         cli_error(CLI_FAIL, cmd, "%s", ee.message);
         goto done;
     }
-    vdi_volume_bounds(vol, bmin, bmax);
     memset(&hdr, 0, sizeof hdr);
     if (vdi_camera_orbit(&cam.orbit, bmin, bmax, cam.width, cam.height, &hdr) != VDI_OK) {
         cli_error(CLI_FAIL, cmd, "%s: no camera for this volume (is it flat?)", input);
@@ -277,6 +296,8 @@ int encode_main(int argc, char **argv, int want_vdi)
             cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
             goto done;
         }
+        if (eb.given && encode_brick_meta(res.vdi, &brick, vol, &ro, res.gamma, cmd, out) != CLI_OK)
+            goto done;
         t0 = cli_now_ms();
         fr = vdi_write_path(res.vdi, NULL, out, &fe);
         write_ms = cli_now_ms() - t0;

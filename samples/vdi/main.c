@@ -13,6 +13,7 @@ static const struct {
     { "render", cmd_render, "draw a VDI with the GLES2, OSMesa or CPU backend" },
     { "info", cmd_info, "describe a .vdi file" },
     { "validate", cmd_validate, "check a .vdi file against spec/vdi-format.md" },
+    { "merge", cmd_merge, "merge partial VDIs of disjoint bricks into one VDI" },
     { "diff", cmd_diff, "RMSE, PSNR, SSIM and max error of two PNG images" },
     { "bench", cmd_bench, "the error-against-run-time report" },
 };
