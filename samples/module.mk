@@ -120,3 +120,6 @@ $(BIN)/vdi-kiosk: $(OBJ)/samples/kiosk/kiosk.o $(OBJ)/samples/kiosk/kiosk_state.
 $(OBJ)/samples/kiosk/%.o: CPPFLAGS += -Isamples/viewer
 
 ALL_TARGETS += $(BIN)/vdi-headless $(BIN)/vdi-viewer $(BIN)/vdi-kiosk
+
+# vdi-mpi (samples/mpi/module.mk: only it links MPI).
+include samples/mpi/module.mk

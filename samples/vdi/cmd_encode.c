@@ -252,7 +252,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (eb.given && ro.budget > 0.0)
         return usage_error(cmd, want_vdi, "--brick needs one gamma for every brick: "
                                           "give --gamma, not --budget%s", "");
-    if ((rc = encode_brick_load(&eb, cmd, input, &vol, &brick, bmin, bmax)) != CLI_OK)
+    if ((rc = encode_brick_load(&eb, cmd, input, &vol, &brick, bmin, bmax, NULL, 0)) != CLI_OK)
         return rc;
     rc = CLI_FAIL;
     ro.brick = eb.given ? &brick : NULL;

@@ -68,8 +68,19 @@ int encode_brick_flag(encode_brick *b, const char *cmd, int argc, char **argv, i
     return 0;
 }
 
+/* The message to msg when given, else printed. */
+static int load_error(int code, const char *cmd, char *msg, size_t cap, const char *text)
+{
+    if (msg) {
+        snprintf(msg, cap, "%s", text);
+        return code;
+    }
+    return cli_error(code, cmd, "%s", text);
+}
+
 int encode_brick_load(const encode_brick *b, const char *cmd, const char *input,
-                      vdi_volume **vol, vdi_brick *br, double bmin[3], double bmax[3])
+                      vdi_volume **vol, vdi_brick *br, double bmin[3], double bmax[3],
+                      char *msg, size_t cap)
 {
     vdi_enc_error ee;
     vdi_enc_result er;
@@ -79,7 +90,8 @@ int encode_brick_load(const encode_brick *b, const char *cmd, const char *input,
     else
         er = vdi_volume_load(input, NULL, vol, &ee);
     if (er != VDI_ENC_OK)
-        return cli_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, "%s", ee.message);
+        return load_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, msg, cap,
+                          ee.message);
     if (b->range_given) {
         (*vol)->vmin = (float)b->vmin;
         (*vol)->vmax = (float)b->vmax;
@@ -89,7 +101,7 @@ int encode_brick_load(const encode_brick *b, const char *cmd, const char *input,
         if (er != VDI_ENC_OK) {
             vdi_volume_destroy(*vol);
             *vol = NULL;
-            return cli_error(CLI_FAIL, cmd, "%s", ee.message);
+            return load_error(CLI_FAIL, cmd, msg, cap, ee.message);
         }
         (*vol)->vmin = mn;
         (*vol)->vmax = mx;

@@ -4,6 +4,7 @@
 #ifndef VDI_ENCODE_BRICK_H
 #define VDI_ENCODE_BRICK_H
 
+#include <stddef.h>
 #include "vdi_encoder.h"
 
 typedef struct encode_brick {
@@ -21,9 +22,11 @@ int encode_brick_parse(const char *s, uint32_t lo[3], uint32_t hi[3]);
 /* Loads INPUT: with --brick only the brick and its ghost layer (br filled),
  * else the whole volume (br untouched); with --range or, for a brick, a
  * streamed pass over the input, vmin/vmax are the whole volume's. bmin/bmax
- * are the whole volume's box. Returns a CLI code, its message printed. */
+ * are the whole volume's box. Returns a CLI code; its message goes to msg
+ * (cap bytes) when msg is non-NULL, else it is printed. */
 int encode_brick_load(const encode_brick *b, const char *cmd, const char *input,
-                      vdi_volume **vol, vdi_brick *br, double bmin[3], double bmax[3]);
+                      vdi_volume **vol, vdi_brick *br, double bmin[3], double bmax[3],
+                      char *msg, size_t cap);
 /* The meta of spec §15.1 on a partial VDI raycast with ro. */
 int encode_brick_meta(vdi_image *img, const vdi_brick *br, const vdi_volume *vol,
                       const vdi_raycast_options *ro, double gamma, const char *cmd,
