@@ -41,6 +41,8 @@ struct vdi_merger {
     run *rn;
     vdi_qsegment *out;
     size_t cap;              /* entries of pc, rn and out */
+    double *asrc;            /* per brick: its own accumulated opacity */
+    size_t nsrc;
 };
 
 vdi_enc_result vdi_merger_create(const vdi_header *h, const vdi_partial *p,
@@ -72,6 +74,7 @@ void vdi_merger_destroy(vdi_merger *m)
     free(m->pc);
     free(m->rn);
     free(m->out);
+    free(m->asrc);
     free(m);
 }
 
@@ -168,6 +171,34 @@ static void decode(const vdi_header *h, const piece *p, run *r)
     r->changed = 0;
 }
 
+/* Early ray termination inside a piece whose own brick did not end its
+ * ray there: the single-process raycaster stopped at the sample where the
+ * opacity accumulated over every brick reached ert, so the piece is cut
+ * after the first of its samples (of planar length lref) at which it does,
+ * modelling its optical depth as uniform along it: with T0 the
+ * transmittance in front, T0 (1 - a)^(m / ns) <= 1 - ert. */
+static void cut_at_ert(const vdi_header *h, run *r, double T0, double ert, double lref)
+{
+    double ns = floor((r->back - r->front) / lref + 0.5), f, m, back;
+    uint16_t code;
+    if (!(ns >= 2.0) || r->a >= 1.0 || !(T0 > 1.0 - ert))
+        return;
+    f = log((1.0 - ert) / T0) / log1p(-r->a);
+    m = ceil(f * ns - 1e-9);
+    if (!(m >= 1.0))
+        m = 1.0;
+    if (m >= ns)
+        return;
+    back = r->front + m * lref;
+    code = vdi_depth_encode(h, back);
+    if (code <= r->qfront || code >= r->qback)
+        return;
+    r->a = -expm1(m / ns * log1p(-r->a));
+    r->back = back;
+    r->qback = code;
+    r->changed = 1;
+}
+
 /* The planar-depth length of the reference sample at pixel (x, y): the
  * step along the pixel-centre ray times its cosine to the view axis. */
 static double ref_length(const vdi_merger *m, uint32_t x, uint32_t y)
@@ -185,7 +216,7 @@ vdi_enc_result vdi_merge_pixel(vdi_merger *m, uint32_t x, uint32_t y,
 {
     size_t total = 0, np = 0, nr = 0, i;
     uint32_t s, j;
-    double A = 0.0, lref;
+    double A = 0.0, lref, ert;
     run cur;
     int open = 0;
     if (!m || (n && (!lists || !counts)) || !out || !nout)
@@ -194,6 +225,15 @@ vdi_enc_result vdi_merge_pixel(vdi_merger *m, uint32_t x, uint32_t y,
         total += counts[s];
     if (!grow(m, total + 1))
         return VDI_ENC_ERR_NOMEM;
+    if (n > m->nsrc) {
+        double *a = (double *)realloc(m->asrc, n * sizeof *a);
+        if (!a)
+            return VDI_ENC_ERR_NOMEM;
+        m->asrc = a;
+        m->nsrc = n;
+    }
+    for (s = 0; s < n; s++)
+        m->asrc[s] = 0.0;
     for (s = 0; s < n; s++)
         for (j = 0; j < counts[s]; j++) {
             m->pc[np].q = lists[s][j];
@@ -203,23 +243,30 @@ vdi_enc_result vdi_merge_pixel(vdi_merger *m, uint32_t x, uint32_t y,
         }
     qsort(m->pc, np, sizeof *m->pc, piece_cmp);
     lref = ref_length(m, x, y);
+    ert = m->p.ert;
     memset(&cur, 0, sizeof cur);
-    for (i = 0; i < np; i++) {
+    /* A: the opacity composited over all pieces so far (compositing is
+     * associative, so it does not depend on how they are grouped). */
+    for (i = 0; i < np && A < ert; i++) {
+        const piece *pc = &m->pc[i];
+        double as;
         run nx;
-        decode(&m->h, &m->pc[i], &nx);
+        decode(&m->h, pc, &nx);
+        as = m->asrc[pc->src] + (1.0 - m->asrc[pc->src]) * nx.a;
+        m->asrc[pc->src] = as;
+        /* A brick whose own ray ended here (its last piece, at its own ert
+         * up to the opacity code's 2.2 % in optical depth) is exact. */
+        if (A + (1.0 - A) * nx.a >= ert &&
+            !(pc->idx + 1 == counts[pc->src] && as >= 1.0 - 2.0 * (1.0 - ert)))
+            cut_at_ert(&m->h, &nx, 1.0 - A, ert, lref);
+        A += (1.0 - A) * nx.a;
         if (open && nx.qfront == cur.qback && nx.last_src != cur.last_src &&
-            A + (1.0 - A) * cur.a < m->p.ert && eq5(&cur, &nx, lref) < m->p.gamma) {
+            eq5(&cur, &nx, lref) < m->p.gamma) {
             absorb(&cur, &nx);   /* Eq. 5 across a brick face */
             continue;
         }
-        if (open) {
+        if (open)
             m->rn[nr++] = cur;
-            A += (1.0 - A) * cur.a;
-            if (A >= m->p.ert) {   /* early ray termination: drop the rest */
-                open = 0;
-                break;
-            }
-        }
         cur = nx;
         open = 1;
     }

@@ -35,6 +35,8 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #define BLOCK 8           /* cells per block edge of the balance */
 #define MSG 512
@@ -353,7 +355,19 @@ int main(int argc, char **argv)
     MPI_Comm_size(MPI_COMM_WORLD, &nranks);
     memset(&oc, 0, sizeof oc);
     memset(&res, 0, sizeof res);
-    rc = parse(argc, argv, &j);
+    {
+        /* Every rank parses the same argv; rank 0 alone prints what it says. */
+        int saved = rank ? dup(2) : -1, null = rank ? open("/dev/null", O_WRONLY) : -1;
+        if (null >= 0)
+            dup2(null, 2);
+        rc = parse(argc, argv, &j);
+        if (saved >= 0)
+            dup2(saved, 2);
+        if (saved >= 0)
+            close(saved);
+        if (null >= 0)
+            close(null);
+    }
     if (rc != CLI_OK) {   /* every rank parsed the same argv: no agreement needed */
         MPI_Finalize();
         return rc < 0 ? CLI_OK : rc;
