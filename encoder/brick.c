@@ -265,13 +265,15 @@ static uint32_t block_to_voxel(const split_ctx *s, int axis, uint32_t b)
 }
 
 /* The cut along `axis` whose left weight is nearest to n1 / n of the
- * total, with enough blocks on each side for its ranks; 0 if none. */
+ * total, with enough blocks on each side for its ranks; 0 if none. *dev
+ * gets its distance from n1 / n of the total. */
 static uint32_t best_cut(const split_ctx *s, const uint32_t a[3], const uint32_t b[3],
-                         int axis, uint32_t n, uint64_t total)
+                         int axis, uint32_t n, uint64_t total, uint64_t *dev)
 {
     uint32_t c, len = b[axis] - a[axis], other = 1, cut = 0, n1 = n / 2;
-    uint64_t left = 0, bestd = UINT64_MAX, want = total / n * n1 + (total % n) * n1 / n;
+    uint64_t left = 0, want = total / n * n1 + (total % n) * n1 / n;
     int i;
+    *dev = UINT64_MAX;
     for (i = 0; i < 3; i++)
         if (i != axis)
             other *= b[i] - a[i];
@@ -286,8 +288,8 @@ static uint32_t best_cut(const split_ctx *s, const uint32_t a[3], const uint32_t
         if ((uint64_t)c * other < n1 || (uint64_t)(len - c) * other < n - n1)
             continue;
         d = left > want ? left - want : want - left;
-        if (d < bestd) {
-            bestd = d;
+        if (d < *dev) {
+            *dev = d;
             cut = a[axis] + c;
         }
     }
@@ -307,7 +309,8 @@ static void split_box(split_ctx *s, const uint32_t a[3], const uint32_t b[3], ui
         s->next++;
         return;
     }
-    /* Axes longest first (in voxels), ties to x, y, z. */
+    /* The axis whose best cut is nearest the wanted weight; of equal
+     * ones, the longest (fewer brick faces), then x, y, z. */
     for (i = 1; i < 3; i++)
         for (j = i; j > 0 && b[order[j]] - a[order[j]] > b[order[j - 1]] - a[order[j - 1]]; j--) {
             int t = order[j];
@@ -315,9 +318,16 @@ static void split_box(split_ctx *s, const uint32_t a[3], const uint32_t b[3], ui
             order[j - 1] = t;
         }
     total = box_weight(s, a, b);
-    for (i = 0; i < 3 && !cut; i++) {
-        axis = order[i];
-        cut = best_cut(s, a, b, axis, n, total);
+    {
+        uint64_t best = UINT64_MAX, dev;
+        for (i = 0; i < 3; i++) {
+            uint32_t c = best_cut(s, a, b, order[i], n, total, &dev);
+            if (c && dev < best) {
+                best = dev;
+                cut = c;
+                axis = order[i];
+            }
+        }
     }
     if (!cut) {   /* no axis has room for both halves: vdi_brick_split fails */
         s->fail = 1;

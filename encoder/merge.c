@@ -218,7 +218,7 @@ vdi_enc_result vdi_merge_pixel(vdi_merger *m, uint32_t x, uint32_t y,
     uint32_t s, j;
     double A = 0.0, lref, ert;
     run cur;
-    int open = 0;
+    int open = 0, mixed = 0;
     if (!m || (n && (!lists || !counts)) || !out || !nout)
         return VDI_ENC_ERR_ARG;
     for (s = 0; s < n; s++)
@@ -246,17 +246,24 @@ vdi_enc_result vdi_merge_pixel(vdi_merger *m, uint32_t x, uint32_t y,
     ert = m->p.ert;
     memset(&cur, 0, sizeof cur);
     /* A: the opacity composited over all pieces so far (compositing is
-     * associative, so it does not depend on how they are grouped). */
-    for (i = 0; i < np && A < ert; i++) {
+     * associative, so it does not depend on how they are grouped). While
+     * every piece so far is one brick's, that brick's raycaster applied
+     * early ray termination itself, in float: the merge applies it only
+     * once pieces of two bricks are in A. */
+    for (i = 0; i < np; i++) {
         const piece *pc = &m->pc[i];
         double as;
         run nx;
+        if (i > 0 && pc->src != m->pc[0].src)
+            mixed = 1;
+        if (mixed && A >= ert)
+            break;
         decode(&m->h, pc, &nx);
         as = m->asrc[pc->src] + (1.0 - m->asrc[pc->src]) * nx.a;
         m->asrc[pc->src] = as;
         /* A brick whose own ray ended here (its last piece, at its own ert
          * up to the opacity code's 2.2 % in optical depth) is exact. */
-        if (A + (1.0 - A) * nx.a >= ert &&
+        if (mixed && A + (1.0 - A) * nx.a >= ert &&
             !(pc->idx + 1 == counts[pc->src] && as >= 1.0 - 2.0 * (1.0 - ert)))
             cut_at_ert(&m->h, &nx, 1.0 - A, ert, lref);
         A += (1.0 - A) * nx.a;
