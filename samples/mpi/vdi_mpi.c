@@ -308,20 +308,57 @@ static void tile_rect(const tiling *tl, uint32_t t, uint32_t *x0, uint32_t *y0, 
     *y1 = *y0 + tl->th < tl->H ? *y0 + tl->th : tl->H;
 }
 
-/* Step 3: the lists of dest's tiles, per pixel a u32 count and its codes. */
-static int pack(const vdi_image *img, const tiling *tl, int dest, buf *b)
+/* The exchange format of one tile's lists (steps 3 and 5): a u32 count of
+ * its supersegments; when not 0, a u32 count per pixel (row by row) and
+ * the codes, list by list. An empty tile costs 4 bytes. */
+static int put_tile(buf *b, const uint32_t *counts, uint32_t npix, const vdi_qsegment *seg)
+{
+    uint32_t total = 0, k;
+    for (k = 0; k < npix; k++)
+        total += counts[k];
+    return put(b, &total, sizeof total) &&
+           (total == 0 || (put(b, counts, (size_t)npix * sizeof *counts) &&
+                           put(b, seg, (size_t)total * sizeof *seg)));
+}
+
+/* Reads the tile at *at (advancing it): counts[npix] and *seg. */
+static void get_tile(const unsigned char *base, size_t *at, uint32_t npix, uint32_t *counts,
+                     const vdi_qsegment **seg)
+{
+    uint32_t total;
+    memcpy(&total, base + *at, sizeof total);
+    *at += sizeof total;
+    if (total == 0) {
+        memset(counts, 0, (size_t)npix * sizeof *counts);
+        *seg = NULL;
+        return;
+    }
+    memcpy(counts, base + *at, (size_t)npix * sizeof *counts);
+    *at += (size_t)npix * sizeof *counts;
+    *seg = (const vdi_qsegment *)(const void *)(base + *at);
+    *at += (size_t)total * sizeof **seg;
+}
+
+/* Step 3: the lists of dest's tiles. */
+static int pack(const vdi_image *img, const tiling *tl, int dest, uint32_t *counts, buf *b)
 {
     uint32_t t, x, y, x0, y0, x1, y1;
     for (t = (uint32_t)dest; t < tl->ntx * tl->nty; t += (uint32_t)nranks) {
+        buf segs = { NULL, 0, 0 };
+        uint32_t k = 0;
+        int ok = 1;
         tile_rect(tl, t, &x0, &y0, &x1, &y1);
-        for (y = y0; y < y1; y++)
-            for (x = x0; x < x1; x++) {
+        for (y = y0; y < y1 && ok; y++)
+            for (x = x0; x < x1 && ok; x++) {
                 uint64_t p = (uint64_t)y * tl->W + x;
-                uint32_t n = (uint32_t)(img->offsets[p + 1] - img->offsets[p]);
-                if (!put(b, &n, sizeof n) ||
-                    !put(b, img->qseg + img->offsets[p], (size_t)n * sizeof *img->qseg))
-                    return 0;
+                counts[k] = (uint32_t)(img->offsets[p + 1] - img->offsets[p]);
+                ok = put(&segs, img->qseg + img->offsets[p], (size_t)counts[k] * sizeof *img->qseg);
+                k++;
             }
+        ok = ok && put_tile(b, counts, k, (const vdi_qsegment *)(void *)segs.p);
+        free(segs.p);
+        if (!ok)
+            return 0;
     }
     return 1;
 }
@@ -348,6 +385,7 @@ int main(int argc, char **argv)
     unsigned char *rb = NULL, *all = NULL;
     vdi_merger *mg = NULL;
     vdi_image *outimg = NULL;
+    uint32_t *tcounts = NULL;   /* one tile's list lengths */
     tiling tl;
 
     MPI_Init(&argc, &argv);
@@ -506,9 +544,11 @@ int main(int argc, char **argv)
     tl.th = res.vdi->h.tile_height;
     tl.ntx = (tl.W + tl.tw - 1) / tl.tw;
     tl.nty = (tl.H + tl.th - 1) / tl.th;
+    tcounts = (uint32_t *)malloc((size_t)tl.tw * tl.th * sizeof *tcounts);
     for (i = 0; i < nranks && ok; i++) {
         size_t before = sb.n;
-        ok = pack(res.vdi, &tl, i, &sb) && sb.n - before <= 0x7fffffff && sb.n <= 0x7fffffff;
+        ok = tcounts && pack(res.vdi, &tl, i, tcounts, &sb) && sb.n - before <= 0x7fffffff &&
+             sb.n <= 0x7fffffff;
         scount[i] = (int)(sb.n - before);
         sdisp[i] = (int)before;
         if (i != rank)
@@ -539,38 +579,49 @@ int main(int argc, char **argv)
     /* Step 4: merge this rank's tiles, the sources in canonical order. */
     {
         vdi_partial enc;
+        size_t npx = (size_t)tl.tw * tl.th;
         const vdi_qsegment **lists = (const vdi_qsegment **)calloc((size_t)nranks, sizeof *lists);
+        const vdi_qsegment **segs = (const vdi_qsegment **)calloc((size_t)nranks, sizeof *segs);
         uint32_t *counts = (uint32_t *)calloc((size_t)nranks, sizeof *counts);
+        uint32_t *cnt = (uint32_t *)calloc((size_t)nranks * npx, sizeof *cnt);
         size_t *cur = (size_t *)calloc((size_t)nranks, sizeof *cur);
-        ok = lists && counts && cur &&
+        buf tsegs = { NULL, 0, 0 };
+        ok = lists && segs && counts && cnt && cur &&
              vdi_partial_get_meta(res.vdi->meta, res.vdi->meta_count, j.out, &enc, &ee) ==
                  VDI_ENC_OK &&
              vdi_merger_create(&res.vdi->h, &enc, &mg) == VDI_ENC_OK;
+        for (i = 0; i < nranks && ok; i++)
+            cur[i] = (size_t)rdisp[i];
         for (t = (uint32_t)rank; ok && t < tl.ntx * tl.nty; t += (uint32_t)nranks) {
-            uint32_t x, y, x0, y0, x1, y1;
+            uint32_t x, y, x0, y0, x1, y1, k = 0, npix;
             tile_rect(&tl, t, &x0, &y0, &x1, &y1);
+            npix = (x1 - x0) * (y1 - y0);
+            for (i = 0; i < nranks; i++)
+                get_tile(rb, &cur[i], npix, cnt + (size_t)i * npx, &segs[i]);
+            tsegs.n = 0;
             for (y = y0; y < y1 && ok; y++)
-                for (x = x0; x < x1 && ok; x++) {
+                for (x = x0; x < x1 && ok; x++, k++) {
                     const vdi_qsegment *o;
                     uint32_t no;
                     for (i = 0; i < nranks; i++) {
-                        /* rcount[i] bytes from rank i, parsed in step with it */
-                        unsigned char *p = rb + rdisp[i] + cur[i];
-                        uint32_t n;
-                        memcpy(&n, p, sizeof n);
-                        counts[pos[i]] = n;
-                        lists[pos[i]] = (const vdi_qsegment *)(void *)(p + sizeof n);
-                        cur[i] += sizeof n + (size_t)n * sizeof(vdi_qsegment);
+                        counts[pos[i]] = cnt[(size_t)i * npx + k];
+                        lists[pos[i]] = segs[i];
+                        if (segs[i])
+                            segs[i] += counts[pos[i]];
                     }
                     ok = vdi_merge_pixel(mg, x, y, lists, counts, (uint32_t)nranks, &o, &no) ==
-                             VDI_ENC_OK &&
-                         put(&merged, &no, sizeof no) && put(&merged, o, (size_t)no * sizeof *o);
+                             VDI_ENC_OK && put(&tsegs, o, (size_t)no * sizeof *o);
+                    tcounts[k] = no;
                 }
+            ok = ok && put_tile(&merged, tcounts, npix, (const vdi_qsegment *)(void *)tsegs.p);
         }
         if (!ok)
             snprintf(msg, sizeof msg, "merge failed (out of memory, or a list over 65535)");
+        free(tsegs.p);
         free(lists);
+        free(segs);
         free(counts);
+        free(cnt);
         free(cur);
     }
     free(rb);
@@ -614,22 +665,23 @@ int main(int argc, char **argv)
         ok = cur && vdi_image_create(&h, NULL, &outimg) == VDI_OK;
         cnt = ok ? outimg->offsets : NULL;
         for (pass = 0; pass < 2 && ok; pass++) {
-            memset(cur, 0, (size_t)nranks * sizeof *cur);
+            for (i = 0; i < nranks; i++)
+                cur[i] = (size_t)rdisp[i];
             for (t = 0; t < tl.ntx * tl.nty; t++) {
-                uint32_t x, y, x0, y0, x1, y1, src = t % (uint32_t)nranks;
+                uint32_t x, y, x0, y0, x1, y1, k = 0, src = t % (uint32_t)nranks;
+                const vdi_qsegment *sg;
                 tile_rect(&tl, t, &x0, &y0, &x1, &y1);
+                get_tile(all, &cur[src], (x1 - x0) * (y1 - y0), tcounts, &sg);
                 for (y = y0; y < y1; y++)
-                    for (x = x0; x < x1; x++) {
-                        unsigned char *q = all + rdisp[src] + cur[src];
-                        uint32_t n;
-                        memcpy(&n, q, sizeof n);
+                    for (x = x0; x < x1; x++, k++) {
                         p = (uint64_t)y * tl.W + x;
-                        if (pass == 0)
-                            cnt[p + 1] = n;
-                        else
-                            memcpy(outimg->qseg + outimg->offsets[p], q + sizeof n,
-                                   (size_t)n * sizeof(vdi_qsegment));
-                        cur[src] += sizeof n + (size_t)n * sizeof(vdi_qsegment);
+                        if (pass == 0) {
+                            cnt[p + 1] = tcounts[k];
+                        } else if (tcounts[k]) {
+                            memcpy(outimg->qseg + outimg->offsets[p], sg,
+                                   (size_t)tcounts[k] * sizeof *sg);
+                            sg += tcounts[k];
+                        }
                     }
             }
             if (pass == 0) {
@@ -745,6 +797,7 @@ done:
     free(merged.p);
     free(rb);
     free(all);
+    free(tcounts);
     MPI_Finalize();
     return r;
 }
