@@ -651,7 +651,8 @@ vdi_enc_result vdi_merge_images(const vdi_image *const *in, const char *const *n
             seg = ns;
             cap = ncap;
         }
-        memcpy(seg + used, o, (size_t)no * sizeof *o);
+        if (no)
+            memcpy(seg + used, o, (size_t)no * sizeof *o);
         used += no;
         img->offsets[px + 1] = used;
     }

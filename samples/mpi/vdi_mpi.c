@@ -278,6 +278,8 @@ typedef struct buf {
 
 static int put(buf *b, const void *src, size_t n)
 {
+    if (n == 0)
+        return 1;
     if (b->n + n > b->cap) {
         size_t ncap = b->cap ? b->cap : 65536;
         unsigned char *np;
