@@ -39,41 +39,47 @@ vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
     return VDI_ENC_OK;
 }
 
-/* Reads the voxels [a, b) of a stored volume into vol (dim b - a), one row
- * of x at a time from its byte offset. */
+/* Reads the voxels [a, b) of a stored volume into vol (dim b - a) from
+ * their byte offsets: a row of x at a time, or, when the box spans whole
+ * rows, runs of up to 64 Ki voxels of consecutive rows. */
 static vdi_enc_result read_box(const vdi__stored *st, const uint32_t a[3],
                                const uint32_t b[3], vdi_volume *vol, vdi_enc_error *err)
 {
     unsigned es = vdi__voxel_size(st->type);
-    uint32_t nx = b[0] - a[0], y, z;
-    unsigned char *row = (unsigned char *)malloc((size_t)nx * es);
+    uint32_t nx = b[0] - a[0], y, z, rows = 1;
+    unsigned char *run;
     FILE *f;
     vdi_enc_result r = VDI_ENC_OK;
-    if (!row)
+    if (nx == st->dim[0] && nx < 65536u)
+        rows = 65536u / nx;
+    run = (unsigned char *)malloc((size_t)nx * rows * es);
+    if (!run)
         return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "%s: out of memory", st->path);
     f = fopen(st->path, "rb");
     if (!f) {
-        free(row);
+        free(run);
         return vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: cannot open", st->path);
     }
     for (z = a[2]; z < b[2] && r == VDI_ENC_OK; z++)
-        for (y = a[1]; y < b[1]; y++) {
+        for (y = a[1]; y < b[1]; y += rows) {
             /* Every factor is below 2^32 and the product is checked at load
              * against max_voxels, far below 2^63 / 4. */
+            uint32_t ny = b[1] - y < rows ? b[1] - y : rows;
+            size_t n = (size_t)nx * ny;
             uint64_t at = st->offset +
                           (((uint64_t)z * st->dim[1] + y) * st->dim[0] + a[0]) * es;
             float *dst = vol->data + ((size_t)(z - a[2]) * vol->dim[1] + (y - a[1])) * nx;
             if ((uint64_t)(off_t)at != at || fseeko(f, (off_t)at, SEEK_SET) != 0 ||
-                fread(row, es, nx, f) != nx) {
+                fread(run, es, n, f) != n) {
                 r = vdi__enc_fail(err, VDI_ENC_ERR_TRUNCATED,
                                   "%s: data: the file ends before voxel (%u, %u, %u)",
                                   st->path, a[0], y, z);
                 break;
             }
-            vdi__convert_voxels(row, nx, st->type, st->big_endian, dst);
+            vdi__convert_voxels(run, n, st->type, st->big_endian, dst);
         }
     fclose(f);
-    free(row);
+    free(run);
     return r;
 }
 

@@ -62,8 +62,10 @@ static void usage(FILE *f)
             "(MPI_Alltoallv) and merged as `vdi merge` does, one file written by rank 0.\n"
             "Flags as `vdi encode --help`; --budget and --image are not offered (one gamma\n"
             "for every brick; no image is composited). --threads defaults to all cores\n"
-            "per rank. --json: the fields of vdi encode, and per rank: brick,\n"
-            "exchange_bytes (sent to other ranks), peak_rss_kib, raycast_ms.\n");
+            "per rank. --json: the fields of vdi encode, ranks, and per_rank: brick,\n"
+            "exchange_bytes (sent to other ranks), peak_rss_kib (getrusage), the\n"
+            "supersegments and nonempty_lists of its partial VDI, and the ms of each step:\n"
+            "occupancy_ms, load_ms, raycast_ms, exchange_ms, merge_ms, gather_ms.\n");
 }
 
 /* Every rank parses the same argv; only rank 0 speaks. */
@@ -264,6 +266,19 @@ static int occupancy_local(const job *j, const uint32_t dim[3], occupancy *oc, c
     return 1;
 }
 
+/* Milliseconds of each step on this rank (the report's per_rank). */
+enum { PH_OCCUPANCY, PH_LOAD, PH_RAYCAST, PH_EXCHANGE, PH_MERGE, PH_GATHER, PH_COUNT };
+static const char *const phase_names[PH_COUNT] = { "occupancy_ms", "load_ms", "raycast_ms",
+                                                   "exchange_ms", "merge_ms", "gather_ms" };
+static double phase_ms[PH_COUNT], phase_last;
+
+static void lap(int phase)
+{
+    double now = cli_now_ms();
+    phase_ms[phase] += now - phase_last;
+    phase_last = now;
+}
+
 static double peak_rss_kib(void)
 {
     struct rusage ru;
@@ -371,12 +386,12 @@ int main(int argc, char **argv)
     char msg[MSG] = "";
     int ok = 1, rc, r, i, *scount = NULL, *rcount = NULL, *sdisp = NULL, *rdisp = NULL;
     uint32_t dim[3] = { 0, 0, 0 }, (*blo)[3] = NULL, (*bhi)[3] = NULL, t;
-    double spacing[3], bmin[3], bmax[3], t0, t_all, raycast_ms = 0.0, write_ms = 0.0;
+    double spacing[3], bmin[3], bmax[3], t0, t_all, write_ms = 0.0;
     vdi_tf tf;
     vdi_enc_error ee;
     occupancy oc;
     unsigned char *flags = NULL, *mine = NULL;
-    uint64_t *w = NULL, nblocks = 0, sent = 0;
+    uint64_t *w = NULL, nblocks = 0, sent = 0, nseg_partial = 0, ne_partial = 0;
     vdi_volume *vol = NULL;
     vdi_brick br;
     vdi_header hdr;
@@ -413,7 +428,7 @@ int main(int argc, char **argv)
         return rc < 0 ? CLI_OK : rc;
     }
     MPI_Barrier(MPI_COMM_WORLD);
-    t_all = cli_now_ms();
+    t_all = phase_last = cli_now_ms();
 
     /* Step 1: the size, the TF, the occupancy and the range. */
     if (vdi_volume_probe(j.input, NULL, dim, spacing, &ee) != VDI_ENC_OK) {
@@ -490,6 +505,7 @@ int main(int argc, char **argv)
     free(oc.mx);
     oc.mn = oc.mx = NULL;
 
+    lap(PH_OCCUPANCY);
     /* Step 2: the split, this rank's brick, its raycast. */
     ok = vdi_brick_split(dim, BLOCK, oc.nb, w, (uint32_t)nranks, blo, bhi, &ee) == VDI_ENC_OK;
     if (!ok)
@@ -511,12 +527,12 @@ int main(int argc, char **argv)
     hdr.width = j.cam.width;
     hdr.height = j.cam.height;
     j.ro.brick = &br;
-    t0 = cli_now_ms();
+    lap(PH_LOAD);
     if (ok && vdi_raycast(vol, &tf, &hdr, &j.ro, &res, &ee) != VDI_ENC_OK) {
         ok = 0;
         snprintf(msg, sizeof msg, "%.150s: %.350s", j.input, ee.message);
     }
-    raycast_ms = cli_now_ms() - t0;
+    lap(PH_RAYCAST);
     /* The meta of `vdi encode --brick`, in its order, so that the merged
      * meta is the one `vdi merge` writes. */
     if (ok && (vdi_image_set_meta(res.vdi, "source", j.input) != VDI_OK ||
@@ -531,6 +547,8 @@ int main(int argc, char **argv)
         goto fail;
     free(res.vdi->seg);   /* the float form is not sent */
     res.vdi->seg = NULL;
+    nseg_partial = res.vdi->count;
+    ne_partial = res.nonempty_lists;
     for (i = 0; i < nranks; i++) {
         memcpy(parts[i].lo, blo[i], sizeof parts[i].lo);
         memcpy(parts[i].hi, bhi[i], sizeof parts[i].hi);
@@ -575,6 +593,7 @@ int main(int argc, char **argv)
     if (!agree(ok, msg))
         goto fail;
     MPI_Alltoallv(sb.p, scount, sdisp, MPI_BYTE, rb, rcount, rdisp, MPI_BYTE, MPI_COMM_WORLD);
+    lap(PH_EXCHANGE);
     free(sb.p);
     sb.p = NULL;
 
@@ -628,6 +647,7 @@ int main(int argc, char **argv)
     }
     free(rb);
     rb = NULL;
+    lap(PH_MERGE);
     if (!agree(ok, msg))
         goto fail;
 
@@ -699,6 +719,7 @@ int main(int argc, char **argv)
         ok = ok && vdi_merge_meta(outimg, res.vdi, (size_t)nranks) == VDI_ENC_OK;
         if (!ok)
             snprintf(msg, sizeof msg, "out of memory (the merged image)");
+        lap(PH_GATHER);
         if (ok) {
             t0 = cli_now_ms();
             if (vdi_write_path(outimg, NULL, j.out, &fe) != VDI_OK) {
@@ -714,16 +735,21 @@ int main(int argc, char **argv)
 
     /* The report: per rank figures gathered to rank 0. */
     {
-        double mine_d[4] = { (double)sent, peak_rss_kib(), raycast_ms, 0.0 }, *every = NULL;
+        enum { NV = 4 + PH_COUNT };
+        double mine_d[NV] = { (double)sent, peak_rss_kib(), (double)nseg_partial,
+                              (double)ne_partial }, *every = NULL;
         uint32_t mybrick[6];
         uint32_t *bricks = NULL;
         memcpy(mybrick, blo[rank], sizeof blo[rank]);
         memcpy(mybrick + 3, bhi[rank], sizeof bhi[rank]);
         if (rank == 0) {
-            every = (double *)calloc((size_t)nranks * 4, sizeof *every);
+            every = (double *)calloc((size_t)nranks * NV, sizeof *every);
             bricks = (uint32_t *)calloc((size_t)nranks * 6, sizeof *bricks);
         }
-        MPI_Gather(mine_d, 4, MPI_DOUBLE, every, 4, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+        if (rank != 0)
+            lap(PH_GATHER);
+        memcpy(mine_d + 4, phase_ms, sizeof phase_ms);
+        MPI_Gather(mine_d, NV, MPI_DOUBLE, every, NV, MPI_DOUBLE, 0, MPI_COMM_WORLD);
         MPI_Gather(mybrick, 6, MPI_UNSIGNED, bricks, 6, MPI_UNSIGNED, 0, MPI_COMM_WORLD);
         if (rank == 0 && every && bricks) {
             uint64_t p, ne = 0, bytes = 0;
@@ -759,9 +785,14 @@ int main(int argc, char **argv)
                              q[5]);
                     cli_json_object_begin(&js);
                     cli_json_str(&js, "brick", b);
-                    cli_json_int(&js, "exchange_bytes", (long long)every[4 * i]);
-                    cli_json_int(&js, "peak_rss_kib", (long long)every[4 * i + 1]);
-                    cli_json_num(&js, "raycast_ms", every[4 * i + 2]);
+                    const double *e = every + (size_t)NV * i;
+                    int ph;
+                    cli_json_int(&js, "exchange_bytes", (long long)e[0]);
+                    cli_json_int(&js, "peak_rss_kib", (long long)e[1]);
+                    cli_json_int(&js, "supersegments", (long long)e[2]);
+                    cli_json_int(&js, "nonempty_lists", (long long)e[3]);
+                    for (ph = 0; ph < PH_COUNT; ph++)
+                        cli_json_num(&js, phase_names[ph], e[4 + ph]);
                     cli_json_object_end(&js);
                 }
                 cli_json_array_end(&js);
