@@ -30,3 +30,10 @@ BENCH_FLAGS ?=
 
 bench: $(BIN)/vdi
 	$(BIN)/vdi bench --out $(BENCH_OUT) $(BENCH_FLAGS)
+
+# ---- make bench-mpi (issue 15): vdi-mpi against the number of ranks ---------
+# bench/mpi.py: lidc2 tiled 2x2x2 as raw, np 1..8 (oversubscribed beyond the
+# cores), time, bytes sent and peak memory per rank -> bench/results/mpi.*
+.PHONY: bench-mpi
+bench-mpi: all
+	python3 bench/mpi.py --build $(BUILD) --out $(BENCH_OUT)

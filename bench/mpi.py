@@ -21,6 +21,7 @@ import sys
 import time
 import zlib
 
+PHASES = ("occupancy_ms", "load_ms", "raycast_ms", "exchange_ms", "merge_ms", "gather_ms")
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 DATA = os.path.join(ROOT, "..", "shared", "data", "lidc2.nrrd")
@@ -106,12 +107,13 @@ def main():
         rows.append(dict(
             np=n, oversubscribed=int(n > cores), wall_s=round(wall, 3), ms=round(js["ms"], 1),
             write_ms=round(js["write_ms"], 1),
-            raycast_ms_max=round(max(r["raycast_ms"] for r in pr), 1),
             exchange_bytes_mean=sum(ex) // n, exchange_bytes_max=max(ex),
             peak_rss_kib_mean=sum(rss) // n, peak_rss_kib_max=max(rss),
             pieces=sum(r["supersegments"] for r in pr), supersegments=js["supersegments"],
             footprint_lists_mean=sum(r["nonempty_lists"] for r in pr) // n,
             psnr_db=round(psnr(vdi, single, out, tmp), 2)))
+        for ph in PHASES:   # the slowest rank's ms of each step
+            rows[-1][ph + "_max"] = round(max(r[ph] for r in pr), 1)
         print("np %d: %s" % (n, rows[-1]), file=sys.stderr)
     os.makedirs(a.out, exist_ok=True)
     keys = list(rows[0].keys())
@@ -141,15 +143,24 @@ def write_md(a, rows, js1, wall1, peak1, cores, inp):
         % (wall1, js1["ms"]),
         "segmentation, peak %d MiB, %d supersegments." % (peak1 // 1024, js1["supersegments"]),
         "",
-        "| ranks | over-subscribed | wall s | raycast ms (slowest rank) | sent MiB per rank (mean / max) | peak MiB per rank (mean / max) | pieces (all bricks) | supersegments | PSNR dB vs single |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| ranks | over-subscribed | wall s | sent MiB per rank (mean / max) | peak MiB per rank (mean / max) | pieces (all bricks) | supersegments | PSNR dB vs single |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in rows:
-        lines.append("| %d | %s | %.2f | %.0f | %.2f / %.2f | %.0f / %.0f | %d | %d | %.1f |" % (
-            r["np"], "yes" if r["oversubscribed"] else "no", r["wall_s"], r["raycast_ms_max"],
+        lines.append("| %d | %s | %.2f | %.2f / %.2f | %.0f / %.0f | %d | %d | %.1f |" % (
+            r["np"], "yes" if r["oversubscribed"] else "no", r["wall_s"],
             r["exchange_bytes_mean"] / 2**20, r["exchange_bytes_max"] / 2**20,
             r["peak_rss_kib_mean"] / 1024, r["peak_rss_kib_max"] / 1024, r["pieces"],
             r["supersegments"], r["psnr_db"]))
+    lines += ["", "The slowest rank's milliseconds in each step (`per_rank` of `vdi-mpi --json`;",
+              "occupancy: reading the block rows and the Allgatherv; load: the brick; exchange:",
+              "packing and MPI_Alltoallv; gather: MPI_Gatherv and the image at rank 0, before",
+              "the write):", "",
+              "| ranks | " + " | ".join(p[:-3] for p in PHASES) + " | write |",
+              "| --- " * (len(PHASES) + 2) + "|"]
+    for r in rows:
+        lines.append("| %d | " % r["np"] + " | ".join("%.0f" % r[p + "_max"] for p in PHASES) +
+                     " | %.0f |" % r["write_ms"])
     lines += ["", "The model for 4096^3 voxels at 2048^2 is bench/mpi-model.md."]
     with open(os.path.join(a.out, "mpi.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

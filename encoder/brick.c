@@ -245,11 +245,15 @@ int vdi_tf_visible(const vdi_tf *tf, double lo, double hi, double vmin, double v
 typedef struct split_ctx {
     const uint32_t *dim, *nb;
     uint32_t block;
-    const uint64_t *w;
+    const unsigned char *nonempty;
     uint32_t (*lo)[3], (*hi)[3];
     uint32_t next;
     int fail;
 } split_ctx;
+
+/* A non-empty block weighs 1024 empty ones: the split balances the
+ * non-empty blocks, and empty regions are still cut evenly. */
+#define BUSY 1024u
 
 /* Weight of the blocks [a, b) (block units). */
 static uint64_t box_weight(const split_ctx *s, const uint32_t a[3], const uint32_t b[3])
@@ -259,7 +263,7 @@ static uint64_t box_weight(const split_ctx *s, const uint32_t a[3], const uint32
     for (z = a[2]; z < b[2]; z++)
         for (y = a[1]; y < b[1]; y++)
             for (x = a[0]; x < b[0]; x++)
-                t += s->w[((uint64_t)z * s->nb[1] + y) * s->nb[0] + x];
+                t += s->nonempty[((uint64_t)z * s->nb[1] + y) * s->nb[0] + x] ? BUSY : 1;
     return t;
 }
 
@@ -348,13 +352,13 @@ static void split_box(split_ctx *s, const uint32_t a[3], const uint32_t b[3], ui
 }
 
 vdi_enc_result vdi_brick_split(const uint32_t dim[3], uint32_t block, const uint32_t nb[3],
-                               const uint64_t *w, uint32_t n, uint32_t (*lo)[3],
+                               const unsigned char *nonempty, uint32_t n, uint32_t (*lo)[3],
                                uint32_t (*hi)[3], vdi_enc_error *err)
 {
     split_ctx s;
     uint32_t a[3] = { 0, 0, 0 }, i;
     uint64_t blocks = 1;
-    if (!dim || !nb || !w || !lo || !hi || n == 0 || block == 0)
+    if (!dim || !nb || !nonempty || !lo || !hi || n == 0 || block == 0)
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "split: missing argument");
     for (i = 0; i < 3; i++) {
         if (nb[i] == 0 || (uint64_t)(nb[i] - 1) * block >= dim[i])
@@ -368,7 +372,7 @@ vdi_enc_result vdi_brick_split(const uint32_t dim[3], uint32_t block, const uint
     s.dim = dim;
     s.nb = nb;
     s.block = block;
-    s.w = w;
+    s.nonempty = nonempty;
     s.lo = lo;
     s.hi = hi;
     s.next = 0;

@@ -327,7 +327,14 @@ vdi_enc_result vdi__nrrd_read(const char *path, const vdi_volume_limits *lim,
     }
     if (!h.have_spacing)
         h.spacing[0] = h.spacing[1] = h.spacing[2] = 1.0;
-    r = vdi__check_dims(h.dim, &l, path, "sizes", err);
+    {
+        /* Located only (a brick will be read): max_voxels bounds the brick,
+         * not the whole volume; max_dim still bounds each axis. */
+        vdi_volume_limits wide = l;
+        if (st && h.encoding == 0)
+            wide.max_voxels = UINT64_MAX;
+        r = vdi__check_dims(h.dim, &wide, path, "sizes", err);
+    }
     if (r != VDI_ENC_OK)
         goto done;
 

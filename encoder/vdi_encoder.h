@@ -148,7 +148,8 @@ typedef struct vdi_volume {
 
 typedef struct vdi_volume_limits {
     uint32_t max_dim;       /* per axis; default 8192 */
-    uint64_t max_voxels;    /* default 1 << 28 (1 GiB of floats) */
+    uint64_t max_voxels;    /* default 1 << 28 (1 GiB of floats); for
+                               vdi_volume_load_brick: of the brick */
     uint64_t max_header;    /* bytes of a text header; default 1 MiB */
 } vdi_volume_limits;
 
@@ -351,14 +352,15 @@ vdi_enc_result vdi_volume_range(const char *input, const vdi_volume_limits *lim,
 /* 1 when the transfer function has non-zero opacity somewhere in the data
  * values [lo, hi] (normalised over vmin..vmax unless in data units). */
 int vdi_tf_visible(const vdi_tf *tf, double lo, double hi, double vmin, double vmax);
-/* k-d split of a volume into n bricks, balanced by weight: w[] holds one
- * weight per block of `block` cells (nb[0] x nb[1] x nb[2], x fastest; the
- * caller weighs non-empty blocks), cuts lie on block faces. Each cell along
- * the longest axis that can be cut splits n into n/2 and n - n/2 with the
- * weights in that ratio. Fails (ARG) when the volume has fewer blocks than
- * n. Deterministic: every rank computes the same split. */
+/* k-d split of a volume into n bricks balanced by non-empty blocks:
+ * nonempty[] holds a flag per block of `block` cells (nb[0] x nb[1] x nb[2],
+ * x fastest); a non-empty block weighs 1024 empty ones. Cuts lie on block
+ * faces; each box splits n into n/2 and n - n/2 at the cut, on the axis
+ * whose cut comes nearest to that ratio of the weight. Fails (ARG) when the
+ * volume has fewer blocks than n. Deterministic: every rank computes the
+ * same split. */
 vdi_enc_result vdi_brick_split(const uint32_t dim[3], uint32_t block, const uint32_t nb[3],
-                               const uint64_t *w, uint32_t n, uint32_t (*lo)[3],
+                               const unsigned char *nonempty, uint32_t n, uint32_t (*lo)[3],
                                uint32_t (*hi)[3], vdi_enc_error *err);
 
 /* What a partial VDI's meta says (spec §15.1). */

@@ -450,6 +450,7 @@ static vdi_enc_result load_raw_spec(const char *spec, const vdi_volume_limits *l
         st->spacing[0] = spp ? spp[0] : 1.0;
         st->spacing[1] = spp ? spp[1] : 1.0;
         st->spacing[2] = spp ? spp[2] : 1.0;
+        l.max_voxels = UINT64_MAX;   /* bounds the brick, not the whole (nrrd.c) */
         return vdi__check_dims(dim, &l, buf, "size", err);
     }
     return vdi_volume_read_raw(buf, dim, parts[0], spp, lim, out, err);

@@ -192,15 +192,6 @@ static int agree(int ok, const char *msg)
     return 0;
 }
 
-static const char *default_tf(const char *input)
-{
-    if (strncmp(input, "phantom:shepp-logan", 19) == 0)
-        return "phantom";
-    if (strncmp(input, "phantom:marschner-lobb", 22) == 0)
-        return "ml";
-    return "ct-bone";
-}
-
 /* Step 1: this rank's rows of blocks; their min/max, and the range. */
 typedef struct occupancy {
     uint32_t nb[3], bz0, bz1;   /* block grid; this rank's block rows */
@@ -391,7 +382,7 @@ int main(int argc, char **argv)
     vdi_enc_error ee;
     occupancy oc;
     unsigned char *flags = NULL, *mine = NULL;
-    uint64_t *w = NULL, nblocks = 0, sent = 0, nseg_partial = 0, ne_partial = 0;
+    uint64_t nblocks = 0, sent = 0, nseg_partial = 0, ne_partial = 0;
     vdi_volume *vol = NULL;
     vdi_brick br;
     vdi_header hdr;
@@ -434,7 +425,7 @@ int main(int argc, char **argv)
     if (vdi_volume_probe(j.input, NULL, dim, spacing, &ee) != VDI_ENC_OK) {
         ok = 0;
         snprintf(msg, sizeof msg, "%s", ee.message);
-    } else if (vdi_tf_resolve(j.tfname ? j.tfname : default_tf(j.input), &tf, &ee) !=
+    } else if (vdi_tf_resolve(j.tfname ? j.tfname : encode_default_tf(j.input), &tf, &ee) !=
                VDI_ENC_OK) {
         ok = 0;
         snprintf(msg, sizeof msg, "%s", ee.message);
@@ -469,14 +460,13 @@ int main(int argc, char **argv)
     sdisp = (int *)calloc((size_t)nranks, sizeof *sdisp);
     rdisp = (int *)calloc((size_t)nranks, sizeof *rdisp);
     flags = (unsigned char *)malloc((size_t)nblocks);
-    w = (uint64_t *)malloc((size_t)nblocks * sizeof *w);
     mine = (unsigned char *)malloc((size_t)oc.nb[0] * oc.nb[1] * (oc.bz1 - oc.bz0) + 1);
     blo = (uint32_t (*)[3])calloc((size_t)nranks, sizeof *blo);
     bhi = (uint32_t (*)[3])calloc((size_t)nranks, sizeof *bhi);
     parts = (vdi_partial *)calloc((size_t)nranks, sizeof *parts);
     order = (size_t *)calloc((size_t)nranks, sizeof *order);
     pos = (size_t *)calloc((size_t)nranks, sizeof *pos);
-    ok = scount && rcount && sdisp && rdisp && flags && w && mine && blo && bhi && parts &&
+    ok = scount && rcount && sdisp && rdisp && flags && mine && blo && bhi && parts &&
          order && pos && nblocks < (uint64_t)1 << 31;
     if (!ok)
         snprintf(msg, sizeof msg, "out of memory (block grid of %llu)",
@@ -496,10 +486,6 @@ int main(int argc, char **argv)
         }
         MPI_Allgatherv(mine, (int)nm, MPI_UNSIGNED_CHAR, flags, rcount, rdisp,
                        MPI_UNSIGNED_CHAR, MPI_COMM_WORLD);
-        /* Balanced by non-empty blocks; an empty one weighs 1/1024 so that
-         * empty regions are still cut evenly. */
-        for (k = 0; k < nblocks; k++)
-            w[k] = flags[k] ? 1024 : 1;
     }
     free(oc.mn);
     free(oc.mx);
@@ -507,7 +493,7 @@ int main(int argc, char **argv)
 
     lap(PH_OCCUPANCY);
     /* Step 2: the split, this rank's brick, its raycast. */
-    ok = vdi_brick_split(dim, BLOCK, oc.nb, w, (uint32_t)nranks, blo, bhi, &ee) == VDI_ENC_OK;
+    ok = vdi_brick_split(dim, BLOCK, oc.nb, flags, (uint32_t)nranks, blo, bhi, &ee) == VDI_ENC_OK;
     if (!ok)
         snprintf(msg, sizeof msg, "%.150s: %.350s", j.input, ee.message);
     if (!agree(ok, msg))
@@ -816,7 +802,6 @@ done:
     free(oc.mx);
     free(flags);
     free(mine);
-    free(w);
     free(blo);
     free(bhi);
     free(parts);

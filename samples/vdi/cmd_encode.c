@@ -105,15 +105,6 @@ static int usage_error(const char *cmd, int want_vdi, const char *fmt, const cha
     return CLI_USAGE;
 }
 
-static const char *default_tf(const char *input)
-{
-    if (strncmp(input, "phantom:shepp-logan", 19) == 0)
-        return "phantom";
-    if (strncmp(input, "phantom:marschner-lobb", 22) == 0)
-        return "ml";
-    return "ct-bone";
-}
-
 static int write_png(const char *cmd, const char *path, const float *rgba, uint32_t w,
                      uint32_t h, const uint8_t bg[3])
 {
@@ -257,7 +248,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     rc = CLI_FAIL;
     ro.brick = eb.given ? &brick : NULL;
     if (!tfname)
-        tfname = default_tf(input);
+        tfname = encode_default_tf(input);
     if (vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
         cli_error(CLI_FAIL, cmd, "%s", ee.message);
         goto done;

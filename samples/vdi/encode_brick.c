@@ -5,6 +5,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+const char *encode_default_tf(const char *input)
+{
+    if (strncmp(input, "phantom:shepp-logan", 19) == 0)
+        return "phantom";
+    if (strncmp(input, "phantom:marschner-lobb", 22) == 0)
+        return "ml";
+    return "ct-bone";
+}
+
 int encode_brick_parse(const char *s, uint32_t lo[3], uint32_t hi[3])
 {
     char buf[128], *p, *c;

@@ -1,6 +1,7 @@
-/* encode_brick.h — `--brick X0,Y0,Z0,X1,Y1,Z1` and `--range MIN,MAX` of
- * `vdi encode` (and vdi-mpi): loading one brick of a volume with the whole
- * volume's normalisation, and the partial VDI's meta (spec §15). */
+/* encode_brick.h — what `vdi encode` shares with vdi-mpi: the default
+ * transfer function of an input, `--brick X0,Y0,Z0,X1,Y1,Z1` and `--range
+ * MIN,MAX`, loading one brick of a volume with the whole volume's
+ * normalisation, and the partial VDI's meta (spec §15). */
 #ifndef VDI_ENCODE_BRICK_H
 #define VDI_ENCODE_BRICK_H
 
@@ -13,6 +14,10 @@ typedef struct encode_brick {
     int range_given;        /* --range: the normalisation, no streamed pass */
     double vmin, vmax;
 } encode_brick;
+
+/* The --tf default: phantom for shepp-logan, ml for marschner-lobb,
+ * ct-bone otherwise. */
+const char *encode_default_tf(const char *input);
 
 /* Consumes --brick or --range at argv[*i]: 1 consumed, 0 not one of them,
  * -1 a bad value (usage error printed). */

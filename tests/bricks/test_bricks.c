@@ -15,21 +15,22 @@
 static void test_split(void)
 {
     uint32_t dim[3] = { 129, 97, 65 }, nb[3], lo[16][3], hi[16][3], n, i, a;
-    uint64_t *w, k;
+    unsigned char *w;
+    uint64_t k;
     for (a = 0; a < 3; a++)
         nb[a] = (dim[a] - 1 + 7) / 8;
-    w = (uint64_t *)malloc((size_t)nb[0] * nb[1] * nb[2] * sizeof *w);
+    w = (unsigned char *)malloc((size_t)nb[0] * nb[1] * nb[2]);
     /* An ellipsoid of heavy blocks, off centre, in an empty volume. */
     for (k = 0; k < (uint64_t)nb[0] * nb[1] * nb[2]; k++) {
         double x = ((double)(k % nb[0]) - 9.0) / 6.5, y = ((double)(k / nb[0] % nb[1]) - 6.0) / 5.0,
                z = ((double)(k / nb[0] / nb[1]) - 3.5) / 3.5;
-        w[k] = x * x + y * y + z * z < 1.0 ? 1024 : 1;
+        w[k] = x * x + y * y + z * z < 1.0;
     }
     for (n = 1; n <= 16; n++) {
         uint64_t vol = 0, wsum = 0, wmax = 0, total = 0;
         CHECK(vdi_brick_split(dim, 8, nb, w, n, lo, hi, NULL) == VDI_ENC_OK, "split %u", n);
         for (k = 0; k < (uint64_t)nb[0] * nb[1] * nb[2]; k++)
-            total += w[k];
+            total += w[k] ? 1024 : 1;
         for (i = 0; i < n; i++) {
             uint64_t bw = 0, x, y, z;
             uint32_t j;
@@ -48,7 +49,7 @@ static void test_split(void)
             for (z = lo[i][2] / 8; z < (hi[i][2] + 7) / 8 && z < nb[2]; z++)
                 for (y = lo[i][1] / 8; y < (hi[i][1] + 7) / 8 && y < nb[1]; y++)
                     for (x = lo[i][0] / 8; x < (hi[i][0] + 7) / 8 && x < nb[0]; x++)
-                        bw += w[(z * nb[1] + y) * nb[0] + x];
+                        bw += w[(z * nb[1] + y) * nb[0] + x] ? 1024 : 1;
             wsum += bw;
             if (bw > wmax)
                 wmax = bw;

@@ -24,7 +24,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT INT TERM
 cd "$tmp"
 fail() { echo "FAIL: $*"; exit 1; }
-field() { printf '%s\n' "$1" | sed -n "s/.*\"$2\":\([^,}]*\).*/\1/p"; }
+# The top-level field (per_rank repeats some names).
+field() { printf '%s\n' "$1" | sed 's/,"per_rank".*//' | sed -n "s/.*\"$2\":\([^,}]*\).*/\1/p"; }
 psnr() { "$VDI" diff "$1" "$2" --json | sed -n 's/.*"psnr":\([^,}]*\).*/\1/p'; }
 atleast() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
 # The rank-count is the test's, not the machine's.
