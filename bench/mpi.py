@@ -21,7 +21,8 @@ import sys
 import time
 import zlib
 
-PHASES = ("occupancy_ms", "load_ms", "raycast_ms", "exchange_ms", "merge_ms", "gather_ms")
+PHASES = ("occupancy_ms", "load_ms", "raycast_ms", "wait_ms", "exchange_ms", "merge_ms",
+          "gather_ms")
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 DATA = os.path.join(ROOT, "..", "shared", "data", "lidc2.nrrd")
@@ -112,8 +113,9 @@ def main():
             pieces=sum(r["supersegments"] for r in pr), supersegments=js["supersegments"],
             footprint_lists_mean=sum(r["nonempty_lists"] for r in pr) // n,
             psnr_db=round(psnr(vdi, single, out, tmp), 2)))
-        for ph in PHASES:   # the slowest rank's ms of each step
-            rows[-1][ph + "_max"] = round(max(r[ph] for r in pr), 1)
+        for ph in PHASES:   # the slowest rank's ms of each step; gather: rank 0's
+            rows[-1][ph + "_max"] = round(pr[0][ph] if ph == "gather_ms" else
+                                          max(r[ph] for r in pr), 1)
         print("np %d: %s" % (n, rows[-1]), file=sys.stderr)
     os.makedirs(a.out, exist_ok=True)
     keys = list(rows[0].keys())
@@ -153,9 +155,10 @@ def write_md(a, rows, js1, wall1, peak1, cores, inp):
             r["peak_rss_kib_mean"] / 1024, r["peak_rss_kib_max"] / 1024, r["pieces"],
             r["supersegments"], r["psnr_db"]))
     lines += ["", "The slowest rank's milliseconds in each step (`per_rank` of `vdi-mpi --json`;",
-              "occupancy: reading the block rows and the Allgatherv; load: the brick; exchange:",
-              "packing and MPI_Alltoallv; gather: MPI_Gatherv and the image at rank 0, before",
-              "the write):", "",
+              "occupancy: reading the block rows and the Allgatherv; load: the brick; wait:",
+              "for the slowest rank after the raycast and after the merge; exchange: packing",
+              "and MPI_Alltoallv; gather: rank 0's MPI_Gatherv and image assembly, before the",
+              "write):", "",
               "| ranks | " + " | ".join(p[:-3] for p in PHASES) + " | write |",
               "| --- " * (len(PHASES) + 2) + "|"]
     for r in rows:

@@ -65,7 +65,8 @@ static void usage(FILE *f)
             "per rank. --json: the fields of vdi encode, ranks, and per_rank: brick,\n"
             "exchange_bytes (sent to other ranks), peak_rss_kib (getrusage), the\n"
             "supersegments and nonempty_lists of its partial VDI, and the ms of each step:\n"
-            "occupancy_ms, load_ms, raycast_ms, exchange_ms, merge_ms, gather_ms.\n");
+            "occupancy_ms, load_ms, raycast_ms, wait_ms (for the slowest rank, after the\n"
+            "raycast and after the merge), exchange_ms, merge_ms, gather_ms.\n");
 }
 
 /* Every rank parses the same argv; only rank 0 speaks. */
@@ -83,10 +84,8 @@ static int parse(int argc, char **argv, job *j)
                 usage(stdout);
             return -1;
         }
-        if (rank == 0) {
-            fprintf(stderr, "vdi-mpi: the one command is 'encode'\n");
-            usage(stderr);
-        }
+        if (rank == 0)
+            fprintf(stderr, "vdi-mpi: the one command is 'encode' (vdi-mpi --help)\n");
         return CLI_USAGE;
     }
     for (i = 2; i < argc; i++) {
@@ -258,9 +257,11 @@ static int occupancy_local(const job *j, const uint32_t dim[3], occupancy *oc, c
 }
 
 /* Milliseconds of each step on this rank (the report's per_rank). */
-enum { PH_OCCUPANCY, PH_LOAD, PH_RAYCAST, PH_EXCHANGE, PH_MERGE, PH_GATHER, PH_COUNT };
+enum { PH_OCCUPANCY, PH_LOAD, PH_RAYCAST, PH_WAIT, PH_EXCHANGE, PH_MERGE, PH_GATHER,
+       PH_COUNT };
 static const char *const phase_names[PH_COUNT] = { "occupancy_ms", "load_ms", "raycast_ms",
-                                                   "exchange_ms", "merge_ms", "gather_ms" };
+                                                   "wait_ms", "exchange_ms", "merge_ms",
+                                                   "gather_ms" };
 static double phase_ms[PH_COUNT], phase_last;
 
 static void lap(int phase)
@@ -531,6 +532,7 @@ int main(int argc, char **argv)
     vol = NULL;
     if (!agree(ok, msg))
         goto fail;
+    lap(PH_WAIT);   /* for the slowest raycast */
     free(res.vdi->seg);   /* the float form is not sent */
     res.vdi->seg = NULL;
     nseg_partial = res.vdi->count;
@@ -636,6 +638,7 @@ int main(int argc, char **argv)
     lap(PH_MERGE);
     if (!agree(ok, msg))
         goto fail;
+    lap(PH_WAIT);   /* for the slowest merge */
 
     /* Step 5: gather the merged tiles to rank 0, which writes the file. */
     {

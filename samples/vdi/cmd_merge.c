@@ -24,10 +24,11 @@ static void usage(FILE *f)
             "           bricks, ms (the merge alone), write_ms\n");
 }
 
+/* Two lines at most (../shared/CLI.md): the error and where the usage is. */
 static int usage_error(const char *fmt, const char *arg)
 {
     cli_error(CLI_USAGE, "merge", fmt, arg);
-    usage(stderr);
+    fprintf(stderr, "usage: vdi merge A.vdi B.vdi... -o OUT.vdi [--json] (vdi merge --help)\n");
     return CLI_USAGE;
 }
 
