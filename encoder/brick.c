@@ -145,6 +145,7 @@ vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits 
             brick->origin[i] = a[i];
             brick->spacing[i] = sp[i];
         }
+        brick->read_whole = whole != NULL;
         *out = vol;
         vol = NULL;
     }

@@ -329,6 +329,8 @@ typedef struct vdi_brick {
     uint32_t origin[3];     /* whole-volume index of the brick volume's
                                voxel (0, 0, 0): lo less its ghost layer */
     double spacing[3];      /* the whole volume's spacing */
+    int read_whole;         /* 1: the input had to be read whole (gzip NRRD,
+                               NIfTI, phantoms), 0: only the brick's bytes */
 } vdi_brick;
 
 /* The size and spacing of INPUT. Raw and uncompressed NRRD inputs: the
