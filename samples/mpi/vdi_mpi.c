@@ -508,7 +508,7 @@ int main(int argc, char **argv)
         goto fail;
     if (rank == 0 && br.read_whole)
         fprintf(stderr, "vdi-mpi: note: %s is not raw or uncompressed NRRD: every rank "
-                        "reads it whole (twice)\n", j.input);
+                        "loads it whole (twice)\n", j.input);
     memset(&hdr, 0, sizeof hdr);
     if (vdi_camera_orbit(&j.cam.orbit, bmin, bmax, j.cam.width, j.cam.height, &hdr) != VDI_OK) {
         ok = 0;

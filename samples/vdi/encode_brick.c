@@ -102,8 +102,8 @@ int encode_brick_load(const encode_brick *b, const char *cmd, const char *input,
         return load_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, msg, cap,
                           ee.message);
     if (b->given && br->read_whole && !msg)
-        fprintf(stderr, "vdi %s: note: %s is not raw or uncompressed NRRD: read whole for "
-                        "the brick\n", cmd, input);
+        fprintf(stderr, "vdi %s: note: %s is not raw or uncompressed NRRD: loaded whole "
+                        "for the brick\n", cmd, input);
     if (b->range_given) {
         (*vol)->vmin = (float)b->vmin;
         (*vol)->vmax = (float)b->vmax;
