@@ -4,6 +4,7 @@
  * One raycast of the encoder library makes the image and the VDI; `ms` is
  * that call alone (no loading, no writing), the same call for both. */
 #include "cli.h"
+#include "encode_brick.h"
 #include "encode_cli.h"
 #include "vdi_encoder.h"
 #include "vdi_image.h"
@@ -25,7 +26,8 @@ static void usage(FILE *f, int want_vdi)
                 "usage: vdi encode INPUT -o OUT.vdi [camera] [--tf NAME|FILE] [--step S]\n"
                 "                  [--gamma G] [--max-per-list K] [--cap merge|resegment|smear]\n"
                 "                  [--budget B] [--budget-mode global|per-ray]\n"
-                "                  [--image GT.png] [--background R,G,B] [--threads N] [--json]\n\n"
+                "                  [--image GT.png] [--background R,G,B] [--threads N] [--json]\n"
+                "                  [--brick X0,Y0,Z0,X1,Y1,Z1] [--range MIN,MAX]\n\n"
                 "Raycasts INPUT once and writes the VDI of that view.\n");
     else
         fprintf(f,
@@ -61,6 +63,12 @@ static void usage(FILE *f, int want_vdi)
                 "                   gamma is chosen (--gamma is ignored)\n"
                 "  --budget-mode M  global (default: one gamma for the image) or per-ray\n"
                 "  --image GT.png   also write the plain raycast image of the same pass\n"
+                "  --brick BOX      a partial VDI of the half-open voxel box [X0,X1)x[Y0,Y1)x\n"
+                "                   [Z0,Z1) with the whole volume's camera and normalisation,\n"
+                "                   for `vdi merge` (spec §15; raw and uncompressed NRRD read\n"
+                "                   only the box; not with --budget)\n"
+                "  --range MIN,MAX  normalise the TF over MIN..MAX (default: the volume's range;\n"
+                "                   with --brick, found by a streamed pass over the input)\n"
                 "  --json           width, height, lists, nonempty_lists, supersegments,\n"
                 "                   bytes, ms (raycast and supersegments only), write_ms,\n"
                 "                   gamma (null for a per-ray budget), samples\n",
@@ -96,15 +104,6 @@ static int input_check(const char *cmd, const char *input)
     return cli_check_input(cmd, path) ? CLI_FAIL : CLI_OK;
 }
 
-static const char *default_tf(const char *input)
-{
-    if (strncmp(input, "phantom:shepp-logan", 19) == 0)
-        return "phantom";
-    if (strncmp(input, "phantom:marschner-lobb", 22) == 0)
-        return "ml";
-    return "ct-bone";
-}
-
 static int write_png(const char *cmd, const char *path, const float *rgba, uint32_t w,
                      uint32_t h, const uint8_t bg[3])
 {
@@ -128,6 +127,8 @@ int encode_main(int argc, char **argv, int want_vdi)
     vdi_raycast_options ro;
     vdi_raycast_output res;
     vdi_volume *vol = NULL;
+    vdi_brick brick;
+    encode_brick eb;
     vdi_tf tf;
     vdi_header hdr;
     vdi_enc_error ee;
@@ -140,6 +141,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     uint64_t bytes = 0;
 
     cli_camera_defaults(&cam);
+    memset(&eb, 0, sizeof eb);
     memset(&ro, 0, sizeof ro);
     memset(&res, 0, sizeof res);
     ro.seg.gamma = DEFAULT_GAMMA;
@@ -150,6 +152,11 @@ int encode_main(int argc, char **argv, int want_vdi)
             return CLI_USAGE;
         if (c > 0)
             continue;
+        if (want_vdi && (c = encode_brick_flag(&eb, cmd, argc, argv, &i)) != 0) {
+            if (c < 0)
+                return CLI_USAGE;
+            continue;
+        }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout, want_vdi);
             return CLI_OK;
@@ -234,7 +241,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (gamma_given && ro.budget > 0.0 && !json)
         fprintf(stderr, "vdi %s: --budget chooses gamma; --gamma is ignored\n", cmd);
     if (!tfname)
-        tfname = default_tf(input);
+        tfname = encode_default_tf(input);
     /* A bare word that is no preset and no file is a misspelt preset (a
      * usage error); a name with '/' or '.' is a file, and its I/O error is
      * errno's. */
@@ -251,14 +258,17 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (input_check(cmd, input) != CLI_OK)
         return CLI_FAIL;
 
-    er = vdi_volume_load(input, NULL, &vol, &ee);
-    if (er != VDI_ENC_OK)
-        return cli_error(er == VDI_ENC_ERR_ARG ? CLI_USAGE : CLI_FAIL, cmd, "%s", ee.message);
+    if (eb.given && ro.budget > 0.0)
+        return usage_error(cmd, want_vdi, "--brick needs one gamma for every brick: "
+                                          "give --gamma, not --budget%s", "");
+    if ((rc = encode_brick_load(&eb, cmd, input, &vol, &brick, bmin, bmax, NULL, 0)) != CLI_OK)
+        return rc;
+    rc = CLI_FAIL;
+    ro.brick = eb.given ? &brick : NULL;
     if (vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
         cli_error(CLI_FAIL, cmd, "%s", ee.message);
         goto done;
     }
-    vdi_volume_bounds(vol, bmin, bmax);
     memset(&hdr, 0, sizeof hdr);
     if (vdi_camera_orbit(&cam.orbit, bmin, bmax, cam.width, cam.height, &hdr) != VDI_OK) {
         cli_error(CLI_FAIL, cmd, "%s: no camera for this volume (is it flat?)", input);
@@ -291,6 +301,8 @@ int encode_main(int argc, char **argv, int want_vdi)
             cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
             goto done;
         }
+        if (eb.given && encode_brick_meta(res.vdi, &brick, vol, &ro, res.gamma, cmd, out) != CLI_OK)
+            goto done;
         t0 = cli_now_ms();
         fr = cli_vdi_write(res.vdi, out, &bytes, &fe);
         write_ms = cli_now_ms() - t0;

@@ -15,6 +15,7 @@ static const struct {
     { "info", cmd_info, "describe a .vdi file" },
     { "validate", cmd_validate, "check .vdi files against spec/vdi-format.md" },
     { "dump", cmd_dump, "the canonical text dump of a .vdi file (spec/conformance)" },
+    { "merge", cmd_merge, "merge partial VDIs of disjoint bricks into one VDI" },
     { "diff", cmd_diff, "RMSE, PSNR, SSIM and max error of two PNG images" },
     { "bench", cmd_bench, "the error-against-run-time report" },
 };
