@@ -3,6 +3,7 @@
  * a brick read with its ghost layer, the value range in one streamed pass,
  * and the k-d split of vdi-mpi balanced by non-empty blocks. */
 #include "internal.h"
+#include "reader.h"
 
 #include <math.h>
 #include <stdlib.h>
