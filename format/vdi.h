@@ -300,6 +300,10 @@ vdi_result vdi_write_memory(const vdi_image *img, const vdi_write_options *opt,
                             vdi_error *err);
 vdi_result vdi_write_file(const vdi_image *img, const vdi_write_options *opt,
                           FILE *f, vdi_error *err);
+/* Writes PATH.xxxxxx next to path and renames it over path on success, so
+ * that an existing file is replaced whole or not at all. The file keeps the
+ * mode of the regular file it replaces; a new file gets 0666 less the
+ * umask. */
 vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
                           const char *path, vdi_error *err);
 

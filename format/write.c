@@ -8,7 +8,9 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* spec §5.4: GREY when r == g == b everywhere, CONTIGUOUS when every list's
@@ -306,6 +308,29 @@ vdi_result vdi_write_file(const vdi_image *img, const vdi_write_options *opt,
     return r;
 }
 
+/* Creates tmp = path + ".XXXXXX" (n = strlen(path); tmp has room for 8
+ * more bytes) with O_EXCL and mode 0666, so that the umask applies, unlike
+ * mkstemp's 0600. The six characters come from the process id, the time
+ * and a counter; O_EXCL makes a collision a retry, not a clobber. */
+static int open_temp(char *tmp, size_t n)
+{
+    static const char digits[] = "abcdefghijklmnopqrstuvwxyz0123456789";
+    static unsigned counter;
+    uint64_t seed = (uint64_t)getpid() * 2654435761u ^ (uint64_t)time(NULL) << 20;
+    int attempt, i, fd = -1;
+    for (attempt = 0; attempt < 100; attempt++) {
+        uint64_t v = seed ^ ((uint64_t)++counter * 0x9E3779B97F4A7C15ull);
+        tmp[n] = '.';
+        for (i = 0; i < 6; i++, v /= 36)
+            tmp[n + 1 + i] = digits[v % 36];
+        tmp[n + 7] = '\0';
+        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+        if (fd >= 0 || errno != EEXIST)
+            return fd;
+    }
+    return fd;
+}
+
 vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
                           const char *path, vdi_error *err)
 {
@@ -315,6 +340,7 @@ vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
     size_t n;
     int fd;
     FILE *f;
+    struct stat st;
     vdi_result r;
 
     memset(&b, 0, sizeof b);
@@ -334,15 +360,16 @@ vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
         return vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
     }
     memcpy(tmp, path, n);
-    memcpy(tmp + n, ".XXXXXX", 8);
-    fd = mkstemp(tmp);
+    fd = open_temp(tmp, n);
     if (fd < 0) {
         r = vdi__fail(&c, VDI_ERR_IO, "", -1, -1, "cannot create a temporary file "
                       "next to %s: %s", path, strerror(errno));
         goto out;
     }
-    /* mkstemp makes the file private; a .vdi is an ordinary document. */
-    (void)fchmod(fd, 0644);
+    /* The new file keeps the mode of the one it replaces; a new path gets
+     * 0666 less the umask (open applied it), like any other document. */
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode))
+        (void)fchmod(fd, st.st_mode & 07777);
     f = fdopen(fd, "wb");
     if (!f) {
         close(fd);
