@@ -28,6 +28,11 @@ void *vdi__calloc(const vdi_allocator *a, uint64_t n, uint64_t size);
 void vdi__free(const vdi_allocator *a, void *p);
 char *vdi__strdup(const vdi_allocator *a, const char *s);
 
+/* Fills zero fields of *in (NULL: all) with the defaults of spec §12. The
+ * reader and the writer share it: the writer refuses what a reader with
+ * the same limits would refuse. */
+void vdi__read_limits_resolve(vdi_limits *out, const vdi_limits *in);
+
 /* ---- byte order (spec §2: little endian everywhere) -------------------- */
 
 static inline uint16_t vdi__rd16(const unsigned char *p)

@@ -50,7 +50,18 @@ void vdi_limits_defaults(vdi_limits *lim)
     lim->max_pixels = (uint64_t)1 << 26;
 }
 
-static void limits_resolve(vdi_limits *out, const vdi_limits *in)
+void vdi_limits_max(vdi_limits *lim)
+{
+    lim->max_width = UINT32_MAX;
+    lim->max_height = UINT32_MAX;
+    lim->max_per_list = UINT32_MAX;
+    lim->max_supersegments = UINT64_MAX;
+    lim->max_unpacked_bytes = UINT64_MAX;
+    lim->max_meta_bytes = UINT32_MAX;
+    lim->max_pixels = UINT64_MAX;
+}
+
+void vdi__read_limits_resolve(vdi_limits *out, const vdi_limits *in)
 {
     vdi_limits d;
     vdi_limits_defaults(&d);
@@ -436,7 +447,7 @@ vdi_result vdi_reader_open(const void *data, size_t size,
     rd->inf.a = c.a;
     rd->fn = c.fn;
     rd->user = c.user;
-    limits_resolve(&rd->lim, opt ? &opt->limits : NULL);
+    vdi__read_limits_resolve(&rd->lim, opt ? &opt->limits : NULL);
     rd->data = (const unsigned char *)data;
     rd->size = size;
     r = walk(rd, &c);

@@ -202,6 +202,9 @@ typedef struct vdi_limits {
 
 /* The defaults above, for a caller that wants to change one field. */
 void vdi_limits_defaults(vdi_limits *lim);
+/* Every limit at its maximum (the largest value of its type): only the
+ * format's own bounds and the overflow checks remain (spec §12). */
+void vdi_limits_max(vdi_limits *lim);
 
 typedef struct vdi_read_options {
     vdi_limits limits;             /* zero fields: defaults */
@@ -289,6 +292,10 @@ typedef struct vdi_write_options {
     vdi_allocator alloc;    /* zero: the image's allocator */
     vdi_message_fn on_error;
     void *user;
+    vdi_limits limits;      /* zero fields: the reader's defaults. The writer
+                               refuses (R-07xx) an image that a reader with
+                               these limits would refuse, so that it never
+                               writes a file its own reader rejects */
 } vdi_write_options;
 #define VDI_LEVEL_STORE (-1)
 

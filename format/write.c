@@ -30,7 +30,8 @@ static uint32_t pick_layout(const vdi_image *img, const vdi_qsegment *q,
     return layout;
 }
 
-static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img, vdi__buf *out)
+static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img,
+                           const vdi_limits *lim, vdi__buf *out)
 {
     vdi__buf m;
     size_t i;
@@ -56,6 +57,12 @@ static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img, vdi__buf *ou
         memcpy(m.p + m.len + 4, img->meta[i].value, vl);
         m.len += 4 + vl;
     }
+    if (ok && m.len > lim->max_meta_bytes) {
+        vdi__buf_free(&m);
+        return vdi__fail(c, VDI_ERR_LIMIT, "R-0706", -1, -1,
+                         "meta: %zu bytes exceed the reader limit %u", m.len,
+                         lim->max_meta_bytes);
+    }
     ok = ok && vdi__buf_chunk(out, "meta", m.p, m.len);
     vdi__buf_free(&m);
     return ok ? VDI_OK : vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "meta: out of memory");
@@ -66,6 +73,8 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
 {
     vdi__ctx c;
     vdi__head hd;
+    vdi_limits lim;
+    uint64_t unpacked_sum = 0;
     vdi_qsegment *own = NULL;
     const vdi_qsegment *q;
     uint64_t pixels, p, maxlen = 0, *tile_n = NULL;
@@ -138,6 +147,31 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         if (img->offsets[p + 1] - img->offsets[p] > maxlen)
             maxlen = img->offsets[p + 1] - img->offsets[p];
     hd.max_per_list = (uint32_t)maxlen;
+    /* spec §12: the reader's limits, checked here so that the writer never
+     * writes what its reader refuses (check == 0 is the conformance
+     * generator, which writes such files on purpose). */
+    vdi__read_limits_resolve(&lim, opt ? &opt->limits : NULL);
+    if (!check) {
+        vdi_limits_max(&lim);
+    } else if (hd.h.width > lim.max_width || hd.h.height > lim.max_height ||
+               pixels > lim.max_pixels) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0701", 0, -1,
+                      "image %ux%u (%llu pixels) exceeds the reader limit %ux%u, "
+                      "%llu pixels", hd.h.width, hd.h.height, (unsigned long long)pixels,
+                      lim.max_width, lim.max_height, (unsigned long long)lim.max_pixels);
+        goto done;
+    } else if (hd.total > lim.max_supersegments) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0704", 0, -1,
+                      "%llu supersegments exceed the reader limit %llu",
+                      (unsigned long long)hd.total,
+                      (unsigned long long)lim.max_supersegments);
+        goto done;
+    } else if (hd.max_per_list > lim.max_per_list) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0705", 0, -1,
+                      "a list of %u supersegments exceeds the reader limit %u",
+                      hd.max_per_list, lim.max_per_list);
+        goto done;
+    }
 
     /* Supersegments per tile decide which tiles are present (spec §8).
      * Tile indices are u32 and TIDX must fit a chunk: check both. */
@@ -182,7 +216,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         goto done;
     }
     if (img->meta_count && !(opt && opt->no_meta)) {
-        r = put_meta(&c, img, out);
+        r = put_meta(&c, img, &lim, out);
         if (r != VDI_OK)
             goto done;
     }
@@ -213,6 +247,13 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
                               level == VDI_LEVEL_STORE ? NULL : &zd, img->offsets, q, &tb);
         if (r != VDI_OK)
             goto done;
+        if (!vdi__add_u64(unpacked_sum, vdi__rd64(tb.p + 8), &unpacked_sum) ||
+            unpacked_sum > lim.max_unpacked_bytes) {
+            r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0703", -1, -1,
+                          "tile %u: the tiles' unpacked bytes exceed the reader "
+                          "limit %llu", t, (unsigned long long)lim.max_unpacked_bytes);
+            goto done;
+        }
         if (!vdi__buf_chunk(out, "TILE", tb.p, tb.len)) {
             r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
             goto done;
