@@ -248,6 +248,27 @@ int cli_stderr_is_tty(void)
 
 /* ---- JSON -------------------------------------------------------------- */
 
+void cli_print_text(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '\\')
+            fputs("\\\\", f);
+        else if (ch == '\n')
+            fputs("\\n", f);
+        else if (ch == '\r')
+            fputs("\\r", f);
+        else if (ch == '\t')
+            fputs("\\t", f);
+        else if (ch < 0x20 || ch == 0x7f)
+            fprintf(f, "\\x%02x", ch);
+        else if (ch == 0xc2 && (unsigned char)s[1] >= 0x80 && (unsigned char)s[1] <= 0x9f)
+            fprintf(f, "\\u%04x", (unsigned char)*++s); /* C1 controls, U+0080..U+009F */
+        else
+            fputc(ch, f);
+    }
+}
+
 static void json_key(cli_json *j, const char *key)
 {
     if (!j->first)

@@ -56,6 +56,12 @@ double cli_median(double *v, int n);
 int cli_stderr_is_tty(void);
 
 /* JSON: one object on stdout. Keys are written in call order. */
+/* Prints text from a file for a terminal: every control character (C0, DEL
+ * and the C1 range U+0080..U+009F, which holds the 8-bit CSI) and `\` as a
+ * backslash escape (\n, \r, \t, \\, \xHH, \u00HH); everything else as is
+ * (the text is UTF-8, spec §11.2). */
+void cli_print_text(FILE *f, const char *s);
+
 typedef struct cli_json {
     FILE *f;
     int first;

@@ -136,7 +136,8 @@ int cmd_info(int argc, char **argv)
     } else {
         uint64_t n = vdi_reader_supersegments(rd);
         size_t m;
-        printf("%s\n", path);
+        cli_print_text(stdout, path);
+        putchar('\n');
         printf("  size            %u x %u (%s), tiles %u x %u, %u present\n", h->width,
                h->height, h->projection == VDI_ORTHOGRAPHIC ? "orthographic" : "perspective",
                h->tile_width, h->tile_height, vdi_reader_tile_count(rd));
@@ -151,9 +152,13 @@ int cmd_info(int argc, char **argv)
             printf("  bytes           %zu\n", size);
         printf("  layout          %s\n", layout_name(h->layout));
         printf("  depth range     [%.9g, %.9g]\n", h->depth_near, h->depth_far);
-        for (m = 0; m < vdi_reader_meta_count(rd); m++)
-            printf("  meta            %s = %s\n", vdi_reader_meta(rd, m)->key,
-                   vdi_reader_meta(rd, m)->value);
+        for (m = 0; m < vdi_reader_meta_count(rd); m++) {
+            printf("  meta            ");
+            cli_print_text(stdout, vdi_reader_meta(rd, m)->key);
+            printf(" = ");
+            cli_print_text(stdout, vdi_reader_meta(rd, m)->value);
+            putchar('\n');
+        }
         printf("  chunks          type     offset       packed     unpacked\n");
         for (c = 0; c < vdi_reader_chunk_count(rd); c++) {
             const vdi_chunk_info *ci = vdi_reader_chunk(rd, c);

@@ -302,6 +302,14 @@ def g17(v):
     return "%.17g" % v
 
 
+def escape(b):
+    """A meta key or value on its dump line: backslash, '=', LF, CR escaped."""
+    t = b.decode()
+    for a, z in (("\\", "\\\\"), ("=", "\\="), ("\n", "\\n"), ("\r", "\\r")):
+        t = t.replace(a, z)
+    return t
+
+
 def dump(head, meta, lists):
     h = head
     out = ["vdi-dump 1", "size %d %d" % (h["w"], h["h"]), "tile %d %d" % (h["tw"], h["th"]),
@@ -312,7 +320,7 @@ def dump(head, meta, lists):
     out.append("depth_near " + g17(h["near"]))
     out.append("depth_far " + g17(h["far"]))
     for k, v in meta:
-        out.append("meta %s=%s" % (k.decode(), v.decode()))
+        out.append("meta %s=%s" % (escape(k), escape(v)))
     out.append("supersegments %d" % h["total"])
     for pix in sorted(lists):
         out.append("pixel %d %d:" % (pix % h["w"], pix // h["w"])

@@ -936,6 +936,19 @@ int main(int argc, char **argv)
     valid_random("valid_orthographic.vdi", 16, 12, 8, TU_RGBA, 3, 15, 0);
     valid_random("valid_clipped_tiles.vdi", 37, 29, 8, TU_RGBA, 3, 20, 0);
     valid_random("valid_tile_1x1.vdi", 5, 4, 1, TU_GREY, 3, 22, 0);
+    {
+        /* Meta may hold any UTF-8 but NUL: '=', '\\', line breaks, terminal
+         * escape sequences (ESC [, and U+009B, the 8-bit CSI). The dump
+         * escapes '=', '\\', LF and CR (README.md); `vdi info` escapes
+         * every non-printable character (#16 items 9 and 14). */
+        vdi_image *mi = tu_random(6, 5, 4, 4, TU_RGBA, 2, 31);
+        vdi_image_set_meta(mi, "key=with\\equals", "a=b");
+        vdi_image_set_meta(mi, "escape", "\x1b[2J\x1b]0;title\x07red\r\nline 2\t\xc2\x9b" "31m");
+        build(mi, 0, 0, 1, &g);
+        emit_valid("valid_meta_escapes.vdi", mi, tu_layout(mi), &g, 1);
+        release(&g);
+        vdi_image_destroy(mi);
+    }
 
     {
         vdi_header h;

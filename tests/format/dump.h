@@ -18,6 +18,22 @@ static inline void dump_vec(FILE *f, const char *name, const double *v, int n)
     fputc('\n', f);
 }
 
+/* A meta key or value on its line (spec/conformance/README.md): `\` as
+ * `\\`, `=` as `\=`, LF as `\n`, CR as `\r`; every other byte as is. */
+static inline void dump_text(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '\\' || *s == '=')
+            fputc('\\', f);
+        if (*s == '\n')
+            fputs("\\n", f);
+        else if (*s == '\r')
+            fputs("\\r", f);
+        else
+            fputc(*s, f);
+    }
+}
+
 static inline void dump_image(const vdi_image *img, FILE *f)
 {
     const vdi_header *h = &img->h;
@@ -34,7 +50,13 @@ static inline void dump_image(const vdi_image *img, FILE *f)
     dump_vec(f, "depth_near", &h->depth_near, 1);
     dump_vec(f, "depth_far", &h->depth_far, 1);
     for (m = 0; m < img->meta_count; m++)
-        fprintf(f, "meta %s=%s\n", img->meta[m].key, img->meta[m].value);
+    {
+        fputs("meta ", f);
+        dump_text(f, img->meta[m].key);
+        fputc('=', f);
+        dump_text(f, img->meta[m].value);
+        fputc('\n', f);
+    }
     fprintf(f, "supersegments %llu\n", (unsigned long long)img->count);
     for (p = 0; p < (uint64_t)h->width * h->height; p++) {
         if (img->offsets[p] == img->offsets[p + 1])

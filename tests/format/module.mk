@@ -30,7 +30,7 @@ UNIT_TESTS += $(TBIN)/test_conformance
 
 test-unit: $(TBIN)/conformance_gen
 UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh \
-              tests/format/conformance_py.sh
+              tests/format/conformance_py.sh tests/format/cli_hostile.sh
 
 # Not a test: the measurements quoted in spec/rationale.md.
 $(TBIN)/bench_format: $(OBJ)/tests/format/bench_format.o $(FORMAT_LIB)
