@@ -138,6 +138,11 @@ vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h);
  * lists of at most 65535 (validate.c; the writer's memory-safety check). */
 vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t pixels);
 
+/* R-0603: *first = the index of the first of m[0..n) whose key equals an
+ * earlier one's, or n; O(n log n). 0: out of memory (validate.c). */
+int vdi__meta_first_dup(const vdi_allocator *a, const vdi_meta *m, size_t n,
+                        size_t *first);
+
 /* ---- tiles (tile.c, spec §9, §10) -------------------------------------- */
 
 /* Tile geometry for tile index t of an image. */

@@ -248,10 +248,23 @@ vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out)
         memcpy(img->seg, src->seg, (size_t)src->count * sizeof *img->seg);
     if (src->qseg && src->count)
         memcpy(img->qseg, src->qseg, (size_t)src->count * sizeof *img->qseg);
-    for (i = 0; i < src->meta_count; i++) {
-        r = vdi_image_set_meta(img, src->meta[i].key, src->meta[i].value);
-        if (r != VDI_OK)
+    /* The keys are copied as they are, in one array: set_meta per pair
+     * would search and grow the array n times. */
+    if (src->meta_count) {
+        img->meta = (vdi_meta *)vdi__calloc(&img->alloc, src->meta_count, sizeof *img->meta);
+        if (!img->meta) {
+            r = VDI_ERR_NOMEM;
             goto fail;
+        }
+        for (i = 0; i < src->meta_count; i++) {
+            img->meta[i].key = vdi__strdup(&img->alloc, src->meta[i].key);
+            img->meta[i].value = vdi__strdup(&img->alloc, src->meta[i].value);
+            img->meta_count++;
+            if (!img->meta[i].key || !img->meta[i].value) {
+                r = VDI_ERR_NOMEM;
+                goto fail;
+            }
+        }
     }
     *out = img;
     return VDI_OK;

@@ -115,11 +115,16 @@ static char *dup_bytes(const vdi_allocator *a, const unsigned char *s, uint32_t 
     return d;
 }
 
-/* spec §11 (meta): u32 count, then count x {u32 klen, key, u32 vlen, value}. */
+/* spec §11 (meta): u32 count, then count x {u32 klen, key, u32 vlen, value}.
+ * Pair by pair (spec §13): the first pair that overruns (R-0601), is not
+ * UTF-8 (R-0602) or repeats an earlier key (R-0603) is reported; the
+ * repeats are found by sorting once, so n pairs cost O(n log n). */
 static vdi_result parse_meta(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
                              const unsigned char *p, uint32_t len)
 {
     uint32_t count, i, pos = 4;
+    const char *rule = NULL, *what = "";
+    size_t dup;
     if (len > rd->lim.max_meta_bytes)
         return vdi__fail(c, VDI_ERR_LIMIT, "R-0706", chunk, -1,
                          "meta: %u bytes exceed the reader limit %u", len,
@@ -135,32 +140,38 @@ static vdi_result parse_meta(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
     rd->meta = (vdi_meta *)vdi__calloc(&c->a, count, sizeof *rd->meta);
     if (!rd->meta)
         return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "meta: out of memory");
-    for (i = 0; i < count; i++) {
-        uint32_t kl, vl, j;
+    for (i = 0; i < count && !rule; i++) {
+        uint32_t kl, vl;
         const unsigned char *k, *v;
-        if (len - pos < 4 || (kl = vdi__rd32(p + pos)) > len - pos - 4)
-            return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
-                             "meta: pair %u key overruns the chunk", i);
+        if (len - pos < 4 || (kl = vdi__rd32(p + pos)) > len - pos - 4) {
+            rule = "R-0601", what = "key overruns the chunk";
+            break;
+        }
         k = p + pos + 4;
         pos += 4 + kl;
-        if (len - pos < 4 || (vl = vdi__rd32(p + pos)) > len - pos - 4)
-            return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
-                             "meta: pair %u value overruns the chunk", i);
+        if (len - pos < 4 || (vl = vdi__rd32(p + pos)) > len - pos - 4) {
+            rule = "R-0601", what = "value overruns the chunk";
+            break;
+        }
         v = p + pos + 4;
         pos += 4 + vl;
-        if (kl == 0 || !vdi__utf8_ok(k, kl) || !vdi__utf8_ok(v, vl))
-            return vdi__fail(c, VDI_ERR_INVALID, "R-0602", chunk, -1,
-                             "meta: pair %u is not non-empty NUL-free UTF-8", i);
-        for (j = 0; j < rd->meta_count; j++)
-            if (strlen(rd->meta[j].key) == kl && memcmp(rd->meta[j].key, k, kl) == 0)
-                return vdi__fail(c, VDI_ERR_INVALID, "R-0603", chunk, -1,
-                                 "meta: key '%s' appears twice", rd->meta[j].key);
+        if (kl == 0 || !vdi__utf8_ok(k, kl) || !vdi__utf8_ok(v, vl)) {
+            rule = "R-0602", what = "is not non-empty NUL-free UTF-8";
+            break;
+        }
         rd->meta[i].key = dup_bytes(&c->a, k, kl);
         rd->meta[i].value = dup_bytes(&c->a, v, vl);
         rd->meta_count++;
         if (!rd->meta[i].key || !rd->meta[i].value)
             return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "meta: out of memory");
     }
+    if (!vdi__meta_first_dup(&c->a, rd->meta, rd->meta_count, &dup))
+        return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1, "meta: out of memory");
+    if (dup < rd->meta_count)
+        return vdi__fail(c, VDI_ERR_INVALID, "R-0603", chunk, -1,
+                         "meta: key '%s' appears twice", rd->meta[dup].key);
+    if (rule)
+        return vdi__fail(c, VDI_ERR_INVALID, rule, chunk, -1, "meta: pair %u %s", i, what);
     if (pos != len)
         return vdi__fail(c, VDI_ERR_INVALID, "R-0601", chunk, -1,
                          "meta: %u bytes after the last pair", len - pos);
@@ -581,7 +592,6 @@ vdi_result vdi_read_memory(const void *data, size_t size,
     vdi_qsegment *tmp = NULL;
     uint64_t *start = NULL, pixels, p, maxlen = 0;
     uint32_t i;
-    size_t m;
     vdi_result r;
 
     vdi__ctx_init(&c, err, opt ? opt->on_error : NULL, opt ? opt->user : NULL,
@@ -650,13 +660,12 @@ vdi_result vdi_read_memory(const void *data, size_t size,
                 s += n;
             }
     }
-    for (m = 0; m < rd->meta_count; m++) {
-        r = vdi_image_set_meta(img, rd->meta[m].key, rd->meta[m].value);
-        if (r != VDI_OK) {
-            r = vdi__fail(&c, r, "", -1, -1, "meta: %s", vdi_result_string(r));
-            goto fail;
-        }
-    }
+    /* The pairs move to the image (same allocator, keys already unique):
+     * no copy, no search. */
+    img->meta = rd->meta;
+    img->meta_count = rd->meta_count;
+    rd->meta = NULL;
+    rd->meta_count = 0;
     if (opt && opt->want_float) {
         r = vdi_image_dequantize(img);
         if (r != VDI_OK) {

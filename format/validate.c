@@ -84,12 +84,50 @@ vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t 
     return VDI_OK;
 }
 
+typedef struct key_ref {
+    const char *key;
+    size_t i;
+} key_ref;
+
+static int key_ref_cmp(const void *a, const void *b)
+{
+    const key_ref *x = (const key_ref *)a, *y = (const key_ref *)b;
+    int c = strcmp(x->key, y->key);
+    return c ? c : (x->i > y->i) - (x->i < y->i);
+}
+
+/* R-0603 in O(n log n): sorting (key, index) puts each key's pairs side by
+ * side in file order, so the first repeat in file order is the smallest
+ * index that follows an equal key. */
+int vdi__meta_first_dup(const vdi_allocator *a, const vdi_meta *m, size_t n,
+                        size_t *first)
+{
+    key_ref *k;
+    size_t i;
+    *first = n;
+    if (n < 2)
+        return 1;
+    k = (key_ref *)vdi__calloc(a, n, sizeof *k);
+    if (!k)
+        return 0;
+    for (i = 0; i < n; i++) {
+        k[i].key = m[i].key;
+        k[i].i = i;
+    }
+    qsort(k, n, sizeof *k, key_ref_cmp);
+    for (i = 1; i < n; i++)
+        if (k[i].i < *first && strcmp(k[i - 1].key, k[i].key) == 0)
+            *first = k[i].i;
+    vdi__free(a, k);
+    return 1;
+}
+
 vdi_result vdi_validate(const vdi_image *img, vdi_error *err)
 {
     vdi__ctx c;
     vdi_header h;
     uint64_t pixels;
-    size_t i, j;
+    size_t i, dup;
     vdi_result r;
 
     vdi__ctx_init(&c, err, NULL, NULL, img ? &img->alloc : NULL);
@@ -112,16 +150,21 @@ vdi_result vdi_validate(const vdi_image *img, vdi_error *err)
     r = img->qseg ? check_lists_q(&c, img, pixels) : check_lists_f(&c, img, pixels);
     if (r != VDI_OK)
         return r;
+    /* Pair by pair (spec §13): the first pair that breaks R-0602 or
+     * repeats an earlier key. */
     for (i = 0; i < img->meta_count; i++) {
         const char *k = img->meta[i].key, *v = img->meta[i].value;
         if (!k || !*k || !v || !vdi__utf8_ok((const unsigned char *)k, strlen(k)) ||
             !vdi__utf8_ok((const unsigned char *)v, strlen(v)))
-            return vdi__fail(&c, VDI_ERR_INVALID, "R-0602", -1, -1,
-                             "metadata pair %zu is not non-empty UTF-8", i);
-        for (j = 0; j < i; j++)
-            if (strcmp(img->meta[j].key, k) == 0)
-                return vdi__fail(&c, VDI_ERR_INVALID, "R-0603", -1, -1,
-                                 "metadata key '%s' appears twice", k);
+            break;
     }
+    if (!vdi__meta_first_dup(&c.a, img->meta, i, &dup))
+        return vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "metadata: out of memory");
+    if (dup < i)
+        return vdi__fail(&c, VDI_ERR_INVALID, "R-0603", -1, -1,
+                         "metadata key '%s' appears twice", img->meta[dup].key);
+    if (i < img->meta_count)
+        return vdi__fail(&c, VDI_ERR_INVALID, "R-0602", -1, -1,
+                         "metadata pair %zu is not non-empty UTF-8", i);
     return VDI_OK;
 }

@@ -166,7 +166,9 @@ void vdi_image_destroy(vdi_image *img);
 vdi_result vdi_image_alloc(vdi_image *img, uint64_t count, int want_float,
                            int want_quant);
 
-/* Adds (or replaces) a metadata pair. */
+/* Adds (or replaces) a metadata pair. Searches and regrows the pair array:
+ * O(meta_count) per call, for the few pairs a writer sets (a reader fills
+ * img->meta in one pass). */
 vdi_result vdi_image_set_meta(vdi_image *img, const char *key, const char *value);
 const char *vdi_image_get_meta(const vdi_image *img, const char *key);
 

@@ -58,9 +58,10 @@ static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img,
         m.len += 4 + vl;
     }
     if (ok && m.len > lim->max_meta_bytes) {
+        size_t len = m.len;
         vdi__buf_free(&m);
         return vdi__fail(c, VDI_ERR_LIMIT, "R-0706", -1, -1,
-                         "meta: %zu bytes exceed the reader limit %u", m.len,
+                         "meta: %zu bytes exceed the reader limit %u", len,
                          lim->max_meta_bytes);
     }
     ok = ok && vdi__buf_chunk(out, "meta", m.p, m.len);

@@ -2,12 +2,84 @@
  * careless input may cost and what a write may change.
  *   - writes keep an existing file's mode and honour the umask (item 5);
  *   - the writer refuses what the reader's limits refuse (item 7);
+ *   - meta costs O(n log n): a 1 MiB file with 74k keys reads, clones and
+ *     validates within an allocation budget linear in its size (item 2);
  * Each check names the bound it holds the library to. */
 #include "testutil.h"
 #include "check.h"
 
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
+
+/* An allocator that counts: bytes live now, their peak, bytes and calls in
+ * all, and fails every request once `budget` bytes have been asked for in
+ * all (so a quadratic path fails at once instead of taking minutes). */
+typedef struct meter {
+    size_t live, peak, total, calls, budget;
+} meter;
+
+typedef struct meter_hdr {
+    size_t size;
+    size_t pad;
+} meter_hdr;
+
+static void *meter_alloc(void *user, size_t size)
+{
+    meter *m = (meter *)user;
+    meter_hdr *h;
+    if (m->budget && m->total + size > m->budget)
+        return NULL;
+    h = (meter_hdr *)malloc(sizeof *h + size);
+    if (!h)
+        return NULL;
+    h->size = size;
+    m->live += size;
+    m->total += size;
+    m->calls++;
+    if (m->live > m->peak)
+        m->peak = m->live;
+    return h + 1;
+}
+
+static void meter_free(void *user, void *p)
+{
+    meter *m = (meter *)user;
+    meter_hdr *h;
+    if (!p)
+        return;
+    h = (meter_hdr *)p - 1;
+    m->live -= h->size;
+    free(h);
+}
+
+static void *meter_realloc(void *user, void *p, size_t size)
+{
+    void *q = meter_alloc(user, size);
+    if (q && p) {
+        size_t old = ((meter_hdr *)p - 1)->size;
+        memcpy(q, p, old < size ? old : size);
+        meter_free(user, p);
+    }
+    return q;
+}
+
+static vdi_allocator meter_hooks(meter *m)
+{
+    vdi_allocator a;
+    a.alloc = meter_alloc;
+    a.realloc = meter_realloc;
+    a.free = meter_free;
+    a.user = m;
+    return a;
+}
+
+static double seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 static char dir[] = "/tmp/vdi_hostile_XXXXXX";
 
@@ -86,6 +158,74 @@ static void writer_limits(void)
     vdi_image_destroy(img);
 }
 
+/* Item 2: n distinct keys "kXXXXX" with empty values, set in one array
+ * (set_meta per key would itself be the quadratic path under test). */
+static unsigned char *meta_file(uint32_t n, size_t *size)
+{
+    vdi_image *img = tu_random(4, 4, 0, 0, TU_RGBA, 2, 11);
+    vdi_error err;
+    unsigned char *b;
+    uint32_t i;
+    img->meta = (vdi_meta *)calloc(n, sizeof *img->meta);
+    for (i = 0; i < n; i++) {
+        char k[16];
+        snprintf(k, sizeof k, "k%05x", i);
+        img->meta[i].key = strdup(k);
+        img->meta[i].value = strdup("");
+    }
+    img->meta_count = n;
+    CHECK(vdi_write_size(img, NULL, size, &err) == VDI_OK, "%s", err.message);
+    b = (unsigned char *)malloc(*size);
+    CHECK(vdi_write_memory(img, NULL, b, *size, size, &err) == VDI_OK, "%s", err.message);
+    vdi_image_destroy(img);
+    return b;
+}
+
+static void meta_cost(void)
+{
+    const uint32_t n = 74000; /* 14 bytes a pair: 1,036,004 of meta */
+    size_t size;
+    unsigned char *b = meta_file(n, &size);
+    meter m;
+    vdi_read_options o;
+    vdi_image *img = NULL, *copy = NULL;
+    vdi_error err;
+    double t0, t1, t2;
+    CHECK(size <= (1u << 20), "the file is %zu bytes, over 1 MiB", size);
+    memset(&m, 0, sizeof m);
+    /* linear: 16 bytes of pair, key and value strings, 16 bytes of sort
+     * index per pair, the file's own structures, with room to spare */
+    m.budget = 16 * size + (4u << 20);
+    memset(&o, 0, sizeof o);
+    o.alloc = meter_hooks(&m);
+    t0 = seconds();
+    CHECK(vdi_validate_memory(b, size, &o, &err) == VDI_OK, "validate: %s %s", err.rule,
+          err.message);
+    t1 = seconds();
+    CHECK(vdi_read_memory(b, size, &o, &img, &err) == VDI_OK, "read: %s", err.message);
+    CHECK(img && img->meta_count == n, "read %zu pairs", img ? img->meta_count : 0);
+    m.total = 0;
+    CHECK(img && vdi_image_clone(img, &copy) == VDI_OK, "clone within %zu bytes", m.budget);
+    m.total = 0;
+    CHECK(copy && vdi_validate(copy, &err) == VDI_OK, "validate copy: %s", err.message);
+    t2 = seconds();
+    printf("meta: %u keys, %zu bytes: validate_memory %.3f s, read+clone+validate %.3f s "
+           "(measured, not asserted); %zu allocations\n", n, size, t1 - t0, t2 - t1,
+           m.calls);
+    /* the first repeat in pair order is reported, whatever the key order */
+    if (copy) {
+        /* same length as the keys they replace: copy in place */
+        memcpy(copy->meta[n - 1].key, "k00007", 7);
+        memcpy(copy->meta[n - 2].key, "k0000a", 7);
+        CHECK(vdi_validate(copy, &err) == VDI_ERR_INVALID && strcmp(err.rule, "R-0603") == 0 &&
+                  strstr(err.message, "'k0000a'"),
+              "duplicate: %s %s", err.rule, err.message);
+    }
+    vdi_image_destroy(img);
+    vdi_image_destroy(copy);
+    free(b);
+}
+
 int main(void)
 {
     if (!mkdtemp(dir)) {
@@ -94,6 +234,7 @@ int main(void)
     }
     write_modes();
     writer_limits();
+    meta_cost();
     rmdir(dir);
     if (!failures)
         printf("hostile ok\n");
