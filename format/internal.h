@@ -138,6 +138,15 @@ vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h);
  * lists of at most 65535 (validate.c; the writer's memory-safety check). */
 vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t pixels);
 
+/* R-0301, R-0302 on one list of n codes: the index of the first
+ * supersegment that breaks one (R-0301 checked first), or n; and its report
+ * (prev: the supersegment before it, NULL for the first). validate.c. */
+uint64_t vdi__list_first_bad(const vdi_qsegment *q, uint64_t n);
+vdi_result vdi__list_fail(const vdi__ctx *c, const vdi_qsegment *prev,
+                          const vdi_qsegment *q, uint64_t e, uint64_t pixel);
+/* Whether (pixels + 1) 8-byte offsets fit 64 bits and size_t (R-0702). */
+int vdi__offsets_fit(uint64_t pixels);
+
 /* R-0603: *first = the index of the first of m[0..n) whose key equals an
  * earlier one's, or n; O(n log n). 0: out of memory (validate.c). */
 int vdi__meta_first_dup(const vdi_allocator *a, const vdi_meta *m, size_t n,
@@ -179,11 +188,13 @@ typedef struct vdi__inflater {
 } vdi__inflater;
 void vdi__inflater_end(vdi__inflater *d);
 
-/* Inflates packed bytes into exactly `unpacked` bytes at dst (spec §10):
- * R-0504, R-0505, R-0506. */
+/* Inflates packed bytes into exactly `unpacked` bytes at *dst (spec §10):
+ * R-0504, R-0505, R-0506. *dst (capacity *cap, through inf's allocator)
+ * grows, by doubling from 64 KiB, only as the stream produces bytes: a
+ * declared length costs memory only once the stream delivers it. */
 vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chunk,
                               const unsigned char *src, uint64_t packed,
-                              unsigned char *dst, uint64_t unpacked);
+                              unsigned char **dst, size_t *cap, uint64_t unpacked);
 
 /* Undoes the filter and splits the unpacked tile into counts and codes.
  * counts: pixels entries; q: room for n codes. */

@@ -99,6 +99,12 @@ vdi_result vdi_header_resolve(vdi_header *h)
     return VDI_OK;
 }
 
+/* (pixels + 1) offsets of 8 bytes must fit 64 bits and size_t. */
+int vdi__offsets_fit(uint64_t pixels)
+{
+    return pixels != UINT64_MAX && pixels + 1 <= (uint64_t)SIZE_MAX / sizeof(uint64_t);
+}
+
 vdi_result vdi_image_create(const vdi_header *h, const vdi_allocator *alloc,
                             vdi_image **out)
 {
@@ -121,9 +127,7 @@ vdi_result vdi_image_create(const vdi_header *h, const vdi_allocator *alloc,
         vdi__free(&a, img);
         return r;
     }
-    /* (pixels + 1) offsets of 8 bytes must fit 64 bits and size_t. */
-    if (!vdi__mul_u64(img->h.width, img->h.height, &pixels) || pixels == UINT64_MAX ||
-        pixels + 1 > (uint64_t)SIZE_MAX / sizeof(uint64_t)) {
+    if (!vdi__mul_u64(img->h.width, img->h.height, &pixels) || !vdi__offsets_fit(pixels)) {
         vdi__free(&a, img);
         return VDI_ERR_OVERFLOW;
     }

@@ -556,10 +556,8 @@ vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
         return VDI_ERR_ARG;
     pixels = (uint64_t)tile->info.w * tile->info.h;
     if (t->compression == 1) {
-        if (!grow(&c.a, (void **)&rd->raw, &rd->raw_cap, t->unpacked, 1))
-            return vdi__fail(&c, VDI_ERR_NOMEM, "", t->chunk, -1,
-                             "TILE %u: out of memory", t->index);
-        r = vdi__inflate_exact(&c, &rd->inf, t->chunk, packed, t->packed, rd->raw, t->unpacked);
+        r = vdi__inflate_exact(&c, &rd->inf, t->chunk, packed, t->packed, &rd->raw,
+                               &rd->raw_cap, t->unpacked);
         if (r != VDI_OK)
             return r;
         src = rd->raw;
@@ -582,6 +580,52 @@ vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
 
 /* ---- whole-file reading ------------------------------------------------ */
 
+/* Appends n elements of `size` bytes (src NULL: leaves them for the caller
+ * to fill) to a growing array whose capacity doubles, so that an array built
+ * from decoded tiles follows the data. */
+static int append(const vdi_allocator *a, void **p, size_t *len, size_t *cap,
+                  const void *src, size_t n, size_t size)
+{
+    if (n > *cap - *len) {
+        uint64_t want = (uint64_t)*cap * 2, bytes;
+        void *q;
+        if (want < (uint64_t)*len + n)
+            want = (uint64_t)*len + n;
+        if (want < 64)
+            want = 64;
+        if (!vdi__mul_u64(want, size, &bytes) || bytes > SIZE_MAX)
+            return 0;
+        q = *p ? a->realloc(a->user, *p, (size_t)bytes) : vdi__malloc(a, (size_t)bytes);
+        if (!q)
+            return 0;
+        *p = q;
+        *cap = (size_t)want;
+    }
+    if (n && src)
+        memcpy((unsigned char *)*p + *len * size, src, n * size);
+    *len += n;
+    return 1;
+}
+
+/* R-0406 after the tiles (spec §13), then R-0702 for the offsets table. */
+static vdi_result after_tiles(const vdi__ctx *c, const vdi_reader *rd, uint64_t maxlen)
+{
+    const vdi_header *h = &rd->head.h;
+    if (maxlen != rd->head.max_per_list)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0406", 0, -1,
+                         "the longest list has %llu supersegments, the header says %u",
+                         (unsigned long long)maxlen, rd->head.max_per_list);
+    if (!vdi__offsets_fit((uint64_t)h->width * h->height))
+        return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
+                         "image of %ux%u: its offsets table overflows", h->width, h->height);
+    return VDI_OK;
+}
+
+/* Memory: nothing is sized from HEAD's totals. Pass 1 decodes each tile
+ * and appends its codes and its counts (u16) to arrays that grow with the
+ * decoded data; only once every tile has decoded are the offsets table
+ * (8 bytes a pixel, which the model holds) and the codes in raster order
+ * allocated. */
 vdi_result vdi_read_memory(const void *data, size_t size,
                            const vdi_read_options *opt, vdi_image **out,
                            vdi_error *err)
@@ -590,7 +634,9 @@ vdi_result vdi_read_memory(const void *data, size_t size,
     vdi_reader *rd = NULL;
     vdi_image *img = NULL;
     vdi_qsegment *tmp = NULL;
-    uint64_t *start = NULL, pixels, p, maxlen = 0;
+    uint16_t *cnt = NULL;
+    size_t tmp_len = 0, tmp_cap = 0, cnt_len = 0, cnt_cap = 0;
+    uint64_t pixels, p, maxlen = 0, s = 0;
     uint32_t i;
     vdi_result r;
 
@@ -602,53 +648,56 @@ vdi_result vdi_read_memory(const void *data, size_t size,
     r = vdi_reader_open(data, size, opt, &rd, err);
     if (r != VDI_OK)
         return r;
+    /* Pass 1: every tile's codes (tile order) and counts (tile order, each
+     * tile row-major). */
+    for (i = 0; i < rd->tile_count; i++) {
+        vdi_tile t;
+        uint64_t k, n;
+        r = vdi_reader_decode_tile(rd, i, &t, err);
+        if (r != VDI_OK)
+            goto fail;
+        n = (uint64_t)t.info.w * t.info.h;
+        if (!append(&c.a, (void **)&tmp, &tmp_len, &tmp_cap, t.qseg,
+                    (size_t)t.info.supersegments, sizeof *tmp) ||
+            !append(&c.a, (void **)&cnt, &cnt_len, &cnt_cap, NULL, (size_t)n, sizeof *cnt)) {
+            r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory after %llu "
+                          "supersegments", (unsigned long long)tmp_len);
+            goto fail;
+        }
+        for (k = 0; k < n; k++) {
+            cnt[cnt_len - n + k] = (uint16_t)t.counts[k]; /* <= 65535 (R-0406) */
+            if (t.counts[k] > maxlen)
+                maxlen = t.counts[k];
+        }
+    }
+    r = after_tiles(&c, rd, maxlen);
+    if (r != VDI_OK)
+        goto fail;
     r = vdi_image_create(&rd->head.h, &c.a, &img);
+    if (r == VDI_OK)
+        r = vdi_image_alloc(img, rd->head.total, 0, 1);
     if (r != VDI_OK) {
-        r = vdi__fail(&c, r, r == VDI_ERR_OVERFLOW ? "R-0702" : "", -1, -1,
-                      "image of %ux%u: %s", rd->head.h.width, rd->head.h.height,
-                      vdi_result_string(r));
+        r = vdi__fail(&c, r, "", -1, -1, "image of %ux%u, %llu supersegments: %s",
+                      rd->head.h.width, rd->head.h.height,
+                      (unsigned long long)rd->head.total, vdi_result_string(r));
         goto fail;
     }
     img->h.layout = rd->head.h.layout;
     pixels = (uint64_t)img->h.width * img->h.height;
-    r = vdi_image_alloc(img, rd->head.total, 0, 1);
-    tmp = (vdi_qsegment *)vdi__calloc(&c.a, rd->head.total, sizeof *tmp);
-    start = (uint64_t *)vdi__calloc(&c.a, (uint64_t)rd->tile_count + 1, sizeof *start);
-    if (r != VDI_OK || !tmp || !start) {
-        r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory for %llu supersegments",
-                      (unsigned long long)rd->head.total);
-        goto fail;
-    }
-    /* Pass 1: decode each tile; its counts go to offsets[p + 1], its codes
-     * to tmp in tile order. */
-    for (i = 0; i < rd->tile_count; i++) {
-        vdi_tile t;
+    /* Counts to offsets[p + 1], then their running sum. */
+    for (i = 0, s = 0; i < rd->tile_count; i++) {
+        vdi_tile_info ti;
         uint32_t x, y;
-        r = vdi_reader_decode_tile(rd, i, &t, err);
-        if (r != VDI_OK)
-            goto fail;
-        start[i + 1] = start[i] + t.info.supersegments;
-        memcpy(tmp + start[i], t.qseg, (size_t)t.info.supersegments * sizeof *tmp);
-        for (y = 0; y < t.info.h; y++)
-            for (x = 0; x < t.info.w; x++) {
-                uint32_t n = t.counts[(size_t)y * t.info.w + x];
-                img->offsets[(uint64_t)(t.info.y0 + y) * img->h.width + t.info.x0 + x + 1] = n;
-                if (n > maxlen)
-                    maxlen = n;
-            }
-    }
-    if (maxlen != rd->head.max_per_list) {
-        r = vdi__fail(&c, VDI_ERR_SIZE, "R-0406", 0, -1,
-                      "the longest list has %llu supersegments, the header says %u",
-                      (unsigned long long)maxlen, rd->head.max_per_list);
-        goto fail;
+        vdi_reader_tile_info(rd, i, &ti);
+        for (y = 0; y < ti.h; y++)
+            for (x = 0; x < ti.w; x++)
+                img->offsets[(uint64_t)(ti.y0 + y) * img->h.width + ti.x0 + x + 1] = cnt[s++];
     }
     for (p = 0; p < pixels; p++)
         img->offsets[p + 1] += img->offsets[p];
     /* Pass 2: scatter each tile's lists to their raster-order places. */
-    for (i = 0; i < rd->tile_count; i++) {
+    for (i = 0, s = 0; i < rd->tile_count; i++) {
         vdi_tile_info ti;
-        uint64_t s = start[i];
         uint32_t x, y;
         vdi_reader_tile_info(rd, i, &ti);
         for (y = 0; y < ti.h; y++)
@@ -674,13 +723,13 @@ vdi_result vdi_read_memory(const void *data, size_t size,
         }
     }
     vdi__free(&c.a, tmp);
-    vdi__free(&c.a, start);
+    vdi__free(&c.a, cnt);
     vdi_reader_close(rd);
     *out = img;
     return VDI_OK;
 fail:
     vdi__free(&c.a, tmp);
-    vdi__free(&c.a, start);
+    vdi__free(&c.a, cnt);
     vdi_image_destroy(img);
     vdi_reader_close(rd);
     return r;
@@ -741,21 +790,61 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
     return r;
 }
 
+/* Streams tile by tile (spec §13's order): the walk, each tile's decode
+ * and lists, R-0406 and R-0702, the header's semantics, then the first
+ * broken list in pixel order. No image is built: memory is the reader's
+ * tables and one tile's buffers (vdi.h). */
 vdi_result vdi_validate_memory(const void *data, size_t size,
                                const vdi_read_options *opt, vdi_error *err)
 {
-    vdi_image *img;
-    vdi_read_options o;
+    vdi__ctx c;
+    vdi_reader *rd = NULL;
+    vdi_header h;
+    vdi_qsegment bad[2];
+    uint64_t maxlen = 0, bad_pixel = UINT64_MAX, bad_e = 0;
+    uint32_t i;
     vdi_result r;
-    if (opt)
-        o = *opt;
-    else
-        memset(&o, 0, sizeof o);
-    o.want_float = 0;
-    r = vdi_read_memory(data, size, &o, &img, err);
+
+    vdi__ctx_init(&c, err, opt ? opt->on_error : NULL, opt ? opt->user : NULL,
+                  opt ? &opt->alloc : NULL);
+    r = vdi_reader_open(data, size, opt, &rd, err);
     if (r != VDI_OK)
         return r;
-    r = vdi_validate(img, err);
-    vdi_image_destroy(img);
+    for (i = 0; i < rd->tile_count && r == VDI_OK; i++) {
+        vdi_tile t;
+        uint64_t k, n, at = 0;
+        r = vdi_reader_decode_tile(rd, i, &t, err);
+        if (r != VDI_OK)
+            break;
+        /* Tile-local row-major order is pixel order within the tile, so
+         * the tile's first broken list is its lowest pixel index. */
+        n = (uint64_t)t.info.w * t.info.h;
+        for (k = 0; k < n; k++) {
+            uint32_t len = t.counts[k];
+            if (len > maxlen)
+                maxlen = len;
+            {
+                uint64_t pix = (uint64_t)(t.info.y0 + k / t.info.w) * rd->head.h.width +
+                               t.info.x0 + k % t.info.w;
+                uint64_t e = pix < bad_pixel ? vdi__list_first_bad(t.qseg + at, len) : len;
+                if (e < len) {
+                    bad_pixel = pix;
+                    bad_e = e;
+                    bad[0] = e ? t.qseg[at + e - 1] : t.qseg[at];
+                    bad[1] = t.qseg[at + e];
+                }
+            }
+            at += len;
+        }
+    }
+    if (r == VDI_OK)
+        r = after_tiles(&c, rd, maxlen);
+    if (r == VDI_OK) {
+        h = rd->head.h;
+        r = vdi__header_check(&c, &h);
+    }
+    if (r == VDI_OK && bad_pixel != UINT64_MAX)
+        r = vdi__list_fail(&c, &bad[0], &bad[1], bad_e, bad_pixel);
+    vdi_reader_close(rd);
     return r;
 }

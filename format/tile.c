@@ -150,13 +150,36 @@ static vdi_result inflate_fail(const vdi__ctx *c, z_stream *z, int64_t chunk,
 
 /* spec §10.3. One zlib state serves every tile of a reader (inflateReset):
  * its window costs more to set up than a small tile costs to inflate. */
+/* Grows *buf (capacity *cap bytes) to hold at least `need` bytes, at least
+ * doubling, through the allocator's realloc. 0: out of memory. */
+static int grow_out(const vdi_allocator *a, unsigned char **buf, size_t *cap, uint64_t need,
+                    uint64_t limit)
+{
+    uint64_t want = *cap > need / 2 ? (uint64_t)*cap * 2 : need;
+    void *q;
+    if (need <= *cap)
+        return 1;
+    if (want > limit)
+        want = limit;
+    if (want < need || want > SIZE_MAX)
+        return 0;
+    q = *buf ? a->realloc(a->user, *buf, (size_t)want) : vdi__malloc(a, (size_t)want);
+    if (!q)
+        return 0;
+    *buf = (unsigned char *)q;
+    *cap = (size_t)want;
+    return 1;
+}
+
+#define OUT_FIRST ((uint64_t)1 << 16) /* the first output buffer, then doubled */
+
 vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chunk,
                               const unsigned char *src, uint64_t packed,
-                              unsigned char *dst, uint64_t unpacked)
+                              unsigned char **dst, size_t *cap, uint64_t unpacked)
 {
     z_stream *z;
     int zr = Z_OK, full = 0;
-    uint64_t in_left = packed, out_left = unpacked;
+    uint64_t in_left = packed, out_left = unpacked, made = 0;
     unsigned char probe;
 
     if (!inf->z) {
@@ -180,7 +203,7 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
     }
     z->next_in = (Bytef *)src;
     z->avail_in = 0;
-    z->next_out = dst;
+    z->next_out = *dst;
     z->avail_out = 0;
     for (;;) {
         if (z->avail_in == 0 && in_left) {
@@ -189,7 +212,21 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
         }
         if (!full && z->avail_out == 0) {
             if (out_left) {
-                z->avail_out = (uInt)(out_left < Z_PIECE ? out_left : Z_PIECE);
+                /* The output buffer grows with what the stream produces,
+                 * not with what the tile header declares (spec §12). */
+                uint64_t room, step;
+                made = unpacked - out_left;
+                if (made == *cap && !grow_out(&inf->a, dst, cap,
+                                              made + (out_left < OUT_FIRST ? out_left
+                                                                           : OUT_FIRST),
+                                              unpacked))
+                    return vdi__fail(c, VDI_ERR_NOMEM, "", chunk, -1,
+                                     "inflate: out of memory after %llu bytes",
+                                     (unsigned long long)made);
+                room = (uint64_t)*cap - made;
+                step = room < out_left ? room : out_left;
+                z->next_out = *dst + made;
+                z->avail_out = (uInt)(step < Z_PIECE ? step : Z_PIECE);
                 out_left -= z->avail_out;
             } else {
                 full = 1;

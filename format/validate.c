@@ -6,26 +6,43 @@
 #include <math.h>
 #include <string.h>
 
+/* One list of codes, supersegment by supersegment: R-0301 (front <= back)
+ * before R-0302 (the previous one ends before this one starts). Returns
+ * the index of the first supersegment that breaks one, or n. */
+uint64_t vdi__list_first_bad(const vdi_qsegment *q, uint64_t n)
+{
+    uint64_t e;
+    for (e = 0; e < n; e++)
+        if (q[e].front > q[e].back || (e > 0 && q[e - 1].back > q[e].front))
+            return e;
+    return n;
+}
+
+vdi_result vdi__list_fail(const vdi__ctx *c, const vdi_qsegment *prev,
+                          const vdi_qsegment *q, uint64_t e, uint64_t pixel)
+{
+    if (q->front > q->back)
+        return vdi__fail(c, VDI_ERR_INVALID, "R-0301", -1, (int64_t)pixel,
+                         "pixel %llu: supersegment %llu has front %u > back %u",
+                         (unsigned long long)pixel, (unsigned long long)e, q->front,
+                         q->back);
+    return vdi__fail(c, VDI_ERR_INVALID, "R-0302", -1, (int64_t)pixel,
+                     "pixel %llu: supersegment %llu starts at %u, before "
+                     "the previous one ends at %u", (unsigned long long)pixel,
+                     (unsigned long long)e, q->front, prev->back);
+}
+
 static vdi_result check_lists_q(const vdi__ctx *c, const vdi_image *img,
                                 uint64_t pixels)
 {
-    uint64_t p, e;
-    for (p = 0; p < pixels; p++)
-        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++) {
-            const vdi_qsegment *q = &img->qseg[e];
-            if (q->front > q->back)
-                return vdi__fail(c, VDI_ERR_INVALID, "R-0301", -1, (int64_t)p,
-                                 "pixel %llu: supersegment %llu has front %u > back %u",
-                                 (unsigned long long)p,
-                                 (unsigned long long)(e - img->offsets[p]), q->front,
-                                 q->back);
-            if (e > img->offsets[p] && q[-1].back > q->front)
-                return vdi__fail(c, VDI_ERR_INVALID, "R-0302", -1, (int64_t)p,
-                                 "pixel %llu: supersegment %llu starts at %u, before "
-                                 "the previous one ends at %u", (unsigned long long)p,
-                                 (unsigned long long)(e - img->offsets[p]), q->front,
-                                 q[-1].back);
-        }
+    uint64_t p;
+    for (p = 0; p < pixels; p++) {
+        const vdi_qsegment *q = img->qseg + img->offsets[p];
+        uint64_t n = img->offsets[p + 1] - img->offsets[p];
+        uint64_t e = vdi__list_first_bad(q, n);
+        if (e < n)
+            return vdi__list_fail(c, e ? &q[e - 1] : NULL, &q[e], e, p);
+    }
     return VDI_OK;
 }
 

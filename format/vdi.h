@@ -218,9 +218,13 @@ typedef struct vdi_read_options {
 
 /* Parses and decodes a whole file. Structural checks only; call
  * vdi_validate() for the semantic rules (or vdi_validate_memory()).
- * img->h.layout is the layout the file used. Memory: 8 bytes per pixel of
- * offsets plus 8 (16 with want_float) per supersegment, and a transient
- * copy of the codes while tiles are gathered into raster order. */
+ * img->h.layout is the layout the file used.
+ * Memory (spec §12): nothing is sized from HEAD's totals or a tile's
+ * declared length. Tiles decode one at a time (the vdi_reader bound below)
+ * into arrays that grow with the decoded data: 8 bytes per supersegment and
+ * 2 per pixel of present tiles. Only once every tile has decoded are the
+ * image's 8 bytes per pixel of offsets and 8 (16 with want_float) per
+ * supersegment allocated. */
 vdi_result vdi_read_memory(const void *data, size_t size,
                            const vdi_read_options *opt, vdi_image **out,
                            vdi_error *err);
@@ -229,9 +233,15 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
 
 /* Tile-level access. Opening walks the chunk headers and checks every
  * structural rule that does not need a tile's payload (TILE CRCs are checked
- * when a tile is decoded); memory is proportional to the number of tiles,
- * not pixels. The reader keeps a pointer to `data`, which must stay valid
- * until vdi_reader_close(). */
+ * when a tile is decoded); memory is proportional to the file's chunks, not
+ * its pixels: 32 bytes per chunk, 48 per TIDX entry, the meta pairs (their
+ * bytes + 18 per pair). Decoding a tile of P lists, n supersegments and
+ * unpacked length U adds buffers, kept for the next tile: U bytes for a
+ * zlib tile (grown by doubling as the stream produces bytes, so a stream
+ * that ends early costs what it produced), 4 P of counts and 8 n of codes;
+ * 4 P + 8 n <= 2 U (spec §9.2), so one tile costs at most 3 U and the
+ * buffers at most 5 U for the largest U of the file. The reader keeps a
+ * pointer to `data`, which must stay valid until vdi_reader_close(). */
 typedef struct vdi_reader vdi_reader;
 
 typedef struct vdi_tile_info {
@@ -281,7 +291,10 @@ void vdi_reader_close(vdi_reader *rd);
  * quantized form when present, otherwise the float form. */
 vdi_result vdi_validate(const vdi_image *img, vdi_error *err);
 
-/* Parse + validate in one call, as `vdi validate` does. */
+/* Parse + validate in one call, as `vdi validate` and `vdi info` do. It
+ * streams: each tile is decoded and its lists checked, then dropped, and no
+ * image is built, so memory is the vdi_reader's bound above. The verdict
+ * is the one vdi_read_memory() + vdi_validate() give (spec §13's order). */
 vdi_result vdi_validate_memory(const void *data, size_t size,
                                const vdi_read_options *opt, vdi_error *err);
 

@@ -2,11 +2,17 @@
  * careless input may cost and what a write may change.
  *   - writes keep an existing file's mode and honour the umask (item 5);
  *   - the writer refuses what the reader's limits refuse (item 7);
+ *   - a 2 KiB file whose header and index claim 2^26 pixels, 2^27
+ *     supersegments and a 514 MiB tile costs what its bytes inflate to, not what they claim,
+ *     in vdi_validate_memory and vdi_read_memory (item 1);
  *   - meta costs O(n log n): a 1 MiB file with 74k keys reads, clones and
  *     validates within an allocation budget linear in its size (item 2);
  * Each check names the bound it holds the library to. */
 #include "testutil.h"
 #include "check.h"
+#include "internal.h"
+
+#include <zlib.h>
 
 #include <sys/stat.h>
 #include <time.h>
@@ -17,6 +23,8 @@
  * all (so a quadratic path fails at once instead of taking minutes). */
 typedef struct meter {
     size_t live, peak, total, calls, budget;
+    size_t biggest;   /* the largest single request, granted or not */
+    size_t cap;       /* refuse any single request above this (0: none) */
 } meter;
 
 typedef struct meter_hdr {
@@ -28,7 +36,9 @@ static void *meter_alloc(void *user, size_t size)
 {
     meter *m = (meter *)user;
     meter_hdr *h;
-    if (m->budget && m->total + size > m->budget)
+    if (size > m->biggest)
+        m->biggest = size;
+    if ((m->budget && m->total + size > m->budget) || (m->cap && size > m->cap))
         return NULL;
     h = (meter_hdr *)malloc(sizeof *h + size);
     if (!h)
@@ -158,6 +168,99 @@ static void writer_limits(void)
     vdi_image_destroy(img);
 }
 
+/* Recomputes the CRC of the chunk whose length field is at `at`. */
+static void fix_crc(unsigned char *b, size_t at)
+{
+    uint32_t len = vdi__rd32(b + at);
+    uLong crc = crc32(0L, b + at + 4, 4 + len);
+    vdi__wr32(b + at + 8 + len, (uint32_t)crc);
+}
+
+/* Item 1: a valid 1024 x 1024 file of one 1024 x 1024 tile and one
+ * supersegment, then HEAD says 16384 x 4096 pixels (TIDX 16 x 4 tiles) and
+ * 2^27 supersegments in lists of up to 65535, TIDX gives tile 0 all of
+ * them, and its TILE header declares the smallest unpacked length that
+ * count allows in a GREY|CONTIGUOUS tile of P = 2^20 lists (2 P + 2 (n + 1)
+ * + 2 n = 514 MiB + 2). Every check before inflating passes (the limits
+ * too: 2^26 pixels, 2^27 supersegments, 514 MiB < 1 GiB); the stream
+ * inflates to 2 MiB + 8 bytes and ends: R-0506. */
+static unsigned char *claims_file(size_t *size)
+{
+    vdi_header h;
+    vdi_image *img;
+    vdi_error err;
+    unsigned char *b;
+    size_t at;
+    uint64_t p;
+    const uint64_t n = (uint64_t)1 << 27, P = (uint64_t)1 << 20;
+    tu_camera(&h, 1024, 1024, 0);
+    h.tile_width = h.tile_height = 1024;
+    CHECK(vdi_image_create(&h, NULL, &img) == VDI_OK, "create");
+    vdi_image_alloc(img, 1, 0, 1);
+    for (p = 1; p <= P; p++)
+        img->offsets[p] = 1;
+    img->qseg[0].front = 10;
+    img->qseg[0].back = 20;
+    img->qseg[0].r = img->qseg[0].g = img->qseg[0].b = 7;
+    img->qseg[0].a = 200;
+    CHECK(vdi_write_size(img, NULL, size, &err) == VDI_OK, "%s", err.message);
+    b = (unsigned char *)malloc(*size);
+    CHECK(vdi_write_memory(img, NULL, b, *size, size, &err) == VDI_OK, "%s", err.message);
+    vdi_image_destroy(img);
+    /* signature, HEAD (376), TIDX, TILE, VEND: patch and re-CRC each */
+    at = 8;
+    CHECK(memcmp(b + at + 4, "HEAD", 4) == 0, "HEAD first");
+    vdi__wr32(b + at + 8 + 4, 16384);
+    vdi__wr32(b + at + 8 + 8, 4096);
+    vdi__wr64(b + at + 8 + 364, n);
+    vdi__wr32(b + at + 8 + 372, 65535);
+    fix_crc(b, at);
+    at += 12 + 376;
+    CHECK(memcmp(b + at + 4, "TIDX", 4) == 0 && vdi__rd32(b + at + 8 + 8) == 1, "TIDX");
+    vdi__wr32(b + at + 8, 16);
+    vdi__wr32(b + at + 8 + 4, 4);
+    vdi__wr64(b + at + 8 + 12 + 8, n);
+    fix_crc(b, at);
+    at += 12 + vdi__rd32(b + at);
+    CHECK(memcmp(b + at + 4, "TILE", 4) == 0 && b[at + 8 + 4] == 1, "one zlib TILE");
+    vdi__wr64(b + at + 8 + 8, 2 * P + 2 * (n + 1) + 2 * n);
+    fix_crc(b, at);
+    return b;
+}
+
+static void claims_cost(void)
+{
+    size_t size;
+    unsigned char *b = claims_file(&size);
+    meter m;
+    vdi_read_options o;
+    vdi_image *img = NULL;
+    vdi_error err;
+    vdi_result r;
+    memset(&m, 0, sizeof m);
+    m.cap = (size_t)256 << 20; /* nothing of 256 MiB or more is ever granted */
+    memset(&o, 0, sizeof o);
+    o.alloc = meter_hooks(&m);
+    r = vdi_validate_memory(b, size, &o, &err);
+    CHECK(r == VDI_ERR_SIZE && strcmp(err.rule, "R-0506") == 0, "validate: %s %s %s",
+          vdi_result_string(r), err.rule, err.message);
+    /* the stream's 2 MiB of output, grown by doubling, and no more */
+    CHECK(m.peak <= (size_t)8 << 20, "validate: peak %zu bytes for a %zu-byte file", m.peak,
+          size);
+    printf("claims: %zu-byte file: validate peak %.1f MiB, largest request %.1f MiB\n",
+           size, m.peak / 1048576.0, m.biggest / 1048576.0);
+    memset(&m, 0, sizeof m);
+    m.cap = (size_t)256 << 20;
+    r = vdi_read_memory(b, size, &o, &img, &err);
+    CHECK(r == VDI_ERR_SIZE && strcmp(err.rule, "R-0506") == 0, "read: %s %s %s",
+          vdi_result_string(r), err.rule, err.message);
+    CHECK(m.peak <= (size_t)8 << 20, "read: peak %zu bytes", m.peak);
+    printf("claims: read peak %.1f MiB, largest request %.1f MiB\n", m.peak / 1048576.0,
+           m.biggest / 1048576.0);
+    vdi_image_destroy(img);
+    free(b);
+}
+
 /* Item 2: n distinct keys "kXXXXX" with empty values, set in one array
  * (set_meta per key would itself be the quadratic path under test). */
 static unsigned char *meta_file(uint32_t n, size_t *size)
@@ -234,6 +337,7 @@ int main(void)
     }
     write_modes();
     writer_limits();
+    claims_cost();
     meta_cost();
     rmdir(dir);
     if (!failures)
