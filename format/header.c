@@ -3,6 +3,7 @@
  * semantic rules checked by vdi_validate(). */
 #include "internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -131,9 +132,51 @@ static int all_finite(const double *v, int n)
     return 1;
 }
 
+/* spec §4.6: the cofactor of m[r] (column 0, row r) as the 6-term sum
+ * vdi_mat4_invert uses, and the same sum of the terms' absolute values. */
+static void cofactor0(const double *m, int r, double *d, double *a)
+{
+    /* rows other than r, and the columns 1..3 (elements 4.., 8.., 12..) */
+    static const int rows[4][3] = { { 1, 2, 3 }, { 0, 2, 3 }, { 0, 1, 3 }, { 0, 1, 2 } };
+    const int i = rows[r][0], j = rows[r][1], k = rows[r][2];
+    const double t[6] = { m[4 + i] * m[8 + j] * m[12 + k], -m[4 + i] * m[8 + k] * m[12 + j],
+                          -m[4 + j] * m[8 + i] * m[12 + k], m[4 + j] * m[8 + k] * m[12 + i],
+                          m[4 + k] * m[8 + i] * m[12 + j], -m[4 + k] * m[8 + j] * m[12 + i] };
+    const double sign = (r & 1) ? -1.0 : 1.0;
+    int n;
+    *d = 0.0;
+    *a = 0.0;
+    for (n = 0; n < 6; n++) {
+        *d += t[n];
+        *a += fabs(t[n]);
+    }
+    *d *= sign;
+}
+
+/* spec §4.6 (R-0207, R-0208): invertible means the determinant d, by
+ * cofactors along column 0, is finite and |d| > 2^-30 p, where p is the
+ * same expansion of the terms' absolute values: more than 30 of the 53
+ * bits cancelling is refused. Any expansion's rounding error is below
+ * 2^-48 p (24 terms of 3 products, summed), so every expansion gives the
+ * verdict this one gives unless |d| / p is within 2^-18 of the threshold
+ * (relative); a rigid view, a perspective or an orthographic projection
+ * has |d| / p >= 1/6. */
+#define VDI__INVERTIBLE_LOG2 (-30)
+int vdi__mat4_invertible(const double m[16])
+{
+    double d = 0.0, p = 0.0;
+    int r;
+    for (r = 0; r < 4; r++) {
+        double cd, ca;
+        cofactor0(m, r, &cd, &ca);
+        d += m[r] * cd;
+        p += fabs(m[r]) * ca;
+    }
+    return isfinite(d) && isfinite(p) && fabs(d) > ldexp(p, VDI__INVERTIBLE_LOG2);
+}
+
 vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h)
 {
-    double inv[16];
     int i;
     if (h->width == 0 || h->height == 0)
         return vdi__fail(c, VDI_ERR_HEADER, "R-0202", 0, -1,
@@ -152,12 +195,14 @@ vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h)
     if (!all_finite(h->view, 16) || !all_finite(h->proj, 16))
         return vdi__fail(c, VDI_ERR_HEADER, "R-0206", 0, -1,
                          "view or projection matrix has a NaN or infinite element");
-    if (!vdi_mat4_invert(h->view, inv))
+    if (!vdi__mat4_invertible(h->view))
         return vdi__fail(c, VDI_ERR_HEADER, "R-0207", 0, -1,
-                         "view matrix is singular");
-    if (!vdi_mat4_invert(h->proj, inv))
+                         "view matrix is singular or nearly so (|det| <= 2^-30 of its "
+                         "terms' sum, spec 4.6)");
+    if (!vdi__mat4_invertible(h->proj))
         return vdi__fail(c, VDI_ERR_HEADER, "R-0208", 0, -1,
-                         "projection matrix is singular");
+                         "projection matrix is singular or nearly so (|det| <= 2^-30 of "
+                         "its terms' sum, spec 4.6)");
     /* spec §4.6: clip w is the planar depth (perspective) or 1 (ortho), so
      * that each supersegment is an axis-aligned box in clip/NDC space. */
     if (h->proj[3] != 0.0 || h->proj[7] != 0.0 ||
@@ -168,13 +213,19 @@ vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h)
                          h->proj[7], h->proj[11], h->proj[15],
                          h->projection == VDI_PERSPECTIVE ? "(0, 0, -1, 0)"
                                                           : "(0, 0, 0, 1)");
+    /* spec §4.8: far - near finite and positive, so that every code
+     * decodes (spec §6) to a finite depth; both within float32's range
+     * (3.4028234663852886e38), so that the float form and a float32
+     * renderer hold every decoded depth finite (R-0303). */
     if (!isfinite(h->depth_near) || !isfinite(h->depth_far) ||
-        !(h->depth_far > h->depth_near) ||
+        !(h->depth_far - h->depth_near > 0.0) || !isfinite(h->depth_far - h->depth_near) ||
+        !(fabs(h->depth_near) <= FLT_MAX) || !(fabs(h->depth_far) <= FLT_MAX) ||
         (h->projection == VDI_PERSPECTIVE && !(h->depth_near > 0.0)))
         return vdi__fail(c, VDI_ERR_HEADER, "R-0210", 0, -1,
-                         "depth range [%g, %g] is not finite, increasing%s",
+                         "depth range [%g, %g] is not finite, increasing%s, with a finite "
+                         "far - near and both within float32's range",
                          h->depth_near, h->depth_far,
-                         h->projection == VDI_PERSPECTIVE ? " and positive" : "");
+                         h->projection == VDI_PERSPECTIVE ? ", positive" : "");
     for (i = 0; i < 3; i++)
         if (!isfinite(h->bounds_min[i]) || !isfinite(h->bounds_max[i]) ||
             !(h->bounds_min[i] <= h->bounds_max[i]))

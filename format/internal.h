@@ -132,6 +132,9 @@ void vdi__head_encode(const vdi__head *hd, unsigned char out[VDI__HEAD_LEN]);
  * sized from the header. */
 vdi_result vdi__head_decode(const vdi__ctx *c, const unsigned char *p,
                             const vdi_limits *lim, vdi__head *out);
+/* spec §4.6: finite, and |det| > 2^-30 of the sum of its 24 terms' absolute
+ * values (R-0207, R-0208). */
+int vdi__mat4_invertible(const double m[16]);
 /* Semantic header rules (R-0206..R-0212). */
 vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h);
 /* R-0409/R-0410: offsets[0] == 0, offsets[pixels] == count, monotonic,

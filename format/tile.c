@@ -148,8 +148,6 @@ static vdi_result inflate_fail(const vdi__ctx *c, z_stream *z, int64_t chunk,
                      "corrupt zlib stream (%s)", z->msg ? z->msg : "inflate error");
 }
 
-/* spec §10.3. One zlib state serves every tile of a reader (inflateReset):
- * its window costs more to set up than a small tile costs to inflate. */
 /* Grows *buf (capacity *cap bytes) to hold at least `need` bytes, at least
  * doubling, through the allocator's realloc. 0: out of memory. */
 static int grow_out(const vdi_allocator *a, unsigned char **buf, size_t *cap, uint64_t need,
@@ -173,6 +171,8 @@ static int grow_out(const vdi_allocator *a, unsigned char **buf, size_t *cap, ui
 
 #define OUT_FIRST ((uint64_t)1 << 16) /* the first output buffer, then doubled */
 
+/* spec §10.3. One zlib state serves every tile of a reader (inflateReset):
+ * its window costs more to set up than a small tile costs to inflate. */
 vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chunk,
                               const unsigned char *src, uint64_t packed,
                               unsigned char **dst, size_t *cap, uint64_t unpacked)

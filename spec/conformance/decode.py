@@ -41,18 +41,32 @@ def utf8_ok(b):
 
 
 def det4(m):
-    """Determinant of a column-major 4x4 (Laplace expansion along row 0)."""
+    """Determinant of a column-major 4x4 and the same sum of its terms'
+    absolute values (Laplace expansion along row 0, not the reference's
+    column 0: spec 4.6's tolerance makes the verdicts agree)."""
     a = [[m[c * 4 + r] for c in range(4)] for r in range(4)]
 
-    def det3(b):
+    def d3(b):
         return (b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
                 - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
                 + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]))
-    d = 0.0
+
+    def p3(b):
+        return (abs(b[0][0]) * (abs(b[1][1] * b[2][2]) + abs(b[1][2] * b[2][1]))
+                + abs(b[0][1]) * (abs(b[1][0] * b[2][2]) + abs(b[1][2] * b[2][0]))
+                + abs(b[0][2]) * (abs(b[1][0] * b[2][1]) + abs(b[1][1] * b[2][0])))
+    d = p = 0.0
     for c in range(4):
         minor = [[a[r][k] for k in range(4) if k != c] for r in range(1, 4)]
-        d += (-1) ** c * a[0][c] * det3(minor)
-    return d
+        d += (-1) ** c * a[0][c] * d3(minor)
+        p += abs(a[0][c]) * p3(minor)
+    return d, p
+
+
+def invertible(m):
+    """spec 4.6: |det| > 2^-30 of the sum of its terms' absolute values."""
+    d, p = det4(m)
+    return math.isfinite(d) and math.isfinite(p) and abs(d) > math.ldexp(p, -30)
 
 
 def chunks(data):
@@ -280,12 +294,15 @@ def decode_tile(p, entry, h):
 def check_semantics(h, lists, meta):
     m = h["view"] + h["proj"]
     need(all(math.isfinite(v) for v in m), "R-0206", "non-finite matrix")
-    need(det4(h["view"]) != 0, "R-0207", "singular view")
-    need(det4(h["proj"]) != 0, "R-0208", "singular projection")
+    need(invertible(h["view"]), "R-0207", "singular view")
+    need(invertible(h["proj"]), "R-0208", "singular projection")
     row3 = [h["proj"][i] for i in (3, 7, 11, 15)]
     need(row3 == ([0, 0, -1, 0] if h["projection"] == 0 else [0, 0, 0, 1]), "R-0209",
          "projection row 3")
-    ok = (math.isfinite(h["near"]) and math.isfinite(h["far"]) and h["far"] > h["near"]
+    flt_max = 3.4028234663852886e38
+    ok = (math.isfinite(h["near"]) and math.isfinite(h["far"])
+          and math.isfinite(h["far"] - h["near"]) and h["far"] - h["near"] > 0
+          and abs(h["near"]) <= flt_max and abs(h["far"]) <= flt_max
           and (h["projection"] == 1 or h["near"] > 0))
     need(ok, "R-0210", "depth range")
     need(all(math.isfinite(a) and math.isfinite(b) and a <= b

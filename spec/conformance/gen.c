@@ -518,7 +518,7 @@ static void framing(const gfile *base, const unsigned char *bytes, size_t size)
     (void)i;
 }
 
-static void header_rules(const gfile *one)
+static void header_rules(const gfile *one, const gfile *ortho)
 {
     double zero16[16];
     memset(zero16, 0, sizeof zero16);
@@ -554,9 +554,37 @@ static void header_rules(const gfile *one)
         unsigned char v = 1; /* perspective matrix, ortho flag */
         head_edit(one, "R-0209_projection_kind_mismatch.vdi", "R-0209", NULL, H_PROJ, &v, 1);
     }
+    {
+        /* spec §4.6: |det| <= 2^-30 of the sum of its terms' absolute values.
+         * view: column 1 := column 0 + 1e-12 column 1 (all but 12 digits
+         * cancel); proj: the top-left 2 x 2 [a a; b(1 - 1e-12) b]. A cofactor
+         * expansion along any row or column finds det != 0 in both. */
+        const unsigned char *hp = one->c[find(one, "HEAD", 0)].d;
+        unsigned char m[128];
+        int i;
+        memcpy(m, hp + H_VIEW, 128);
+        for (i = 0; i < 4; i++)
+            vdi__wrf64(m + 8 * (4 + i), vdi__rdf64(hp + H_VIEW + 8 * i) +
+                                            1e-12 * vdi__rdf64(hp + H_VIEW + 8 * (4 + i)));
+        head_edit(one, "R-0207_view_nearly_singular.vdi", "R-0207", NULL, H_VIEW, m, 128);
+        memcpy(m, hp + H_PROJM, 128);
+        vdi__wrf64(m + 8 * 4, vdi__rdf64(hp + H_PROJM));
+        vdi__wrf64(m + 8 * 1, vdi__rdf64(hp + H_PROJM + 8 * 5) * (1.0 - 1e-12));
+        head_edit(one, "R-0208_projection_nearly_singular.vdi", "R-0208", NULL, H_PROJM, m,
+                  128);
+    }
+    head_f64(one, "R-0210_far_beyond_float32.vdi", "R-0210", H_FAR, 1e39);
     head_f64(one, "R-0210_far_not_after_near.vdi", "R-0210", H_FAR, 0.5);
     head_f64(one, "R-0210_near_zero_perspective.vdi", "R-0210", H_NEAR, 0.0);
     head_f64(one, "R-0210_far_nan.vdi", "R-0210", H_FAR, NAN);
+    {
+        /* far - near = 2e308 overflows: every code would decode to inf or
+         * NaN (spec §6), so nothing could be drawn. */
+        unsigned char d[16];
+        vdi__wrf64(d, -1e308);
+        vdi__wrf64(d + 8, 1e308);
+        head_edit(ortho, "R-0210_far_minus_near_overflows.vdi", "R-0210", NULL, H_NEAR, d, 16);
+    }
     head_f64(one, "R-0211_bounds_min_after_max.vdi", "R-0211", H_BMIN, 5.0);
     head_f64(one, "R-0211_bounds_inf.vdi", "R-0211", H_BMAX + 16, INFINITY);
     {
@@ -836,6 +864,110 @@ static void meta_rules(const gfile *base)
     }
 }
 
+/* ---- files that break several rules: the name gives the one spec §13.1
+ * reports first ------------------------------------------------------------ */
+
+static void nan_view(gfile *g)
+{
+    vdi__wrf64(g->c[find(g, "HEAD", 0)].d + H_VIEW + 8 * 5, NAN);
+}
+
+static void order_rules(void)
+{
+    vdi_image *img = smooth(8, 8, 4);
+    gfile g;
+    vdi_qsegment k0, k1;
+    /* pixel 0 breaks R-0301 and the view has a NaN: the header first */
+    k0 = img->qseg[0];
+    img->qseg[0].front = (uint16_t)(img->qseg[0].back + 1);
+    build(img, 0, 1, 0, &g);
+    nan_view(&g);
+    emit("R-0206_first_before_R-0301.vdi", &g, 0, "R-0206", NULL);
+    release(&g);
+    img->qseg[0] = k0;
+    /* pixel 0's second supersegment ends before it starts and starts
+     * before the first ends: R-0301 first for the same supersegment */
+    k1 = img->qseg[1];
+    img->qseg[1].front = (uint16_t)(img->qseg[0].back - 50);
+    img->qseg[1].back = (uint16_t)(img->qseg[0].back - 60);
+    build(img, 0, 1, 0, &g);
+    emit("R-0301_first_before_R-0302_same_supersegment.vdi", &g, 0, "R-0301", NULL);
+    release(&g);
+    img->qseg[1] = k1;
+    /* tile 0 breaks R-0301 at pixel (1, 3) = 25, tile 1 R-0302 at pixel
+     * (5, 0) = 5: pixel order, not tile order, decides */
+    k0 = img->qseg[2 * 25];
+    k1 = img->qseg[2 * 5 + 1];
+    img->qseg[2 * 25].front = (uint16_t)(img->qseg[2 * 25].back + 1);
+    img->qseg[2 * 5 + 1].front = (uint16_t)(img->qseg[2 * 5].back - 1);
+    build(img, 0, 1, 0, &g);
+    emit("R-0302_first_in_pixel_order_not_tile_order.vdi", &g, 0, "R-0302", NULL);
+    release(&g);
+    img->qseg[2 * 25] = k0;
+    img->qseg[2 * 5 + 1] = k1;
+    /* the longest list (2) is not max_per_list (3), and a NaN view:
+     * R-0406 comes after the tiles, before the header's semantics */
+    build(img, 0, 1, 0, &g);
+    vdi__wr32(g.c[find(&g, "HEAD", 0)].d + H_MAXLIST, 3);
+    nan_view(&g);
+    emit("R-0406_first_before_R-0206.vdi", &g, 0, "R-0406", NULL);
+    release(&g);
+    /* a tile's CRC (decoded with the tiles) before the header's semantics */
+    build(img, 0, 1, 0, &g);
+    g.c[find(&g, "TILE", 1)].bad_crc = 1;
+    nan_view(&g);
+    emit("R-0104_tile_crc_first_before_R-0206.vdi", &g, 0, "R-0104", NULL);
+    release(&g);
+    /* a stream that runs past its declared length, with a bad Adler-32:
+     * the overrun is met first */
+    build(img, 0, 1, 0, &g);
+    {
+        gch *t = &g.c[find(&g, "TILE", 0)];
+        size_t len;
+        unsigned char *raw = tile_inflate(t, &len), *more;
+        uLongf n;
+        unsigned char *z;
+        more = (unsigned char *)calloc(len + 4096, 1);
+        memcpy(more, raw, len);
+        n = compressBound((uLong)len + 4096);
+        z = (unsigned char *)malloc(n);
+        if (compress2(z, &n, more, (uLong)len + 4096, 6) != Z_OK)
+            die("compress2");
+        z[n - 1] ^= 0x5A; /* Adler-32 */
+        tile_repack(t, z, n);
+        free(z);
+        free(more);
+        free(raw);
+    }
+    emit("R-0506_overrun_first_before_R-0504_adler.vdi", &g, 1, "R-0506", NULL);
+    release(&g);
+    vdi_image_destroy(img);
+}
+
+static void meta_order(const gfile *base)
+{
+    /* pair by pair: pair 1 repeats pair 0, pair 2 is not UTF-8 (R-0603
+     * first), and the other way round (R-0602 first) */
+    static const unsigned char dup_then_bad[] =
+        "\x03\x00\x00\x00" "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "a"
+        "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "b"
+        "\x01\x00\x00\x00" "z" "\x02\x00\x00\x00" "\xC0\xAF";
+    static const unsigned char bad_then_dup[] =
+        "\x03\x00\x00\x00" "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "a"
+        "\x01\x00\x00\x00" "z" "\x02\x00\x00\x00" "\xC0\xAF"
+        "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "b";
+    gfile g;
+    int m = find(base, "meta", 0);
+    copy(base, &g);
+    set_payload(&g.c[m], dup_then_bad, sizeof dup_then_bad - 1);
+    emit("R-0603_first_before_R-0602_pair_by_pair.vdi", &g, 1, "R-0603", NULL);
+    release(&g);
+    copy(base, &g);
+    set_payload(&g.c[m], bad_then_dup, sizeof bad_then_dup - 1);
+    emit("R-0602_first_before_R-0603_pair_by_pair.vdi", &g, 1, "R-0602", NULL);
+    release(&g);
+}
+
 static void limit_rules(const gfile *empty1, const gfile *base)
 {
     gfile g;
@@ -881,7 +1013,7 @@ static void limit_rules(const gfile *empty1, const gfile *base)
 int main(int argc, char **argv)
 {
     vdi_image *img, *one, *empty;
-    gfile base, stored, g1, ge, g;
+    gfile base, stored, g1, ge, go, g;
     unsigned char *bytes;
     size_t size;
     char path[1024];
@@ -962,6 +1094,27 @@ int main(int argc, char **argv)
         one->qseg[1].r = 0; one->qseg[1].g = 0; one->qseg[1].b = 255; one->qseg[1].a = 255;
         build(one, 0, 1, 1, &g1);
         emit_valid("valid_1x1.vdi", one, tu_layout(one), &g1, 1);
+        {
+            /* -0.0 is 0 in proj row 3 (spec §4.6 compares numbers), and an
+             * orthographic 1 x 1 base for header edits. */
+            vdi_image *z;
+            vdi_header ho;
+            if (vdi_image_clone(one, &z) != VDI_OK)
+                die("clone");
+            z->h.proj[3] = -0.0;
+            z->h.proj[7] = -0.0;
+            build(z, 0, 1, 1, &g);
+            emit_valid("valid_negative_zero_in_projection_row3.vdi", z, tu_layout(z), &g, 1);
+            release(&g);
+            vdi_image_destroy(z);
+            tu_camera(&ho, 1, 1, 1);
+            vdi_image_create(&ho, NULL, &z);
+            z->offsets[1] = 1;
+            vdi_image_alloc(z, 1, 0, 1);
+            z->qseg[0] = one->qseg[0];
+            build(z, 0, 1, 1, &go);
+            vdi_image_destroy(z);
+        }
         vdi_image_create(&h, NULL, &empty);
         build(empty, 0, 1, 1, &ge);
         emit_valid("valid_1x1_empty.vdi", empty, VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS,
@@ -996,16 +1149,19 @@ int main(int argc, char **argv)
     bytes = serialize(&base, &size, 0);
     framing(&base, bytes, size);
     free(bytes);
-    header_rules(&g1);
+    header_rules(&g1, &go);
     list_rules();
     tile_rules(&base, &stored);
     meta_rules(&base);
+    order_rules();
+    meta_order(&base);
     limit_rules(&ge, &base);
 
     release(&base);
     release(&stored);
     release(&g1);
     release(&ge);
+    release(&go);
     vdi_image_destroy(img);
     vdi_image_destroy(one);
     vdi_image_destroy(empty);

@@ -1,7 +1,9 @@
 /* test_conformance.c — every file of spec/conformance/files through the
  * library: valid files must validate and decode to the digest of their
  * canonical dump; invalid files must fail with exactly the rule in their
- * MANIFEST line (and its second rule with every limit raised). Every file
+ * MANIFEST line (and its second rule with every limit raised), the same by
+ * vdi_validate_memory (streaming) and by vdi_read_memory + vdi_validate
+ * (the model). Every file
  * is also opened and all its tiles decoded with every limit raised, which
  * must end in an error or success, never a crash.
  *   test_conformance [DIR [MIN]]   default spec/conformance/files, at least
@@ -86,10 +88,24 @@ int main(int argc, char **argv)
                 vdi_image_destroy(img);
             }
         } else {
+            vdi_image *img = NULL;
+            vdi_error e2;
+            vdi_result r2;
             if (r == VDI_OK || strcmp(err.rule, expect) != 0 || !code_fits(expect, r)) {
                 fprintf(stderr, "FAIL %s: expected %s, got %s (%s) %s\n", name, expect,
                         r == VDI_OK ? "valid" : err.rule, vdi_result_string(r),
                         err.message);
+                bad++;
+            }
+            /* The model path (read, then validate) reaches the streaming
+             * verdict (spec §13.1). */
+            r2 = vdi_read_memory(data, size, NULL, &img, &e2);
+            if (r2 == VDI_OK)
+                r2 = vdi_validate(img, &e2);
+            vdi_image_destroy(img);
+            if (r2 != r || (r2 != VDI_OK && strcmp(e2.rule, err.rule) != 0)) {
+                fprintf(stderr, "FAIL %s: read + validate gives %s, validate_memory %s\n",
+                        name, r2 == VDI_OK ? "valid" : e2.rule, err.rule);
                 bad++;
             }
             if (k == 3) {

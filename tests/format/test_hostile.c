@@ -5,6 +5,9 @@
  *   - a 2 KiB file whose header and index claim 2^26 pixels, 2^27
  *     supersegments and a 514 MiB tile costs what its bytes inflate to, not what they claim,
  *     in vdi_validate_memory and vdi_read_memory (item 1);
+ *   - invertibility (spec §4.6) is a relative tolerance that a cofactor
+ *     expansion along row 0 meets as well as the library's along column 0,
+ *     on 40 nearly singular views (item 11);
  *   - meta costs O(n log n): a 1 MiB file with 74k keys reads, clones and
  *     validates within an allocation budget linear in its size (item 2);
  * Each check names the bound it holds the library to. */
@@ -14,6 +17,7 @@
 
 #include <zlib.h>
 
+#include <math.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -261,6 +265,66 @@ static void claims_cost(void)
     free(b);
 }
 
+/* Item 11: the determinant by cofactors along row 0 (element (r, c) is
+ * m[c * 4 + r]) and the sum of its terms' absolute values. */
+static void det_row0(const double *m, double *d, double *p)
+{
+    int c, k, i;
+    *d = *p = 0.0;
+    for (c = 0; c < 4; c++) {
+        double b[3][3], d3, p3;
+        for (i = 0; i < 3; i++)
+            for (k = 0; k < 3; k++)
+                b[i][k] = m[(k < c ? k : k + 1) * 4 + i + 1];
+        d3 = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) -
+             b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+             b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+        p3 = fabs(b[0][0]) * (fabs(b[1][1] * b[2][2]) + fabs(b[1][2] * b[2][1])) +
+             fabs(b[0][1]) * (fabs(b[1][0] * b[2][2]) + fabs(b[1][2] * b[2][0])) +
+             fabs(b[0][2]) * (fabs(b[1][0] * b[2][1]) + fabs(b[1][1] * b[2][0]));
+        *d += (c & 1 ? -1.0 : 1.0) * m[c * 4] * d3;
+        *p += fabs(m[c * 4]) * p3;
+    }
+}
+
+static void near_singular(void)
+{
+    vdi_image *img = tu_random(1, 1, 0, 0, TU_RGBA, 1, 3);
+    uint64_t seed = 99;
+    int i, agree = 0, refused = 0, old_disagree = 0;
+    for (i = 0; i < 40; i++) {
+        double *v = img->h.view, d, p;
+        vdi_error err;
+        int k, lib, row0, col0_old, row0_old;
+        /* a random view, then column 1 := 3 column 0 + 10^-(i/2) noise:
+         * from well conditioned to dependent in the last bit */
+        for (k = 0; k < 16; k++)
+            v[k] = (double)(tu_rand(&seed) % 2001) / 1000.0 - 1.0;
+        for (k = 0; k < 4; k++)
+            v[4 + k] = 3.0 * v[k] + pow(10.0, -0.5 * i) *
+                                        ((double)(tu_rand(&seed) % 2001) / 1000.0 - 1.0);
+        lib = vdi_validate(img, &err) == VDI_OK;
+        CHECK(lib || strcmp(err.rule, "R-0207") == 0, "matrix %d: %s", i, err.rule);
+        det_row0(v, &d, &p);
+        row0 = isfinite(d) && fabs(d) > ldexp(p, -30);
+        agree += lib == row0;
+        refused += !lib;
+        CHECK(lib == row0, "matrix %d: library %d, row-0 expansion %d (|d|/p = %g)", i, lib,
+              row0, fabs(d) / p);
+        /* the old rule (det != 0) on both expansions, for the record */
+        {
+            double inv[16];
+            col0_old = vdi_mat4_invert(v, inv);
+            row0_old = d != 0.0 && isfinite(d);
+            old_disagree += col0_old != row0_old;
+        }
+    }
+    CHECK(refused > 0 && refused < 40, "%d of 40 refused: the set must straddle 2^-30", refused);
+    printf("near-singular views: %d of 40 agree, %d refused; det != 0 by row 0 and by "
+           "column 0 disagree on %d\n", agree, refused, old_disagree);
+    vdi_image_destroy(img);
+}
+
 /* Item 2: n distinct keys "kXXXXX" with empty values, set in one array
  * (set_meta per key would itself be the quadratic path under test). */
 static unsigned char *meta_file(uint32_t n, size_t *size)
@@ -338,6 +402,7 @@ int main(void)
     write_modes();
     writer_limits();
     claims_cost();
+    near_singular();
     meta_cost();
     rmdir(dir);
     if (!failures)
