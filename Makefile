@@ -20,8 +20,11 @@ CPPFLAGS := -D_POSIX_C_SOURCE=200809L -Iformat -Iencoder -Iruntime-cpu \
 CFLAGS   := $(WARN) $(OPT) -g -fPIC
 LDFLAGS  :=
 ifeq ($(SAN),1)
-CFLAGS   += -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-LDFLAGS  += -fsanitize=address,undefined
+# float-cast-overflow is not part of gcc's "undefined": a double converted to
+# an integer type it does not fit is undefined behaviour all the same.
+CFLAGS   += -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all \
+            -fno-omit-frame-pointer
+LDFLAGS  += -fsanitize=address,undefined,float-cast-overflow
 endif
 
 LIB  := $(BUILD)/lib

@@ -590,6 +590,59 @@ static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *ga
     return r;
 }
 
+/* The work a raycast may take, bounded before any ray is cast (#16): a
+ * ray is clipped to the grid box, so it takes at most diagonal / step + 2
+ * samples; every ray parameter t is at most the distance from a near-plane
+ * corner to the box's centre plus half the diagonal, and t / step must fit
+ * an int64 (the sample index). */
+static vdi_enc_result work_bound(const vdi_volume *vol, const vdi_header *cam,
+                                 const double inv[16], const vdi_raycast_options *o,
+                                 vdi_enc_error *err)
+{
+    double voxel = vol->spacing[0], step, diag = 0.0, per_ray, total, tmax = 0.0;
+    double bmin[3], bmax[3], mid[3];
+    uint32_t corner;
+    int i;
+    for (i = 1; i < 3; i++)
+        if (vol->spacing[i] < voxel)
+            voxel = vol->spacing[i];
+    step = o->step * voxel;
+    vdi_volume_bounds(vol, bmin, bmax);
+    for (i = 0; i < 3; i++) {
+        diag += (bmax[i] - bmin[i]) * (bmax[i] - bmin[i]);
+        mid[i] = 0.5 * (bmin[i] + bmax[i]);
+    }
+    diag = sqrt(diag);
+    per_ray = diag / step + 2.0;
+    if (!(per_ray <= (double)o->max_samples_per_ray))
+        return vdi__enc_fail(err, VDI_ENC_ERR_LIMIT,
+                             "raycast: a ray may take %.3g samples (the grid's diagonal %.3g "
+                             "over the step %.3g = %g x the smallest spacing %.3g), over the "
+                             "limit of %llu per ray", per_ray, diag, step, o->step, voxel,
+                             (unsigned long long)o->max_samples_per_ray);
+    total = per_ray * (double)cam->width * (double)cam->height;
+    if (!(total <= (double)o->max_samples))
+        return vdi__enc_fail(err, VDI_ENC_ERR_LIMIT,
+                             "raycast: %ux%u rays of up to %.3g samples may take %.3g, over "
+                             "the limit of %llu", cam->width, cam->height, per_ray, total,
+                             (unsigned long long)o->max_samples);
+    for (corner = 0; corner < 4; corner++) {
+        double org[3], dir[3], cth, dist = 0.0;
+        uint32_t x = (corner & 1) ? cam->width - 1 : 0, y = (corner & 2) ? cam->height - 1 : 0;
+        if (!pixel_ray(cam, inv, x, y, org, dir, &cth))
+            continue;
+        for (i = 0; i < 3; i++)
+            dist += (org[i] - mid[i]) * (org[i] - mid[i]);
+        if (sqrt(dist) + 0.5 * diag > tmax)
+            tmax = sqrt(dist) + 0.5 * diag;
+    }
+    if (!(tmax / step < 0x1p62))
+        return vdi__enc_fail(err, VDI_ENC_ERR_LIMIT,
+                             "raycast: the camera is %.3g steps from the volume; sample "
+                             "indices would overflow 64 bits", tmax / step);
+    return VDI_ENC_OK;
+}
+
 static int online_cores(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -698,6 +751,14 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
             return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: bad segmenter options");
         vdi_segmenter_destroy(probe);
     }
+
+    if (o.max_samples_per_ray == 0)
+        o.max_samples_per_ray = (uint64_t)1 << 21;
+    if (o.max_samples == 0)
+        o.max_samples = (uint64_t)1 << 40;
+    r = work_bound(vol, cam, inv, &o, err);
+    if (r != VDI_ENC_OK)
+        return r;
 
     memset(&c, 0, sizeof c);
     c.vol = vol;

@@ -284,6 +284,12 @@ typedef struct vdi_raycast_options {
     vdi_budget_strategy budget_mode;
     vdi_progress_fn progress;  /* optional; called serialised, from workers */
     void *progress_user;
+    /* Work limits, checked before any ray is cast (VDI_ENC_ERR_LIMIT past
+     * them). A ray's samples are bounded by the grid box's diagonal / step
+     * + 2; the image's by that times width * height. 0: the default. */
+    uint64_t max_samples_per_ray;  /* default 1 << 21: an 8192^3 grid's
+                                      diagonal at step 0.01 is 1.42 M */
+    uint64_t max_samples;          /* default 1 << 40, all rays together */
 } vdi_raycast_options;
 
 typedef struct vdi_raycast_output {
