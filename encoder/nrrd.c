@@ -3,13 +3,18 @@
  * uchar, short, ushort and float, 3 dimensions, spacing from `spacings` or
  * the lengths of the `space directions` vectors (a rotation in the
  * directions is ignored: the volume is axis-aligned in world space). */
+#define _XOPEN_SOURCE 700 /* realpath (POSIX.1-2008, XSI) */
 #include "internal.h"
 
 #include <ctype.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 typedef struct nrrd_hdr {
@@ -191,6 +196,104 @@ static vdi_enc_result parse_field(nrrd_hdr *h, char *key, char *val,
     return VDI_ENC_OK;
 }
 
+/* One header line into buf (NUL-terminated, with its '\n'), reading byte by
+ * byte so that every byte counts against the header limit: 1 line, 0 end
+ * of file, -1 a NUL byte (it would hide the rest of the line from strlen),
+ * -2 a line longer than buf. *len: the bytes read. */
+static int read_line(FILE *f, char *buf, size_t cap, size_t *len)
+{
+    int ch;
+    *len = 0;
+    while ((ch = getc(f)) != EOF) {
+        if (ch == '\0')
+            return -1;
+        if (*len + 1 >= cap)
+            return -2;
+        buf[(*len)++] = (char)ch;
+        if (ch == '\n')
+            break;
+    }
+    buf[*len] = '\0';
+    return *len > 0;
+}
+
+/* The detached data file (#16): relative to the header's folder; by
+ * default it must resolve (symbolic links too) to a regular file in or
+ * below that folder. It is opened without blocking and checked with fstat
+ * on the descriptor, so a FIFO or a device is refused, not waited on. */
+static vdi_enc_result open_data_file(const char *path, const char *name,
+                                     const vdi_volume_limits *l, char *dpath, size_t cap,
+                                     FILE **out, vdi_enc_error *err)
+{
+    const char *slash = strrchr(path, '/');
+    char *dir_real = NULL, *file_real = NULL;
+    struct stat st;
+    int fd = -1, fl;
+    vdi_enc_result r = VDI_ENC_OK;
+    size_t dl = slash ? (size_t)(slash - path) + 1 : 0;
+    *out = NULL;
+    if (name[0] == '/' && !l->data_file_anywhere)
+        return vdi__enc_fail(err, VDI_ENC_ERR_HEADER,
+                             "%s: field 'data file': '%s' is an absolute path; a detached "
+                             "data file must lie in or below the header's folder", path, name);
+    if (name[0] == '/')
+        dl = 0;
+    if (dl + strlen(name) >= cap)
+        return bad(err, path, "data file", "path too long");
+    memcpy(dpath, path, dl);
+    strcpy(dpath + dl, name);
+    if (!l->data_file_anywhere) {
+        char dir[2048];
+        size_t n;
+        if (dl) {
+            memcpy(dir, path, dl);
+            dir[dl] = '\0';
+        } else {
+            strcpy(dir, ".");
+        }
+        dir_real = realpath(dir, NULL);
+        file_real = realpath(dpath, NULL);
+        if (!dir_real || !file_real) {
+            r = vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: field 'data file': cannot open '%s'",
+                              path, dpath);
+            goto out;
+        }
+        n = strlen(dir_real);
+        if (strncmp(file_real, dir_real, n) != 0 ||
+            (file_real[n] != '/' && !(n == 1 && dir_real[0] == '/'))) {
+            r = vdi__enc_fail(err, VDI_ENC_ERR_HEADER,
+                              "%s: field 'data file': '%s' resolves to '%s', outside the "
+                              "header's folder '%s'", path, name, file_real, dir_real);
+            goto out;
+        }
+    }
+    fd = open(dpath, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        r = vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: field 'data file': cannot open '%s'",
+                          path, dpath);
+        goto out;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        r = vdi__enc_fail(err, VDI_ENC_ERR_HEADER,
+                          "%s: field 'data file': '%s' is not a regular file (a FIFO, "
+                          "device or directory is never read)", path, dpath);
+        goto out;
+    }
+    fl = fcntl(fd, F_GETFL);
+    if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) != 0 || !(*out = fdopen(fd, "rb"))) {
+        r = vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: field 'data file': cannot read '%s'",
+                          path, dpath);
+        goto out;
+    }
+    fd = -1;
+out:
+    if (fd >= 0)
+        close(fd);
+    free(dir_real);
+    free(file_real);
+    return r;
+}
+
 /* Inflates exactly `size` bytes (gzip or zlib) from f. */
 static vdi_enc_result inflate_file(FILE *f, unsigned char *out, size_t size,
                                    const char *file, vdi_enc_error *err)
@@ -263,16 +366,25 @@ vdi_enc_result vdi_volume_read_nrrd(const char *path, const vdi_volume_limits *l
     if (!f)
         return vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: cannot open", path);
 
-    while (fgets(line, sizeof line, f)) {
-        size_t len = strlen(line);
+    for (;;) {
+        size_t len;
         char *s, *colon;
+        int got = read_line(f, line, sizeof line, &len);
         hbytes += len;
         if (hbytes > l.max_header) {
             r = vdi__enc_fail(err, VDI_ENC_ERR_LIMIT, "%s: header longer than %llu bytes",
                               path, (unsigned long long)l.max_header);
             goto done;
         }
-        if (len == sizeof line - 1 && line[len - 1] != '\n') {
+        if (got == 0)
+            break;
+        if (got == -1) {
+            r = vdi__enc_fail(err, VDI_ENC_ERR_HEADER,
+                              "%s: header byte %llu is NUL (a NRRD header is text)", path,
+                              (unsigned long long)hbytes + 1);
+            goto done;
+        }
+        if (got == -2) {
             r = vdi__enc_fail(err, VDI_ENC_ERR_HEADER, "%s: header line too long", path);
             goto done;
         }
@@ -325,26 +437,10 @@ vdi_enc_result vdi_volume_read_nrrd(const char *path, const vdi_volume_limits *l
         goto done;
 
     if (h.data_file[0]) {
-        /* Detached: relative to the header's folder. */
-        const char *slash = strrchr(path, '/');
-        if (h.data_file[0] != '/' && slash) {
-            size_t dl = (size_t)(slash - path) + 1;
-            if (dl + strlen(h.data_file) >= sizeof dpath) {
-                r = bad(err, path, "data file", "path too long");
-                goto done;
-            }
-            memcpy(dpath, path, dl);
-            strcpy(dpath + dl, h.data_file);
-        } else {
-            strcpy(dpath, h.data_file);
-        }
-        dfile = dpath;
-        df = fopen(dpath, "rb");
-        if (!df) {
-            r = vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: field 'data file': cannot open '%s'",
-                              path, dpath);
+        r = open_data_file(path, h.data_file, &l, dpath, sizeof dpath, &df, err);
+        if (r != VDI_ENC_OK)
             goto done;
-        }
+        dfile = dpath;
     } else if (!ended) {
         r = bad(err, path, "data file", "missing, and no blank line before attached data");
         goto done;

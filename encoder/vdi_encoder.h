@@ -150,6 +150,12 @@ typedef struct vdi_volume_limits {
     uint32_t max_dim;       /* per axis; default 8192 */
     uint64_t max_voxels;    /* default 1 << 28 (1 GiB of floats) */
     uint64_t max_header;    /* bytes of a text header; default 1 MiB */
+    int data_file_anywhere; /* NRRD `data file:` (#16): by default a regular
+                               file in or below the header's folder (after
+                               resolving symbolic links); 1 also allows an
+                               absolute path or one outside that folder. A
+                               FIFO, device or directory is always refused,
+                               as is a header with a NUL byte */
 } vdi_volume_limits;
 
 /* Loads INPUT as ../shared/CLI.md spells it (see the top comment). */

@@ -2,13 +2,16 @@
  * and broken (NRRD attached/detached, raw/gzip, every type, both spacing
  * fields; NIfTI-1 .nii/.nii.gz, both byte orders; raw specs; phantoms;
  * transfer-function files). Broken files must fail with the right code and
- * a message that names the file and the field. */
+ * a message that names the file and the field. Hostile NRRD headers (#16
+ * item 4): a detached data file outside the header's folder (absolute, ../,
+ * a symbolic link out), a FIFO or a device as data, NUL bytes in a header. */
 #include "vdi_encoder.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -233,6 +236,81 @@ static void test_nrrd(void)
     bad(path("a.nrrd"), &lim, VDI_ENC_ERR_LIMIT, "header");
 }
 
+/* #16 item 4: what a NRRD header may make the reader open. */
+static void test_nrrd_hostile(void)
+{
+    static const char head[] = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\n"
+                               "encoding: raw\n";
+    char hdr[1024], sub[600], outside[600];
+    vdi_volume_limits lim;
+    vdi_volume *v;
+    /* in the folder and below it: read */
+    snprintf(sub, sizeof sub, "%s/sub", dir);
+    mkdir(sub, 0700);
+    write_bytes(path("sub/in.raw"), "wb", u8data, sizeof u8data);
+    snprintf(hdr, sizeof hdr, "%sdata file: sub/in.raw\n", head);
+    write_bytes(path("h1.nhdr"), "wb", hdr, strlen(hdr));
+    v = ok(path("h1.nhdr"));
+    CHECK(v && v->data[23] == 200.0f, "sub/in.raw read");
+    vdi_volume_destroy(v);
+    /* ../ out of the folder, an absolute path, a symbolic link out */
+    snprintf(outside, sizeof outside, "%s/../vdi_readers_outside_%d.raw", dir, (int)getpid());
+    write_bytes(outside, "wb", u8data, sizeof u8data);
+    snprintf(hdr, sizeof hdr, "%sdata file: ../%s\n", head, strrchr(outside, '/') + 1);
+    write_bytes(path("h2.nhdr"), "wb", hdr, strlen(hdr));
+    bad(path("h2.nhdr"), NULL, VDI_ENC_ERR_HEADER, "outside the header's folder");
+    snprintf(hdr, sizeof hdr, "%sdata file: /etc/passwd\n", head);
+    write_bytes(path("h3.nhdr"), "wb", hdr, strlen(hdr));
+    bad(path("h3.nhdr"), NULL, VDI_ENC_ERR_HEADER, "absolute path");
+    CHECK(symlink(outside, path("link.raw")) == 0, "symlink");
+    snprintf(hdr, sizeof hdr, "%sdata file: link.raw\n", head);
+    write_bytes(path("h4.nhdr"), "wb", hdr, strlen(hdr));
+    bad(path("h4.nhdr"), NULL, VDI_ENC_ERR_HEADER, "outside the header's folder");
+    /* the explicit option allows them */
+    memset(&lim, 0, sizeof lim);
+    lim.data_file_anywhere = 1;
+    v = NULL;
+    {
+        vdi_enc_error e;
+        CHECK(vdi_volume_load(path("h2.nhdr"), &lim, &v, &e) == VDI_ENC_OK, "anywhere: %s",
+              e.message);
+        vdi_volume_destroy(v);
+        v = NULL;
+        CHECK(vdi_volume_load(path("h4.nhdr"), &lim, &v, &e) == VDI_ENC_OK, "anywhere: %s",
+              e.message);
+        vdi_volume_destroy(v);
+    }
+    remove(outside);
+    /* a FIFO would block for ever, /dev/zero reads to the voxel limit: both
+     * are refused, even when any path is allowed */
+    CHECK(mkfifo(path("fifo.raw"), 0600) == 0, "mkfifo");
+    snprintf(hdr, sizeof hdr, "%sdata file: fifo.raw\n", head);
+    write_bytes(path("h5.nhdr"), "wb", hdr, strlen(hdr));
+    bad(path("h5.nhdr"), NULL, VDI_ENC_ERR_HEADER, "not a regular file");
+    bad(path("h5.nhdr"), &lim, VDI_ENC_ERR_HEADER, "not a regular file");
+    snprintf(hdr, sizeof hdr, "%sdata file: /dev/zero\n", head);
+    write_bytes(path("h6.nhdr"), "wb", hdr, strlen(hdr));
+    bad(path("h6.nhdr"), &lim, VDI_ENC_ERR_HEADER, "not a regular file");
+    /* NUL bytes: they hid 2 MiB of header from strlen and the 1 MiB limit */
+    {
+        size_t n = (size_t)2 << 20, k;
+        char *big = (char *)malloc(n);
+        memcpy(big, "NRRD0004\n# ", 11);
+        memset(big + 11, 0, n - 12);
+        big[n - 1] = '\n';
+        write_bytes(path("h7.nrrd"), "wb", big, n);
+        bad(path("h7.nrrd"), NULL, VDI_ENC_ERR_HEADER, "NUL");
+        /* and a NUL inside one field's line */
+        k = (size_t)snprintf(big, n, "NRRD0004\ntype: uchar");
+        big[k++] = '\0';
+        k += (size_t)snprintf(big + k, n - k, "\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n\n");
+        memcpy(big + k, u8data, sizeof u8data);
+        write_bytes(path("h8.nrrd"), "wb", big, k + sizeof u8data);
+        bad(path("h8.nrrd"), NULL, VDI_ENC_ERR_HEADER, "NUL");
+        free(big);
+    }
+}
+
 /* A NIfTI-1 header (nifti1.h offsets) for a 4x3x2 volume. */
 static void nifti_header(unsigned char h[352], int big, int16_t datatype, int16_t bitpix,
                          float slope, float inter)
@@ -442,6 +520,7 @@ int main(void)
     }
     snprintf(dir, sizeof dir, "%s", tmpl);
     test_nrrd();
+    test_nrrd_hostile();
     test_nifti();
     test_raw_and_phantoms();
     test_tf();
