@@ -3,10 +3,13 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 #include <unistd.h>
 
 void cli_camera_defaults(cli_camera *c)
@@ -247,6 +250,41 @@ int cli_stderr_is_tty(void)
 }
 
 /* ---- JSON -------------------------------------------------------------- */
+
+static sigset_t commit_old;
+
+void cli_commit_begin(void)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    sigprocmask(SIG_BLOCK, &set, &commit_old);
+}
+
+void cli_commit_end(void)
+{
+    sigprocmask(SIG_SETMASK, &commit_old, NULL);
+}
+
+int cli_stage_name(const char *path, char *buf, size_t cap)
+{
+    int n = snprintf(buf, cap, "%s.stage-%ld", path, (long)getpid());
+    return n < 0 || (size_t)n >= cap ? -1 : 0;
+}
+
+int cli_stage_commit(const char *stage, const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode))
+        (void)chmod(stage, st.st_mode & 07777);
+    if (rename(stage, path) != 0) {
+        remove(stage);
+        return -1;
+    }
+    return 0;
+}
 
 void cli_print_text(FILE *f, const char *s)
 {

@@ -56,6 +56,24 @@ double cli_median(double *v, int n);
 int cli_stderr_is_tty(void);
 
 /* JSON: one object on stdout. Keys are written in call order. */
+/* Writing outputs (#16): a command computes everything first, then commits
+ * its outputs between cli_commit_begin() and cli_commit_end(). Begin holds
+ * SIGINT, SIGTERM and SIGHUP, so that none of them can leave a temporary
+ * or staged file behind; end releases them (a held signal then ends the
+ * process, after the outputs are in place). A command with two outputs
+ * writes the first to a staged name beside it (cli_stage_name), writes the
+ * second, and only then renames the first into place (cli_stage_commit), so
+ * a failure leaves every existing output as it was. SIGKILL can leave a
+ * complete or partial OUT.xxxxxx, OUT.tmp.xxxxxx or OUT.stage-PID beside
+ * the output, never a changed output. */
+void cli_commit_begin(void);
+void cli_commit_end(void);
+/* path + ".stage-PID" into buf; 0 on success. */
+int cli_stage_name(const char *path, char *buf, size_t cap);
+/* Renames stage over path, with the mode of path when it exists; 0 on
+ * success (the stage is removed on failure). */
+int cli_stage_commit(const char *stage, const char *path);
+
 /* Prints text from a file for a terminal: every control character (C0, DEL
  * and the C1 range U+0080..U+009F, which holds the 8-bit CSI) and `\` as a
  * backslash escape (\n, \r, \t, \\, \xHH, \u00HH); everything else as is

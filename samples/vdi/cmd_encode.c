@@ -277,20 +277,43 @@ int encode_main(int argc, char **argv, int want_vdi)
             cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
             goto done;
         }
+        char stage[4096];
+        /* Both outputs or neither (cli.h): the .vdi goes to a staged name
+         * first when there is a PNG to write too. */
+        if (image && cli_stage_name(out, stage, sizeof stage) != 0) {
+            cli_error(CLI_FAIL, cmd, "%s: path too long", out);
+            goto done;
+        }
+        cli_commit_begin();
         t0 = cli_now_ms();
-        fr = vdi_write_path(res.vdi, NULL, out, &fe);
+        fr = vdi_write_path(res.vdi, NULL, image ? stage : out, &fe);
         write_ms = cli_now_ms() - t0;
         if (fr != VDI_OK) {
+            cli_commit_end();
             cli_error(CLI_FAIL, cmd, "%s: %s%s%s", out, fe.rule[0] ? fe.rule : "",
                       fe.rule[0] ? " " : "", fe.message[0] ? fe.message : vdi_result_string(fr));
             goto done;
         }
-        if (stat(out, &st) == 0)
+        if (stat(image ? stage : out, &st) == 0)
             bytes = (uint64_t)st.st_size;
-        if (image && write_png(cmd, image, res.rgba, hdr.width, hdr.height, bg) != CLI_OK)
+        if (image && write_png(cmd, image, res.rgba, hdr.width, hdr.height, bg) != CLI_OK) {
+            remove(stage);
+            cli_commit_end();
             goto done;
-    } else if (write_png(cmd, out, res.rgba, hdr.width, hdr.height, bg) != CLI_OK) {
-        goto done;
+        }
+        if (image && cli_stage_commit(stage, out) != 0) {
+            cli_commit_end();
+            cli_error(CLI_FAIL, cmd, "%s: cannot rename %s into place", out, stage);
+            goto done;
+        }
+        cli_commit_end();
+    } else {
+        int wr;
+        cli_commit_begin();
+        wr = write_png(cmd, out, res.rgba, hdr.width, hdr.height, bg);
+        cli_commit_end();
+        if (wr != CLI_OK)
+            goto done;
     }
 
     {

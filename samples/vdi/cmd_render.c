@@ -198,8 +198,11 @@ int cmd_render(int argc, char **argv)
     ir = vdi_rgb8_alloc(&img, width, height);
     if (ir == VDI_IMG_OK)
         ir = vdi_rgba_to_rgb8(first ? first : rgba, width, height, bg, &img);
-    if (ir == VDI_IMG_OK)
+    if (ir == VDI_IMG_OK) {
+        cli_commit_begin();
         ir = vdi_png_write(out, &img);
+        cli_commit_end();
+    }
     if (ir != VDI_IMG_OK) {
         cli_error(CLI_FAIL, "render", "%s: %s", out, vdi_img_result_string(ir));
         goto done;

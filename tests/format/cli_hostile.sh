@@ -1,7 +1,8 @@
 #!/bin/sh
 # The tools on hostile input (#16): `vdi info` escapes what a file's meta
 # could send to a terminal (item 9); the conformance dump escapes '=', '\',
-# LF and CR in meta lines (item 14).
+# LF and CR in meta lines (item 14); a failed command leaves its outputs as
+# they were, and SIGTERM during a write leaves no temporary file (item 6).
 set -eu
 B=${BUILD:-build}
 VDI="$B/bin/vdi"
@@ -36,6 +37,51 @@ if [ "$(grep -c '^meta ' "$T")" -ne 2 ] ||
    ! grep -qxF 'meta key\=with\\equals=a\=b' "$T"; then
     echo "FAIL $T: meta lines not escaped"; grep -n '' "$T" | sed -n 12,16p
     fail=$((fail + 1))
+fi
+# Item 6: a command that fails after its computation changes no output.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$VDI" encode phantom:shepp-logan:16 -o "$tmp/keep.vdi" --image "$tmp/keep.png" >/dev/null
+cp "$tmp/keep.vdi" "$tmp/orig.vdi"
+cp "$tmp/keep.png" "$tmp/orig.png"
+set +e
+"$VDI" encode phantom:shepp-logan:16 --orbit 30 -o "$tmp/keep.vdi" \
+    --image /nonexistent/gt.png >/dev/null 2>&1
+rc=$?
+set -e
+if [ $rc -ne 2 ] || ! cmp -s "$tmp/keep.vdi" "$tmp/orig.vdi"; then
+    echo "FAIL encode with an unwritable --image: rc $rc, and keep.vdi changed"
+    fail=$((fail + 1))
+fi
+left() { ls "$tmp" | grep -v -x -e keep.vdi -e keep.png -e orig.vdi -e orig.png || true; }
+if [ -n "$(left)" ]; then
+    echo "FAIL files left behind: $(left)"; fail=$((fail + 1))
+fi
+# SIGTERM at the rename of a complete temporary file: the write finishes
+# (the signal is held), then the signal ends the command; nothing is left
+# beside the outputs. The shim is a plain build's: the sanitizer pass skips.
+if [ "$B" = build ] && [ -f "$B/tests/kill_at_rename.so" ]; then
+    for extra in "" "--image $tmp/keep.png"; do
+        set +e
+        # shellcheck disable=SC2086
+        KILL_AT_RENAME=keep LD_PRELOAD="$PWD/$B/tests/kill_at_rename.so" \
+            "$VDI" encode phantom:shepp-logan:16 --orbit 60 -o "$tmp/keep.vdi" $extra \
+            >/dev/null 2>&1
+        rc=$?
+        set -e
+        if [ $rc -ne 143 ]; then
+            echo "FAIL SIGTERM at rename ($extra): rc $rc, want 143"; fail=$((fail + 1))
+        fi
+        if [ -n "$(left)" ]; then
+            echo "FAIL SIGTERM at rename ($extra) left: $(left)"; fail=$((fail + 1))
+        fi
+        if ! "$VDI" validate "$tmp/keep.vdi" >/dev/null 2>&1 ||
+           cmp -s "$tmp/keep.vdi" "$tmp/orig.vdi"; then
+            echo "FAIL SIGTERM at rename ($extra): keep.vdi is not the new, valid file"
+            fail=$((fail + 1))
+        fi
+        cp "$tmp/orig.vdi" "$tmp/keep.vdi"
+    done
 fi
 echo "cli_hostile: $fail failures"
 [ $fail -eq 0 ]

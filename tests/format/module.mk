@@ -32,6 +32,12 @@ test-unit: $(TBIN)/conformance_gen
 UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh \
               tests/format/conformance_py.sh tests/format/cli_hostile.sh
 
+# cli_hostile.sh kills a write at its rename through this LD_PRELOAD shim.
+$(TBIN)/kill_at_rename.so: tests/format/kill_at_rename.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -shared -o $@ $< -ldl
+test-unit: $(TBIN)/kill_at_rename.so
+
 # Not a test: the measurements quoted in spec/rationale.md.
 $(TBIN)/bench_format: $(OBJ)/tests/format/bench_format.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
