@@ -989,6 +989,10 @@ vdi_gles2_result vdi_gles2_create(const vdi_image *img, const vdi_gles2_options 
     if (!img || !out || !img->offsets || (!img->qseg && !img->seg && img->count))
         return VDI_GLES2_ERR_ARG;
     *out = NULL;
+    /* spec §13: draw only what the CPU backend would (#16; vdi_validate
+     * gives the rule) */
+    if (vdi_validate(img, NULL) != VDI_OK)
+        return VDI_GLES2_ERR_FORMAT;
     lists = (uint64_t)img->h.width * img->h.height;
     if (img->h.width == 0 || img->h.height == 0 || img->offsets[lists] != img->count)
         return VDI_GLES2_ERR_ARG;
@@ -1044,7 +1048,10 @@ vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
     if (!data || !out)
         return VDI_GLES2_ERR_ARG;
     *out = NULL;
-    if (vdi_reader_open(data, size, ropt, &rd, err) != VDI_OK)
+    /* spec §13: every rule, structural and semantic, as the CPU backend
+     * checks them (#16); one streaming pass (vdi.h) before the load's own */
+    if (vdi_validate_memory(data, size, ropt, err) != VDI_OK ||
+        vdi_reader_open(data, size, ropt, &rd, err) != VDI_OK)
         return VDI_GLES2_ERR_FORMAT;
     h = vdi_reader_header(rd);
     total = vdi_reader_supersegments(rd);

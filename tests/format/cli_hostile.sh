@@ -2,7 +2,8 @@
 # The tools on hostile input (#16): `vdi info` escapes what a file's meta
 # could send to a terminal (item 9); the conformance dump escapes '=', '\',
 # LF and CR in meta lines (item 14); a failed command leaves its outputs as
-# they were, and SIGTERM during a write leaves no temporary file (item 6).
+# they were, and SIGTERM during a write leaves no temporary file (item 6);
+# the GLES2 backend refuses what the CPU backend refuses (item 8).
 set -eu
 B=${BUILD:-build}
 VDI="$B/bin/vdi"
@@ -82,6 +83,27 @@ if [ "$B" = build ] && [ -f "$B/tests/kill_at_rename.so" ]; then
         fi
         cp "$tmp/orig.vdi" "$tmp/keep.vdi"
     done
+fi
+# Item 8: files breaking the header's and the lists' semantic rules are
+# refused by `vdi render --backend gles2` with their rule, as by the CPU
+# backend (skipped where no GLES2 context opens).
+if "$VDI" render "$D/valid_smooth.vdi" --backend gles2 -o "$tmp/v.png" >/dev/null 2>&1; then
+    for f in R-0209_projection_row3_not_perspective R-0210_far_not_after_near \
+             R-0210_far_minus_near_overflows R-0211_bounds_inf R-0212_up_zero \
+             R-0301_front_after_back R-0302_overlapping_supersegments; do
+        for be in gles2 cpu; do
+            set +e
+            "$VDI" render "$D/$f.vdi" --backend $be -o "$tmp/x.png" >/dev/null 2>"$tmp/err"
+            rc=$?
+            set -e
+            if [ $rc -ne 2 ] || ! grep -q "${f%%_*}" "$tmp/err"; then
+                echo "FAIL render --backend $be $f: rc $rc: $(cat "$tmp/err")"
+                fail=$((fail + 1))
+            fi
+        done
+    done
+else
+    echo "no GLES2 context: the render checks of item 8 are skipped"
 fi
 echo "cli_hostile: $fail failures"
 [ $fail -eq 0 ]
