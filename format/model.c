@@ -277,6 +277,37 @@ fail:
     return r;
 }
 
+vdi_result vdi_image_drop_transparent(vdi_image *img, uint64_t *dropped)
+{
+    uint64_t p, e, k = 0, pixels, start;
+    if (dropped)
+        *dropped = 0;
+    if (!img || !img->offsets || (img->count && !img->qseg && !img->seg))
+        return VDI_ERR_ARG;
+    pixels = (uint64_t)img->h.width * img->h.height;
+    for (p = 0, start = img->offsets[0]; p < pixels; p++) {
+        uint64_t end = img->offsets[p + 1];
+        for (e = start; e < end; e++) {
+            /* the file's code decides: qseg when present, else the float
+             * opacity as the writer will code it (spec §7.2) */
+            int zero = img->qseg ? img->qseg[e].a == 0 : vdi_alpha_encode(img->seg[e].a) == 0;
+            if (zero)
+                continue;
+            if (img->qseg)
+                img->qseg[k] = img->qseg[e];
+            if (img->seg)
+                img->seg[k] = img->seg[e];
+            k++;
+        }
+        start = end;
+        img->offsets[p + 1] = k;
+    }
+    if (dropped)
+        *dropped = img->count - k;
+    img->count = k;
+    return VDI_OK;
+}
+
 /* ---- encodings (spec §6, §7) ------------------------------------------- */
 
 /* spec §6: code = round_half_up(65535 (d - near) / (far - near)), clamped to

@@ -177,6 +177,14 @@ const char *vdi_image_get_meta(const vdi_image *img, const char *key);
 vdi_result vdi_image_quantize(vdi_image *img);
 vdi_result vdi_image_dequantize(vdi_image *img);
 
+/* Removes every supersegment whose opacity code is 0 (qseg's a when the
+ * quantized form is present, else vdi_alpha_encode of the float a: a <
+ * 8.5e-5). Such a supersegment is transparent from every view (kappa = 1 -
+ * (1 - 0)^(l / mu) = 0, spec §5.3) and changes no pixel; `vdi encode`
+ * leaves them out of its files (spec/rationale.md). The arrays are
+ * compacted in place (not shrunk); *dropped (may be NULL) gets the count. */
+vdi_result vdi_image_drop_transparent(vdi_image *img, uint64_t *dropped);
+
 /* Deep copy (both forms, metadata). */
 vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out);
 

@@ -272,7 +272,16 @@ int encode_main(int argc, char **argv, int want_vdi)
         vdi_error fe;
         vdi_result fr;
         struct stat st;
-        fr = vdi_image_set_meta(res.vdi, "source", input);
+        /* Opacity code 0 changes no pixel from any view (vdi.h). */
+        uint64_t dropped = 0, p;
+        fr = vdi_image_drop_transparent(res.vdi, &dropped);
+        if (fr == VDI_OK && dropped) {
+            res.nonempty_lists = 0;
+            for (p = 0; p < (uint64_t)hdr.width * hdr.height; p++)
+                res.nonempty_lists += res.vdi->offsets[p + 1] > res.vdi->offsets[p];
+        }
+        if (fr == VDI_OK)
+            fr = vdi_image_set_meta(res.vdi, "source", input);
         if (fr != VDI_OK) {
             cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
             goto done;

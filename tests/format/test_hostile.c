@@ -8,6 +8,8 @@
  *   - invertibility (spec §4.6) is a relative tolerance that a cofactor
  *     expansion along row 0 meets as well as the library's along column 0,
  *     on 40 nearly singular views (item 11);
+ *   - supersegments with opacity code 0 are removed, the others kept in
+ *     order (item 10);
  *   - meta costs O(n log n): a 1 MiB file with 74k keys reads, clones and
  *     validates within an allocation budget linear in its size (item 2);
  * Each check names the bound it holds the library to. */
@@ -325,6 +327,45 @@ static void near_singular(void)
     vdi_image_destroy(img);
 }
 
+/* Item 10: a random image where every third supersegment gets opacity
+ * code 0 (and one list holds nothing else); dropping them keeps every
+ * other supersegment in order and the offsets consistent. */
+static void transparent(void)
+{
+    vdi_image *img = tu_random(16, 12, 8, 8, TU_RGBA, 5, 41), *copy = NULL;
+    vdi_error err;
+    uint64_t e, dropped = 0, zero = 0, k = 0, p, first = UINT64_MAX;
+    for (p = 0; p < 16 * 12 && first == UINT64_MAX; p++)
+        if (img->offsets[p + 1] > img->offsets[p])
+            first = p;
+    for (e = 0; e < img->count; e++) {
+        int in_first = e >= img->offsets[first] && e < img->offsets[first + 1];
+        if (e % 3 == 0 || in_first)
+            img->qseg[e].a = 0;
+        else if (img->qseg[e].a == 0)
+            img->qseg[e].a = 1;
+        zero += img->qseg[e].a == 0;
+    }
+    CHECK(vdi_image_clone(img, &copy) == VDI_OK, "clone");
+    CHECK(vdi_image_drop_transparent(copy, &dropped) == VDI_OK, "drop");
+    CHECK(dropped == zero && copy->count == img->count - zero, "dropped %llu of %llu",
+          (unsigned long long)dropped, (unsigned long long)zero);
+    CHECK(copy->offsets[first + 1] == copy->offsets[first], "the all-transparent list is empty");
+    for (p = 0; p < 16 * 12; p++)
+        for (e = img->offsets[p]; e < img->offsets[p + 1]; e++)
+            if (img->qseg[e].a != 0) {
+                CHECK(k < copy->count && memcmp(&copy->qseg[k], &img->qseg[e],
+                                                sizeof img->qseg[e]) == 0,
+                      "supersegment %llu kept in order", (unsigned long long)e);
+                CHECK(k >= copy->offsets[p] && k < copy->offsets[p + 1],
+                      "supersegment %llu in its pixel", (unsigned long long)e);
+                k++;
+            }
+    CHECK(vdi_validate(copy, &err) == VDI_OK, "valid after dropping: %s", err.message);
+    vdi_image_destroy(copy);
+    vdi_image_destroy(img);
+}
+
 /* Item 2: n distinct keys "kXXXXX" with empty values, set in one array
  * (set_meta per key would itself be the quadratic path under test). */
 static unsigned char *meta_file(uint32_t n, size_t *size)
@@ -403,6 +444,7 @@ int main(void)
     writer_limits();
     claims_cost();
     near_singular();
+    transparent();
     meta_cost();
     rmdir(dir);
     if (!failures)
