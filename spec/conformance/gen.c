@@ -814,6 +814,17 @@ static void tile_rules(const gfile *base, const gfile *stored)
     free(raw);
 }
 
+/* base with its meta payload replaced by p (n bytes). */
+static void meta_emit(const gfile *base, const unsigned char *p, size_t n, const char *name,
+                      const char *rule)
+{
+    gfile g;
+    copy(base, &g);
+    set_payload(&g.c[find(&g, "meta", 0)], p, n);
+    emit(name, &g, 1, rule, NULL);
+    release(&g);
+}
+
 static void meta_rules(const gfile *base)
 {
     gfile g;
@@ -845,22 +856,10 @@ static void meta_rules(const gfile *base)
         static const unsigned char dup[] =
             "\x02\x00\x00\x00" "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "a"
             "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "b";
-        copy(base, &g);
-        set_payload(&g.c[m], bad_utf8, sizeof bad_utf8 - 1);
-        emit("R-0602_meta_overlong_utf8.vdi", &g, 1, "R-0602", NULL);
-        release(&g);
-        copy(base, &g);
-        set_payload(&g.c[m], nul_key, sizeof nul_key - 1);
-        emit("R-0602_meta_nul_in_key.vdi", &g, 1, "R-0602", NULL);
-        release(&g);
-        copy(base, &g);
-        set_payload(&g.c[m], empty_key, sizeof empty_key - 1);
-        emit("R-0602_meta_empty_key.vdi", &g, 1, "R-0602", NULL);
-        release(&g);
-        copy(base, &g);
-        set_payload(&g.c[m], dup, sizeof dup - 1);
-        emit("R-0603_meta_duplicate_key.vdi", &g, 1, "R-0603", NULL);
-        release(&g);
+        meta_emit(base, bad_utf8, sizeof bad_utf8 - 1, "R-0602_meta_overlong_utf8.vdi", "R-0602");
+        meta_emit(base, nul_key, sizeof nul_key - 1, "R-0602_meta_nul_in_key.vdi", "R-0602");
+        meta_emit(base, empty_key, sizeof empty_key - 1, "R-0602_meta_empty_key.vdi", "R-0602");
+        meta_emit(base, dup, sizeof dup - 1, "R-0603_meta_duplicate_key.vdi", "R-0603");
     }
 }
 
@@ -956,16 +955,10 @@ static void meta_order(const gfile *base)
         "\x03\x00\x00\x00" "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "a"
         "\x01\x00\x00\x00" "z" "\x02\x00\x00\x00" "\xC0\xAF"
         "\x01\x00\x00\x00" "k" "\x01\x00\x00\x00" "b";
-    gfile g;
-    int m = find(base, "meta", 0);
-    copy(base, &g);
-    set_payload(&g.c[m], dup_then_bad, sizeof dup_then_bad - 1);
-    emit("R-0603_first_before_R-0602_pair_by_pair.vdi", &g, 1, "R-0603", NULL);
-    release(&g);
-    copy(base, &g);
-    set_payload(&g.c[m], bad_then_dup, sizeof bad_then_dup - 1);
-    emit("R-0602_first_before_R-0603_pair_by_pair.vdi", &g, 1, "R-0602", NULL);
-    release(&g);
+    meta_emit(base, dup_then_bad, sizeof dup_then_bad - 1,
+              "R-0603_first_before_R-0602_pair_by_pair.vdi", "R-0603");
+    meta_emit(base, bad_then_dup, sizeof bad_then_dup - 1,
+              "R-0602_first_before_R-0603_pair_by_pair.vdi", "R-0602");
 }
 
 static void limit_rules(const gfile *empty1, const gfile *base)

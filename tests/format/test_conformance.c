@@ -14,13 +14,7 @@
 static void max_limits(vdi_read_options *o)
 {
     memset(o, 0, sizeof *o);
-    o->limits.max_width = UINT32_MAX;
-    o->limits.max_height = UINT32_MAX;
-    o->limits.max_per_list = UINT32_MAX;
-    o->limits.max_supersegments = UINT64_MAX;
-    o->limits.max_unpacked_bytes = UINT64_MAX;
-    o->limits.max_meta_bytes = UINT32_MAX;
-    o->limits.max_pixels = UINT64_MAX;
+    vdi_limits_max(&o->limits);
 }
 
 /* The result code that goes with each rule group (spec §13). */
