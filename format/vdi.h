@@ -242,7 +242,7 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
 /* Tile-level access. Opening walks the chunk headers and checks every
  * structural rule that does not need a tile's payload (TILE CRCs are checked
  * when a tile is decoded); memory is proportional to the file's chunks, not
- * its pixels: 32 bytes per chunk, 48 per TIDX entry, the meta pairs (their
+ * its pixels: 32 bytes per chunk, 56 per TIDX entry, the meta pairs (their
  * bytes + 18 per pair). Decoding a tile of P lists, n supersegments and
  * unpacked length U adds buffers, kept for the next tile: U bytes for a
  * zlib tile (grown by doubling as the stream produces bytes, so a stream
@@ -302,7 +302,12 @@ vdi_result vdi_validate(const vdi_image *img, vdi_error *err);
 /* Parse + validate in one call, as `vdi validate` and `vdi info` do. It
  * streams: each tile is decoded and its lists checked, then dropped, and no
  * image is built, so memory is the vdi_reader's bound above. The verdict
- * is the one vdi_read_memory() + vdi_validate() give (spec §13's order). */
+ * is the one vdi_read_memory() + vdi_validate() give (spec §13's order).
+ * Time: linear in the file's bytes and in the tiles' unpacked bytes
+ * (bounded by limits.max_unpacked_bytes), n log n in the meta pairs. A
+ * small file can be slow only by inflating far: a valid 49 KB file of 2^23
+ * touching [0, 0] supersegments took 1.8-2.3 s on a shared 2-core machine
+ * (load 18); lower max_unpacked_bytes to bound it. */
 vdi_result vdi_validate_memory(const void *data, size_t size,
                                const vdi_read_options *opt, vdi_error *err);
 
