@@ -155,6 +155,12 @@ typedef struct vdi_volume_limits {
     uint64_t max_voxels;    /* default 1 << 28 (1 GiB of floats); for
                                vdi_volume_load_brick: of the brick */
     uint64_t max_header;    /* bytes of a text header; default 1 MiB */
+    int data_file_anywhere; /* NRRD `data file:` (#16): by default a regular
+                               file in or below the header's folder (after
+                               resolving symbolic links); 1 also allows an
+                               absolute path or one outside that folder. A
+                               FIFO, device or directory is always refused,
+                               as is a header with a NUL byte */
 } vdi_volume_limits;
 
 /* Loads INPUT as ../shared/CLI.md spells it (see the top comment). */
@@ -292,6 +298,12 @@ typedef struct vdi_raycast_options {
     const struct vdi_brick *brick;  /* NULL: vol is the whole volume; else vol
                                holds one brick (vdi_volume_load_brick) and
                                only the samples it owns are taken */
+    /* Work limits, checked before any ray is cast (VDI_ENC_ERR_LIMIT past
+     * them). A ray's samples are bounded by the grid box's diagonal / step
+     * + 2; the image's by that times width * height. 0: the default. */
+    uint64_t max_samples_per_ray;  /* default 1 << 21: an 8192^3 grid's
+                                      diagonal at step 0.01 is 1.42 M */
+    uint64_t max_samples;          /* default 1 << 40, all rays together */
 } vdi_raycast_options;
 
 typedef struct vdi_raycast_output {

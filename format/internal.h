@@ -28,6 +28,11 @@ void *vdi__calloc(const vdi_allocator *a, uint64_t n, uint64_t size);
 void vdi__free(const vdi_allocator *a, void *p);
 char *vdi__strdup(const vdi_allocator *a, const char *s);
 
+/* Fills zero fields of *in (NULL: all) with the defaults of spec §12. The
+ * reader and the writer share it: the writer refuses what a reader with
+ * the same limits would refuse. */
+void vdi__read_limits_resolve(vdi_limits *out, const vdi_limits *in);
+
 /* ---- byte order (spec §2: little endian everywhere) -------------------- */
 
 static inline uint16_t vdi__rd16(const unsigned char *p)
@@ -127,11 +132,28 @@ void vdi__head_encode(const vdi__head *hd, unsigned char out[VDI__HEAD_LEN]);
  * sized from the header. */
 vdi_result vdi__head_decode(const vdi__ctx *c, const unsigned char *p,
                             const vdi_limits *lim, vdi__head *out);
+/* spec §4.6: finite, and |det| > 2^-30 of the sum of its 24 terms' absolute
+ * values (R-0207, R-0208). */
+int vdi__mat4_invertible(const double m[16]);
 /* Semantic header rules (R-0206..R-0212). */
 vdi_result vdi__header_check(const vdi__ctx *c, const vdi_header *h);
 /* R-0409/R-0410: offsets[0] == 0, offsets[pixels] == count, monotonic,
  * lists of at most 65535 (validate.c; the writer's memory-safety check). */
 vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t pixels);
+
+/* R-0301, R-0302 on one list of n codes: the index of the first
+ * supersegment that breaks one (R-0301 checked first), or n; and its report
+ * (prev: the supersegment before it, NULL for the first). validate.c. */
+uint64_t vdi__list_first_bad(const vdi_qsegment *q, uint64_t n);
+vdi_result vdi__list_fail(const vdi__ctx *c, const vdi_qsegment *prev,
+                          const vdi_qsegment *q, uint64_t e, uint64_t pixel);
+/* Whether (pixels + 1) 8-byte offsets fit 64 bits and size_t (R-0702). */
+int vdi__offsets_fit(uint64_t pixels);
+
+/* R-0603: *first = the index of the first of m[0..n) whose key equals an
+ * earlier one's, or n; O(n log n). 0: out of memory (validate.c). */
+int vdi__meta_first_dup(const vdi_allocator *a, const vdi_meta *m, size_t n,
+                        size_t *first);
 
 /* ---- tiles (tile.c, spec §9, §10) -------------------------------------- */
 
@@ -169,11 +191,13 @@ typedef struct vdi__inflater {
 } vdi__inflater;
 void vdi__inflater_end(vdi__inflater *d);
 
-/* Inflates packed bytes into exactly `unpacked` bytes at dst (spec §10):
- * R-0504, R-0505, R-0506. */
+/* Inflates packed bytes into exactly `unpacked` bytes at *dst (spec §10):
+ * R-0504, R-0505, R-0506. *dst (capacity *cap, through inf's allocator)
+ * grows, by doubling from 64 KiB, only as the stream produces bytes: a
+ * declared length costs memory only once the stream delivers it. */
 vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chunk,
                               const unsigned char *src, uint64_t packed,
-                              unsigned char *dst, uint64_t unpacked);
+                              unsigned char **dst, size_t *cap, uint64_t unpacked);
 
 /* Undoes the filter and splits the unpacked tile into counts and codes.
  * counts: pixels entries; q: room for n codes. */

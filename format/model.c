@@ -99,6 +99,12 @@ vdi_result vdi_header_resolve(vdi_header *h)
     return VDI_OK;
 }
 
+/* (pixels + 1) offsets of 8 bytes must fit 64 bits and size_t. */
+int vdi__offsets_fit(uint64_t pixels)
+{
+    return pixels != UINT64_MAX && pixels + 1 <= (uint64_t)SIZE_MAX / sizeof(uint64_t);
+}
+
 vdi_result vdi_image_create(const vdi_header *h, const vdi_allocator *alloc,
                             vdi_image **out)
 {
@@ -121,9 +127,7 @@ vdi_result vdi_image_create(const vdi_header *h, const vdi_allocator *alloc,
         vdi__free(&a, img);
         return r;
     }
-    /* (pixels + 1) offsets of 8 bytes must fit 64 bits and size_t. */
-    if (!vdi__mul_u64(img->h.width, img->h.height, &pixels) || pixels == UINT64_MAX ||
-        pixels + 1 > (uint64_t)SIZE_MAX / sizeof(uint64_t)) {
+    if (!vdi__mul_u64(img->h.width, img->h.height, &pixels) || !vdi__offsets_fit(pixels)) {
         vdi__free(&a, img);
         return VDI_ERR_OVERFLOW;
     }
@@ -248,16 +252,60 @@ vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out)
         memcpy(img->seg, src->seg, (size_t)src->count * sizeof *img->seg);
     if (src->qseg && src->count)
         memcpy(img->qseg, src->qseg, (size_t)src->count * sizeof *img->qseg);
-    for (i = 0; i < src->meta_count; i++) {
-        r = vdi_image_set_meta(img, src->meta[i].key, src->meta[i].value);
-        if (r != VDI_OK)
+    /* The keys are copied as they are, in one array: set_meta per pair
+     * would search and grow the array n times. */
+    if (src->meta_count) {
+        img->meta = (vdi_meta *)vdi__calloc(&img->alloc, src->meta_count, sizeof *img->meta);
+        if (!img->meta) {
+            r = VDI_ERR_NOMEM;
             goto fail;
+        }
+        for (i = 0; i < src->meta_count; i++) {
+            img->meta[i].key = vdi__strdup(&img->alloc, src->meta[i].key);
+            img->meta[i].value = vdi__strdup(&img->alloc, src->meta[i].value);
+            img->meta_count++;
+            if (!img->meta[i].key || !img->meta[i].value) {
+                r = VDI_ERR_NOMEM;
+                goto fail;
+            }
+        }
     }
     *out = img;
     return VDI_OK;
 fail:
     vdi_image_destroy(img);
     return r;
+}
+
+vdi_result vdi_image_drop_transparent(vdi_image *img, uint64_t *dropped)
+{
+    uint64_t p, e, k = 0, pixels, start;
+    if (dropped)
+        *dropped = 0;
+    if (!img || !img->offsets || (img->count && !img->qseg && !img->seg))
+        return VDI_ERR_ARG;
+    pixels = (uint64_t)img->h.width * img->h.height;
+    for (p = 0, start = img->offsets[0]; p < pixels; p++) {
+        uint64_t end = img->offsets[p + 1];
+        for (e = start; e < end; e++) {
+            /* the file's code decides: qseg when present, else the float
+             * opacity as the writer will code it (spec §7.2) */
+            int zero = img->qseg ? img->qseg[e].a == 0 : vdi_alpha_encode(img->seg[e].a) == 0;
+            if (zero)
+                continue;
+            if (img->qseg)
+                img->qseg[k] = img->qseg[e];
+            if (img->seg)
+                img->seg[k] = img->seg[e];
+            k++;
+        }
+        start = end;
+        img->offsets[p + 1] = k;
+    }
+    if (dropped)
+        *dropped = img->count - k;
+    img->count = k;
+    return VDI_OK;
 }
 
 /* ---- encodings (spec §6, §7) ------------------------------------------- */

@@ -168,7 +168,9 @@ void vdi_image_destroy(vdi_image *img);
 vdi_result vdi_image_alloc(vdi_image *img, uint64_t count, int want_float,
                            int want_quant);
 
-/* Adds (or replaces) a metadata pair. */
+/* Adds (or replaces) a metadata pair. Searches and regrows the pair array:
+ * O(meta_count) per call, for the few pairs a writer sets (a reader fills
+ * img->meta in one pass). */
 vdi_result vdi_image_set_meta(vdi_image *img, const char *key, const char *value);
 const char *vdi_image_get_meta(const vdi_image *img, const char *key);
 
@@ -176,6 +178,14 @@ const char *vdi_image_get_meta(const vdi_image *img, const char *key);
  * seg if needed), by the formulas of spec §6 and §7. */
 vdi_result vdi_image_quantize(vdi_image *img);
 vdi_result vdi_image_dequantize(vdi_image *img);
+
+/* Removes every supersegment whose opacity code is 0 (qseg's a when the
+ * quantized form is present, else vdi_alpha_encode of the float a: a <
+ * 8.5e-5). Such a supersegment is transparent from every view (kappa = 1 -
+ * (1 - 0)^(l / mu) = 0, spec §5.3) and changes no pixel; `vdi encode`
+ * leaves them out of its files (spec/rationale.md). The arrays are
+ * compacted in place (not shrunk); *dropped (may be NULL) gets the count. */
+vdi_result vdi_image_drop_transparent(vdi_image *img, uint64_t *dropped);
 
 /* Deep copy (both forms, metadata). */
 vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out);
@@ -204,6 +214,9 @@ typedef struct vdi_limits {
 
 /* The defaults above, for a caller that wants to change one field. */
 void vdi_limits_defaults(vdi_limits *lim);
+/* Every limit at its maximum (the largest value of its type): only the
+ * format's own bounds and the overflow checks remain (spec §12). */
+void vdi_limits_max(vdi_limits *lim);
 
 typedef struct vdi_read_options {
     vdi_limits limits;             /* zero fields: defaults */
@@ -215,9 +228,13 @@ typedef struct vdi_read_options {
 
 /* Parses and decodes a whole file. Structural checks only; call
  * vdi_validate() for the semantic rules (or vdi_validate_memory()).
- * img->h.layout is the layout the file used. Memory: 8 bytes per pixel of
- * offsets plus 8 (16 with want_float) per supersegment, and a transient
- * copy of the codes while tiles are gathered into raster order. */
+ * img->h.layout is the layout the file used.
+ * Memory (spec §12): nothing is sized from HEAD's totals or a tile's
+ * declared length. Tiles decode one at a time (the vdi_reader bound below)
+ * into arrays that grow with the decoded data: 8 bytes per supersegment and
+ * 2 per pixel of present tiles. Only once every tile has decoded are the
+ * image's 8 bytes per pixel of offsets and 8 (16 with want_float) per
+ * supersegment allocated. */
 vdi_result vdi_read_memory(const void *data, size_t size,
                            const vdi_read_options *opt, vdi_image **out,
                            vdi_error *err);
@@ -226,9 +243,15 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
 
 /* Tile-level access. Opening walks the chunk headers and checks every
  * structural rule that does not need a tile's payload (TILE CRCs are checked
- * when a tile is decoded); memory is proportional to the number of tiles,
- * not pixels. The reader keeps a pointer to `data`, which must stay valid
- * until vdi_reader_close(). */
+ * when a tile is decoded); memory is proportional to the file's chunks, not
+ * its pixels: 32 bytes per chunk, 56 per TIDX entry, the meta pairs (their
+ * bytes + 18 per pair). Decoding a tile of P lists, n supersegments and
+ * unpacked length U adds buffers, kept for the next tile: U bytes for a
+ * zlib tile (grown by doubling as the stream produces bytes, so a stream
+ * that ends early costs what it produced), 4 P of counts and 8 n of codes;
+ * 4 P + 8 n <= 2 U (spec §9.2), so one tile costs at most 3 U and the
+ * buffers at most 5 U for the largest U of the file. The reader keeps a
+ * pointer to `data`, which must stay valid until vdi_reader_close(). */
 typedef struct vdi_reader vdi_reader;
 
 typedef struct vdi_tile_info {
@@ -278,7 +301,15 @@ void vdi_reader_close(vdi_reader *rd);
  * quantized form when present, otherwise the float form. */
 vdi_result vdi_validate(const vdi_image *img, vdi_error *err);
 
-/* Parse + validate in one call, as `vdi validate` does. */
+/* Parse + validate in one call, as `vdi validate` and `vdi info` do. It
+ * streams: each tile is decoded and its lists checked, then dropped, and no
+ * image is built, so memory is the vdi_reader's bound above. The verdict
+ * is the one vdi_read_memory() + vdi_validate() give (spec §13's order).
+ * Time: linear in the file's bytes and in the tiles' unpacked bytes
+ * (bounded by limits.max_unpacked_bytes), n log n in the meta pairs. A
+ * small file can be slow only by inflating far: a valid 49 KB file of 2^23
+ * touching [0, 0] supersegments took 1.8-2.3 s on a shared 2-core machine
+ * (load 18); lower max_unpacked_bytes to bound it. */
 vdi_result vdi_validate_memory(const void *data, size_t size,
                                const vdi_read_options *opt, vdi_error *err);
 
@@ -291,6 +322,10 @@ typedef struct vdi_write_options {
     vdi_allocator alloc;    /* zero: the image's allocator */
     vdi_message_fn on_error;
     void *user;
+    vdi_limits limits;      /* zero fields: the reader's defaults. The writer
+                               refuses (R-07xx) an image that a reader with
+                               these limits would refuse, so that it never
+                               writes a file its own reader rejects */
 } vdi_write_options;
 #define VDI_LEVEL_STORE (-1)
 
@@ -302,6 +337,10 @@ vdi_result vdi_write_memory(const vdi_image *img, const vdi_write_options *opt,
                             vdi_error *err);
 vdi_result vdi_write_file(const vdi_image *img, const vdi_write_options *opt,
                           FILE *f, vdi_error *err);
+/* Writes PATH.xxxxxx next to path and renames it over path on success, so
+ * that an existing file is replaced whole or not at all. The file keeps the
+ * mode of the regular file it replaces; a new file gets 0666 less the
+ * umask. */
 vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
                           const char *path, vdi_error *err);
 

@@ -8,7 +8,9 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* spec §5.4: GREY when r == g == b everywhere, CONTIGUOUS when every list's
@@ -28,7 +30,8 @@ static uint32_t pick_layout(const vdi_image *img, const vdi_qsegment *q,
     return layout;
 }
 
-static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img, vdi__buf *out)
+static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img,
+                           const vdi_limits *lim, vdi__buf *out)
 {
     vdi__buf m;
     size_t i;
@@ -54,6 +57,13 @@ static vdi_result put_meta(const vdi__ctx *c, const vdi_image *img, vdi__buf *ou
         memcpy(m.p + m.len + 4, img->meta[i].value, vl);
         m.len += 4 + vl;
     }
+    if (ok && m.len > lim->max_meta_bytes) {
+        size_t len = m.len;
+        vdi__buf_free(&m);
+        return vdi__fail(c, VDI_ERR_LIMIT, "R-0706", -1, -1,
+                         "meta: %zu bytes exceed the reader limit %u", len,
+                         lim->max_meta_bytes);
+    }
     ok = ok && vdi__buf_chunk(out, "meta", m.p, m.len);
     vdi__buf_free(&m);
     return ok ? VDI_OK : vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "meta: out of memory");
@@ -64,6 +74,8 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
 {
     vdi__ctx c;
     vdi__head hd;
+    vdi_limits lim;
+    uint64_t unpacked_sum = 0;
     vdi_qsegment *own = NULL;
     const vdi_qsegment *q;
     uint64_t pixels, p, maxlen = 0, *tile_n = NULL;
@@ -136,6 +148,31 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         if (img->offsets[p + 1] - img->offsets[p] > maxlen)
             maxlen = img->offsets[p + 1] - img->offsets[p];
     hd.max_per_list = (uint32_t)maxlen;
+    /* spec §12: the reader's limits, checked here so that the writer never
+     * writes what its reader refuses (check == 0 is the conformance
+     * generator, which writes such files on purpose). */
+    vdi__read_limits_resolve(&lim, opt ? &opt->limits : NULL);
+    if (!check) {
+        vdi_limits_max(&lim);
+    } else if (hd.h.width > lim.max_width || hd.h.height > lim.max_height ||
+               pixels > lim.max_pixels) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0701", 0, -1,
+                      "image %ux%u (%llu pixels) exceeds the reader limit %ux%u, "
+                      "%llu pixels", hd.h.width, hd.h.height, (unsigned long long)pixels,
+                      lim.max_width, lim.max_height, (unsigned long long)lim.max_pixels);
+        goto done;
+    } else if (hd.total > lim.max_supersegments) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0704", 0, -1,
+                      "%llu supersegments exceed the reader limit %llu",
+                      (unsigned long long)hd.total,
+                      (unsigned long long)lim.max_supersegments);
+        goto done;
+    } else if (hd.max_per_list > lim.max_per_list) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0705", 0, -1,
+                      "a list of %u supersegments exceeds the reader limit %u",
+                      hd.max_per_list, lim.max_per_list);
+        goto done;
+    }
 
     /* Supersegments per tile decide which tiles are present (spec §8).
      * Tile indices are u32 and TIDX must fit a chunk: check both. */
@@ -180,7 +217,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         goto done;
     }
     if (img->meta_count && !(opt && opt->no_meta)) {
-        r = put_meta(&c, img, out);
+        r = put_meta(&c, img, &lim, out);
         if (r != VDI_OK)
             goto done;
     }
@@ -211,6 +248,13 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
                               level == VDI_LEVEL_STORE ? NULL : &zd, img->offsets, q, &tb);
         if (r != VDI_OK)
             goto done;
+        if (!vdi__add_u64(unpacked_sum, vdi__rd64(tb.p + 8), &unpacked_sum) ||
+            unpacked_sum > lim.max_unpacked_bytes) {
+            r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0703", -1, -1,
+                          "tile %u: the tiles' unpacked bytes exceed the reader "
+                          "limit %llu", t, (unsigned long long)lim.max_unpacked_bytes);
+            goto done;
+        }
         if (!vdi__buf_chunk(out, "TILE", tb.p, tb.len)) {
             r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
             goto done;
@@ -306,6 +350,29 @@ vdi_result vdi_write_file(const vdi_image *img, const vdi_write_options *opt,
     return r;
 }
 
+/* Creates tmp = path + ".XXXXXX" (n = strlen(path); tmp has room for 8
+ * more bytes) with O_EXCL and mode 0666, so that the umask applies, unlike
+ * mkstemp's 0600. The six characters come from the process id, the time
+ * and a counter; O_EXCL makes a collision a retry, not a clobber. */
+static int open_temp(char *tmp, size_t n)
+{
+    static const char digits[] = "abcdefghijklmnopqrstuvwxyz0123456789";
+    static unsigned counter;
+    uint64_t seed = (uint64_t)getpid() * 2654435761u ^ (uint64_t)time(NULL) << 20;
+    int attempt, i, fd = -1;
+    for (attempt = 0; attempt < 100; attempt++) {
+        uint64_t v = seed ^ ((uint64_t)++counter * 0x9E3779B97F4A7C15ull);
+        tmp[n] = '.';
+        for (i = 0; i < 6; i++, v /= 36)
+            tmp[n + 1 + i] = digits[v % 36];
+        tmp[n + 7] = '\0';
+        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+        if (fd >= 0 || errno != EEXIST)
+            return fd;
+    }
+    return fd;
+}
+
 vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
                           const char *path, vdi_error *err)
 {
@@ -315,6 +382,7 @@ vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
     size_t n;
     int fd;
     FILE *f;
+    struct stat st;
     vdi_result r;
 
     memset(&b, 0, sizeof b);
@@ -334,15 +402,16 @@ vdi_result vdi_write_path(const vdi_image *img, const vdi_write_options *opt,
         return vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
     }
     memcpy(tmp, path, n);
-    memcpy(tmp + n, ".XXXXXX", 8);
-    fd = mkstemp(tmp);
+    fd = open_temp(tmp, n);
     if (fd < 0) {
         r = vdi__fail(&c, VDI_ERR_IO, "", -1, -1, "cannot create a temporary file "
                       "next to %s: %s", path, strerror(errno));
         goto out;
     }
-    /* mkstemp makes the file private; a .vdi is an ordinary document. */
-    (void)fchmod(fd, 0644);
+    /* The new file keeps the mode of the one it replaces; a new path gets
+     * 0666 less the umask (open applied it), like any other document. */
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode))
+        (void)fchmod(fd, st.st_mode & 07777);
     f = fdopen(fd, "wb");
     if (!f) {
         close(fd);

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -389,6 +390,62 @@ int cli_stderr_is_tty(void)
 }
 
 /* ---- JSON -------------------------------------------------------------- */
+
+static sigset_t commit_old;
+
+void cli_commit_begin(void)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    sigprocmask(SIG_BLOCK, &set, &commit_old);
+}
+
+void cli_commit_end(void)
+{
+    sigprocmask(SIG_SETMASK, &commit_old, NULL);
+}
+
+int cli_stage_name(const char *path, char *buf, size_t cap)
+{
+    int n = snprintf(buf, cap, "%s.stage-%ld", path, (long)getpid());
+    return n < 0 || (size_t)n >= cap ? -1 : 0;
+}
+
+int cli_stage_commit(const char *stage, const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode))
+        (void)chmod(stage, st.st_mode & 07777);
+    if (rename(stage, path) != 0) {
+        remove(stage);
+        return -1;
+    }
+    return 0;
+}
+
+void cli_print_text(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '\\')
+            fputs("\\\\", f);
+        else if (ch == '\n')
+            fputs("\\n", f);
+        else if (ch == '\r')
+            fputs("\\r", f);
+        else if (ch == '\t')
+            fputs("\\t", f);
+        else if (ch < 0x20 || ch == 0x7f)
+            fprintf(f, "\\x%02x", ch);
+        else if (ch == 0xc2 && (unsigned char)s[1] >= 0x80 && (unsigned char)s[1] <= 0x9f)
+            fprintf(f, "\\u%04x", (unsigned char)*++s); /* C1 controls, U+0080..U+009F */
+        else
+            fputc(ch, f);
+    }
+}
 
 static void json_string(FILE *f, const char *s)
 {

@@ -296,25 +296,60 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (want_vdi) {
         vdi_error fe;
         vdi_result fr;
-        fr = vdi_image_set_meta(res.vdi, "source", input);
+        char stage[4096];
+        int staged;
+        /* Opacity code 0 changes no pixel from any view (vdi.h). */
+        uint64_t dropped = 0, p;
+        fr = vdi_image_drop_transparent(res.vdi, &dropped);
+        if (fr == VDI_OK && dropped) {
+            res.nonempty_lists = 0;
+            for (p = 0; p < (uint64_t)hdr.width * hdr.height; p++)
+                res.nonempty_lists += res.vdi->offsets[p + 1] > res.vdi->offsets[p];
+        }
+        if (fr == VDI_OK)
+            fr = vdi_image_set_meta(res.vdi, "source", input);
         if (fr != VDI_OK) {
             cli_error(CLI_FAIL, cmd, "%s: %s", out, vdi_result_string(fr));
             goto done;
         }
         if (eb.given && encode_brick_meta(res.vdi, &brick, vol, &ro, res.gamma, cmd, out) != CLI_OK)
             goto done;
+        /* Both outputs or neither (cli.h): the .vdi goes to a staged name
+         * first when there is a PNG to write too (not when it is stdout). */
+        staged = image && strcmp(out, "-") != 0;
+        if (staged && cli_stage_name(out, stage, sizeof stage) != 0) {
+            cli_error(CLI_FAIL, cmd, "%s: path too long", out);
+            goto done;
+        }
+        cli_commit_begin();
         t0 = cli_now_ms();
-        fr = cli_vdi_write(res.vdi, out, &bytes, &fe);
+        fr = cli_vdi_write(res.vdi, staged ? stage : out, &bytes, &fe);
         write_ms = cli_now_ms() - t0;
         if (fr != VDI_OK) {
+            cli_commit_end();
             cli_error(CLI_FAIL, cmd, "%s: %s%s%s", out, fe.rule[0] ? fe.rule : "",
                       fe.rule[0] ? " " : "", fe.message[0] ? fe.message : vdi_result_string(fr));
             goto done;
         }
-        if (image && write_png(cmd, image, res.rgba, hdr.width, hdr.height, bg) != CLI_OK)
+        if (image && write_png(cmd, image, res.rgba, hdr.width, hdr.height, bg) != CLI_OK) {
+            if (staged)
+                remove(stage);
+            cli_commit_end();
             goto done;
-    } else if (write_png(cmd, out, res.rgba, hdr.width, hdr.height, bg) != CLI_OK) {
-        goto done;
+        }
+        if (staged && cli_stage_commit(stage, out) != 0) {
+            cli_commit_end();
+            cli_error(CLI_FAIL, cmd, "%s: cannot rename %s into place", out, stage);
+            goto done;
+        }
+        cli_commit_end();
+    } else {
+        int wr;
+        cli_commit_begin();
+        wr = write_png(cmd, out, res.rgba, hdr.width, hdr.height, bg);
+        cli_commit_end();
+        if (wr != CLI_OK)
+            goto done;
     }
 
     {

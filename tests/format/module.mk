@@ -9,7 +9,11 @@ $(TBIN)/test_api: $(OBJ)/tests/format/test_api.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 
-UNIT_TESTS += $(TBIN)/test_roundtrip $(TBIN)/test_api
+$(TBIN)/test_hostile: $(OBJ)/tests/format/test_hostile.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_roundtrip $(TBIN)/test_api $(TBIN)/test_hostile
 
 # The conformance generator (spec/conformance/gen.c) uses the library's
 # internal unchecked writer to make files that break semantic rules.
@@ -27,7 +31,13 @@ UNIT_TESTS += $(TBIN)/test_conformance
 
 test-unit: $(TBIN)/conformance_gen
 UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh \
-              tests/format/conformance_py.sh
+              tests/format/conformance_py.sh tests/format/cli_hostile.sh
+
+# cli_hostile.sh kills a write at its rename through this LD_PRELOAD shim.
+$(TBIN)/kill_at_rename.so: tests/format/kill_at_rename.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -shared -o $@ $< -ldl
+test-unit: $(TBIN)/kill_at_rename.so
 
 # Not a test: the measurements quoted in spec/rationale.md.
 $(TBIN)/bench_format: $(OBJ)/tests/format/bench_format.o $(FORMAT_LIB)
