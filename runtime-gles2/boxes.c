@@ -11,6 +11,7 @@
  * the usual box (its silhouette hexagon). */
 #include "internal.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -29,6 +30,12 @@ int vdi__make_box_program(vdi_gles2 *r, box_program *bp, vdi__shader_id fs,
     bp->u_grid = r->gl.GetUniformLocation(bp->prog, "u_grid");
     bp->u_near = r->gl.GetUniformLocation(bp->prog, "u_near");
     bp->u_far = r->gl.GetUniformLocation(bp->prog, "u_far");
+    bp->u_vp = r->gl.GetUniformLocation(bp->prog, "u_vp");
+    bp->u_cx = r->gl.GetUniformLocation(bp->prog, "u_cx");
+    bp->u_cy = r->gl.GetUniformLocation(bp->prog, "u_cy");
+    bp->u_ex = r->gl.GetUniformLocation(bp->prog, "u_ex");
+    bp->u_ey = r->gl.GetUniformLocation(bp->prog, "u_ey");
+    bp->u_push = r->gl.GetUniformLocation(bp->prog, "u_push");
     return 1;
 }
 
@@ -205,6 +212,21 @@ void vdi__bind_box_program(vdi_gles2 *r, const box_program *bp)
         r->gl.Uniform1f(bp->u_near, r->u_near);
     if (bp->u_far >= 0)
         r->gl.Uniform1f(bp->u_far, r->u_far);
+    if (bp->u_vp >= 0) {
+        /* window -> NDC of the viewport drawn into (the target's, or the
+         * caller's): box.frag finds its pixel centre from gl_FragCoord */
+        double x = r->acc_fbo ? 0.0 : (double)r->vx, y = r->acc_fbo ? 0.0 : (double)r->vy;
+        double w = r->acc_fbo ? (double)r->acc_w : (double)r->vw;
+        double h = r->acc_fbo ? (double)r->acc_h : (double)r->vh;
+        r->gl.Uniform4f(bp->u_vp, (GLfloat)(2.0 / w), (GLfloat)(2.0 / h),
+                        (GLfloat)(-1.0 - 2.0 * x / w), (GLfloat)(-1.0 - 2.0 * y / h));
+        r->gl.Uniform4f(bp->u_cx, r->u_cx[0], r->u_cx[1], r->u_cx[2], r->u_cx[3]);
+        r->gl.Uniform4f(bp->u_cy, r->u_cy[0], r->u_cy[1], r->u_cy[2], r->u_cy[3]);
+        r->gl.Uniform3f(bp->u_ex, r->u_ex[0], r->u_ex[1], r->u_ex[2]);
+        r->gl.Uniform3f(bp->u_ey, r->u_ey[0], r->u_ey[1], r->u_ey[2]);
+    }
+    if (bp->u_push >= 0)
+        r->gl.Uniform1f(bp->u_push, (GLfloat)ldexp(1.0, 1 - (int)r->subpixel_bits));
 }
 
 static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)

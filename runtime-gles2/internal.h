@@ -22,6 +22,8 @@ enum { ATTR_PIX = 0, ATTR_DEPTH = 1, ATTR_COL = 2 };
 typedef struct box_program {
     GLuint prog;
     GLint u_clip, u_eye, u_geye, u_k, u_grid, u_near, u_far;
+    GLint u_vp, u_cx, u_cy, u_ex, u_ey;   /* box.frag's move onto the pixel's ray */
+    GLint u_push;                         /* box.vert's push of the corners, pixels */
 } box_program;
 
 typedef struct walk_program {
@@ -58,6 +60,7 @@ struct vdi_gles2 {
     uint32_t scale;                /* draw at 1 / scale of the viewport (set_scale) */
     int target_half;               /* the offscreen target is RGBA16F */
     GLint max_tex, max_viewport[2];
+    GLint subpixel_bits;           /* GL_SUBPIXEL_BITS, clamped to 4..16 */
     uint32_t stride, block_boxes;
 
     /* The path of this context: boxes (one per supersegment) or the walk. */
@@ -91,6 +94,7 @@ struct vdi_gles2 {
     int32_t vx, vy;
     uint32_t vw, vh;
     GLfloat u_clip[16], u_eye[16], u_geye[16], u_k[4], u_grid[4], u_near, u_far;
+    GLfloat u_cx[4], u_cy[4], u_ex[3], u_ey[3];
     GLfloat u_ndceye[16], u_eyeq[16], u_tfar;
 
     vdi_gles2_stats st;

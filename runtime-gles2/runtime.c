@@ -527,6 +527,21 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
     }
     vdi_mat4_mul(pz, m, pv);
     to_float16(pv, r->u_clip);
+    {
+        /* box.frag: Q and the new eye-space position per unit of clip x
+         * and y at fixed clip z and w (columns 0 and 1 of the inverses) */
+        double inv[16], zinv[16];
+        if (!vdi_mat4_invert(pv, inv) || !vdi_mat4_invert(pz, zinv))
+            return VDI_GLES2_ERR_ARG;
+        for (i = 0; i < 4; i++) {
+            r->u_cx[i] = (GLfloat)inv[i];
+            r->u_cy[i] = (GLfloat)inv[4 + i];
+        }
+        for (i = 0; i < 3; i++) {
+            r->u_ex[i] = (GLfloat)zinv[i];
+            r->u_ey[i] = (GLfloat)zinv[4 + i];
+        }
+    }
     to_float16(qeye, r->u_geye);
     /* The new eye in Q: a point (perspective) or, for an orthographic
      * camera, the direction towards the viewer (row 2 of the view). */

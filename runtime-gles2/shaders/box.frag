@@ -38,10 +38,55 @@ varying vec4 v_col;
 varying vec4 v_aux;
 varying vec3 v_pe;
 uniform float u_far;     // far / near (perspective), far - near (orthographic)
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+// (highp only: a uniform shared with box.vert must have its precision, and
+// a mediump gl_FragCoord cannot place a pixel centre to 1/32 pixel)
+varying vec4 v_clip;
+varying float v_y1, v_front, v_back, v_ilbox;
+uniform vec4 u_grid;     // as in box.vert
+uniform vec4 u_vp;       // window -> NDC: x = gl_FragCoord.x u_vp.x + u_vp.z, y likewise
+uniform vec4 u_cx, u_cy; // Q per unit of clip x, y at fixed clip z and w
+uniform vec3 u_ex, u_ey; // new eye-space position per unit of clip x, y
+#endif
 
 
 void main()
 {
+    // The rasterizer interpolates the varyings with the barycentrics of its
+    // snapped corners (GLES2 3.5.1: GL_SUBPIXEL_BITS, as few as 4), so
+    // they are those of a point P' up to 2^-(bits+1) pixel off this
+    // fragment's pixel centre, and P' + u V' is another ray than the
+    // pixel's: near a box's edge the slab test then decides for a ray the
+    // reference does not cast (SwiftShader: 4 bits, whole layers wrong in
+    // isolated pixels). P is moved onto the pixel's ray at the same clip w
+    // (gl_FragCoord: the pixel centre): every varying below is linear in Q,
+    // so each changes by its gradient times the move (docs/runtime-gles2.md).
+    vec3 plo0 = v_plo, phi0 = v_phi, pe = v_pe;
+    float az = v_aux.z;
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+    {
+        vec2 dc = (gl_FragCoord.xy * u_vp.xy + u_vp.zw) * v_clip.z - v_clip.xy;
+        vec4 dq = u_cx * dc.x + u_cy * dc.y;
+        float x0 = v_clip.w, y0 = v_y1 - u_grid.y;
+  #ifdef GEN_ORTHO
+        float dw = dq.w;
+        vec2 kxy = u_grid.xy;
+  #else
+        float dw = dq.z;
+        vec2 kxy = u_grid.xy * v_back;
+  #endif
+        vec3 kinv = 1.0 / vec3(kxy, max(v_back - v_front, u_grid.w));
+        vec3 dlo = vec3(dq.x - x0 * dw, dq.y - y0 * dw, dq.z - v_front * dq.w) * kinv;
+        plo0 += dlo;
+        phi0 += vec3(u_grid.x * dw, u_grid.y * dw, (v_back - v_front) * dq.w) * kinv - dlo;
+        vec3 de = u_ex * dc.x + u_ey * dc.y;
+  #ifdef NEW_ORTHO
+        az -= de.z;
+  #else
+        pe += de * v_ilbox;
+  #endif
+    }
+#endif
     // In u' = u lv (box.vert): g(V) / lv is v_k - v_p / lv (perspective)
     // or v_k (orthographic: V is a direction).
     // The near plane bounds u from above, the far plane from below: the
@@ -50,13 +95,13 @@ void main()
 #ifdef NEW_ORTHO
     vec3 vlo = v_klo;
     vec3 vhi = v_khi;
-    float umax = min(v_aux.z * v_aux.w, VDI_BIG);
-    float umin = max((v_aux.z - u_far) * v_aux.w, -VDI_BIG);
+    float umax = min(az * v_aux.w, VDI_BIG);
+    float umin = max((az - u_far) * v_aux.w, -VDI_BIG);
 #else
-    vec3 vlo = v_klo - v_plo * v_aux.y;
-    vec3 vhi = v_khi - v_phi * v_aux.y;
-    float umax = min((1.0 - v_aux.z / max(-v_pe.z, VDI_EPS)) * v_aux.w, VDI_BIG);
-    float umin = max((1.0 - min(v_aux.z * u_far / max(-v_pe.z, VDI_EPS), VDI_BIG)) * v_aux.w,
+    vec3 vlo = v_klo - plo0 * v_aux.y;
+    vec3 vhi = v_khi - phi0 * v_aux.y;
+    float umax = min((1.0 - az / max(-pe.z, VDI_EPS)) * v_aux.w, VDI_BIG);
+    float umin = max((1.0 - min(az * u_far / max(-pe.z, VDI_EPS), VDI_BIG)) * v_aux.w,
                      -VDI_BIG);
 #endif
     // Slab test of the exact box: g(u) = g(P) + u g(V) >= 0 holds for
@@ -73,11 +118,11 @@ void main()
     // x0, y1 (a pixel owns its left and top line) and the front are
     // closed, inside; x1, y0 and the back are open, outside. Such a
     // constraint becomes g(V) = 0 with g(P) = +-1: no bound, or empty.
-    vec3 clo = vec3(1.0, 0.0, 1.0);   // which of v_plo are closed
-    vec3 slo = (1.0 - step(VDI_PAR, abs(vlo))) * (1.0 - step(VDI_TOL, abs(v_plo)));
-    vec3 shi = (1.0 - step(VDI_PAR, abs(vhi))) * (1.0 - step(VDI_TOL, abs(v_phi)));
-    vec3 plo = (1.0 - slo) * v_plo + slo * (2.0 * clo - 1.0);
-    vec3 phi = (1.0 - shi) * v_phi + shi * (1.0 - 2.0 * clo);
+    vec3 clo = vec3(1.0, 0.0, 1.0);   // which of plo0 are closed
+    vec3 slo = (1.0 - step(VDI_PAR, abs(vlo))) * (1.0 - step(VDI_TOL, abs(plo0)));
+    vec3 shi = (1.0 - step(VDI_PAR, abs(vhi))) * (1.0 - step(VDI_TOL, abs(phi0)));
+    vec3 plo = (1.0 - slo) * plo0 + slo * (2.0 * clo - 1.0);
+    vec3 phi = (1.0 - shi) * phi0 + shi * (1.0 - 2.0 * clo);
     vlo *= 1.0 - slo;
     vhi *= 1.0 - shi;
     vec3 rlo = plo / max(abs(vlo), VDI_EPS);
@@ -97,7 +142,7 @@ void main()
 #ifdef NEW_ORTHO
     float lmu = min(max(uhi - ulo, 0.0), 2048.0);
 #else
-    float lmu = min(max(uhi - ulo, 0.0) * length(v_pe), 2048.0);
+    float lmu = min(max(uhi - ulo, 0.0) * length(pe), 2048.0);
 #endif
     // A thin or opaque box composites alpha wherever the ray crosses it
     // (a step in l, decided by the exact slab test above, not by the

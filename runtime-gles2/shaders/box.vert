@@ -20,6 +20,10 @@ uniform vec4 u_k;        // Q of the new eye (a point), or of the direction
                          // towards the viewer (orthographic new camera)
 uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
 uniform float u_near;    // near-plane depth of the new camera
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+uniform vec4 u_vp;       // window -> NDC (box.frag): u_vp.xy is NDC per pixel
+uniform float u_push;    // pixels: twice the rasterizer's snapping, 2^(1 - GL_SUBPIXEL_BITS)
+#endif
 
 // Box-local constraint values, each divided by the box's own extent so
 // that they lie in [0, 1] at the fragment (P) and are O(distance in box
@@ -31,6 +35,10 @@ varying vec4 v_aux;          // log2(1 - alpha) of a thin or opaque box (else 0)
                              // 1 / lv, near / L (ortho: depth - near), lv;
                              // lv = L / mu (ortho: 1 / mu)
 varying vec3 v_pe;           // eye-space position / L (perspective new camera)
+// The box and the corner's clip position, for box.frag's move of P onto
+// its pixel's ray (the rasterizer interpolates at snapped corners).
+varying vec4 v_clip;         // clip x, y, w of the corner; x0 of the box
+varying float v_y1, v_front, v_back, v_ilbox;  // y1, front, back; 1 / L (0: ortho)
 
 #define VDI_MARGIN (1.0 / 64.0)
 
@@ -77,6 +85,32 @@ void main()
     vec3 klo = vec3(u_k.x - x0 * wk, u_k.y - y0 * wk, u_k.z - df * u_k.w) * kinv;
     vec3 khi = vec3(x1 * wk - u_k.x, y1 * wk - u_k.y, db * u_k.w - u_k.z) * kinv;
     gl_Position = u_clip * q;
+    v_clip = vec4(gl_Position.xyw, x0);
+#ifdef GL_FRAGMENT_PRECISION_HIGH
+    // The rasterizer snaps the corners to its sub-pixel grid (up to half a
+    // step, 1/32 pixel at the 4 bits ES 2.0 allows), which can uncover a
+    // pixel centre that the dilated box covers by less: the corner is
+    // pushed away from the box's centre by u_push pixels in the window.
+    // The varyings stay those of q: box.frag finds P on its pixel's ray
+    // from v_clip, wherever the rasterizer put the fragment.
+    {
+        float xmc = 0.5 * (x0 + x1), ymc = 0.5 * (y0 + y1), dmc = 0.5 * (df + db);
+  #ifdef GEN_ORTHO
+        vec4 cm = u_clip * vec4(xmc, ymc, dmc, 1.0);
+  #else
+        vec4 cm = u_clip * vec4(xmc * dmc, ymc * dmc, dmc, 1.0);
+  #endif
+        if (cm.w > 0.0 && gl_Position.w > 0.0) {
+            vec2 dpx = (gl_Position.xy / gl_Position.w - cm.xy / cm.w) / u_vp.xy;
+            float len = length(dpx);
+            if (len > 0.0)
+                gl_Position.xy += dpx * (u_push / len) * u_vp.xy * gl_Position.w;
+        }
+    }
+#endif
+    v_y1 = y1;
+    v_front = df;
+    v_back = db;
     vec3 pe = (u_eye * q).xyz;
     // Eq. 6: mu = length of the generating pixel-centre ray between the
     // front and back planes = (back - front) / cos(theta).
@@ -87,6 +121,7 @@ void main()
 #ifdef NEW_ORTHO
     // V is the unit direction towards the viewer: l = u (world units).
     v_pe = vec3(0.0);
+    v_ilbox = 0.0;
     float lv = 1.0 / mu;
     float az = -pe.z - u_near;   // distance to the near plane (linear in world)
 #else
@@ -102,6 +137,7 @@ void main()
   #endif
     float lbox = max(length((u_eye * qc).xyz), 1.0e-30);
     v_pe = pe / lbox;
+    v_ilbox = 1.0 / lbox;
     float lv = lbox / mu;
     float az = u_near / lbox;
 #endif
