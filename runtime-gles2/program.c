@@ -99,12 +99,17 @@ vdi_gles2_result vdi__probe(vdi_gles2 *r)
         r->half = 0;
     r->gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &r->max_tex);
     r->gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, r->max_viewport);
-    /* the box path pushes its corners out by twice the rasterizer's
+    /* the box path pushes its corners out by 16 times the rasterizer's
      * snapping (box.vert); ES 2.0 promises 4 bits at least */
     r->subpixel_bits = 4;
     r->gl.GetIntegerv(GL_SUBPIXEL_BITS, &r->subpixel_bits);
     if (r->subpixel_bits < 4 || r->subpixel_bits > 16)
         r->subpixel_bits = 4;
+    if (r->defs.snap) {   /* tests: the snapping box.vert does itself */
+        r->subpixel_bits = 0;
+        while ((1u << r->subpixel_bits) < r->defs.snap)
+            r->subpixel_bits++;
+    }
     r->gl.GetShaderPrecisionFormat(GL_FRAGMENT_SHADER, GL_HIGH_FLOAT, range, &prec);
     r->highp = prec > 0;
     r->block_boxes = r->block_opt && r->block_opt < VDI__MAX_BLOCK_BOXES

@@ -263,6 +263,11 @@ static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt
     }
     r->direct_opt = opt ? opt->direct : 0;
     r->block_opt = opt ? opt->batch_boxes : 0;
+    if (opt && opt->snap_bits) {
+        if (opt->snap_bits < 4 || opt->snap_bits > 16)
+            return VDI_GLES2_ERR_ARG;
+        r->defs.snap = 1u << opt->snap_bits;
+    }
     if (!vdi__gl_load(&r->gl, opt ? opt->get_proc_address : NULL,
                       opt ? opt->get_proc_user : NULL))
         return VDI_GLES2_ERR_UNSUPPORTED;

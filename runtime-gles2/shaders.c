@@ -39,6 +39,10 @@ size_t vdi__shader_strings(vdi__shader_id id, unsigned variant,
                  defs->tile, defs->maxcells, defs->maxlist);
         strs[n++] = defs->text;
     }
+    if (id == VDI__SH_BOX_VERT && defs && defs->snap) {
+        snprintf(defs->text, sizeof defs->text, "#define VDI_SNAP %u.0\n", defs->snap);
+        strs[n++] = defs->text;
+    }
     for (i = 0; src[i] && n < VDI__SH_MAX_STRINGS; i++)
         strs[n++] = src[i];
     return n;

@@ -19,6 +19,8 @@ typedef struct vdi__shader_defs {
     unsigned maxcells;   /* VDI_MAXCELLS: the most columns a ray crosses */
     unsigned maxlist;    /* VDI_MAXLIST: the longest list */
     char text[128];      /* filled by vdi__shader_strings */
+    unsigned snap;       /* box.vert: VDI_SNAP, sub-pixel steps per pixel to snap
+                          * the corners to (tests: vdi_gles2_options.snap_bits); 0: none */
 } vdi__shader_defs;
 
 typedef enum vdi__shader_id {

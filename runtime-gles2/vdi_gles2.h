@@ -111,6 +111,12 @@ typedef struct vdi_gles2_options {
     int path;
     /* Lists per tile side of the walk's depth index (1..64). Default 0: 8. */
     uint32_t tile;
+    /* Tests: 4..16 makes the box path snap its corners to 1 / 2^snap_bits
+     * pixel in the vertex shader, as a rasterizer with that many sub-pixel
+     * bits does (ES 2.0 allows 4, SwiftShader has 4, Mesa 8), and treat
+     * GL_SUBPIXEL_BITS as that (needs highp fragment floats). Default 0:
+     * the context's own rasterizer. */
+    uint32_t snap_bits;
 } vdi_gles2_options;
 
 enum {

@@ -22,7 +22,7 @@ uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
 uniform float u_near;    // near-plane depth of the new camera
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 uniform vec4 u_vp;       // window -> NDC (box.frag): u_vp.xy is NDC per pixel
-uniform float u_push;    // pixels: twice the rasterizer's snapping, 2^(1 - GL_SUBPIXEL_BITS)
+uniform float u_push;    // pixels: 2^(3 - GL_SUBPIXEL_BITS), 16 times the snapping
 #endif
 
 // Box-local constraint values, each divided by the box's own extent so
@@ -90,7 +90,11 @@ void main()
     // The rasterizer snaps the corners to its sub-pixel grid (up to half a
     // step, 1/32 pixel at the 4 bits ES 2.0 allows), which can uncover a
     // pixel centre that the dilated box covers by less: the corner is
-    // pushed away from the box's centre by u_push pixels in the window.
+    // pushed away from the box's centre by u_push pixels in the window
+    // (an edge then moves out by u_push times the cosine between its
+    // normal and the push: 16 times the snapping leaves a margin down to
+    // cosines of 1/16; twice the snapping left 3 pixels of 4 golden VDI
+    // poses wrong, docs/runtime-gles2.md).
     // The varyings stay those of q: box.frag finds P on its pixel's ray
     // from v_clip, wherever the rasterizer put the fragment.
     {
@@ -107,6 +111,16 @@ void main()
                 gl_Position.xy += dpx * (u_push / len) * u_vp.xy * gl_Position.w;
         }
     }
+  #ifdef VDI_SNAP
+    // Tests (vdi_gles2_options.snap_bits): the corner on the grid of
+    // 1 / VDI_SNAP pixel, where a rasterizer with that many sub-pixel
+    // steps would put it (Mesa's finer grid then leaves it there).
+    if (gl_Position.w > 0.0) {
+        vec2 win = (gl_Position.xy / gl_Position.w - u_vp.zw) / u_vp.xy;
+        win = floor(win * VDI_SNAP + 0.5) / VDI_SNAP;
+        gl_Position.xy = (win * u_vp.xy + u_vp.zw) * gl_Position.w;
+    }
+  #endif
 #endif
     v_y1 = y1;
     v_front = df;

@@ -245,6 +245,8 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
                  : strcmp(env, "walk") == 0 ? VDI_GLES2_PATH_WALK : -1;
     if ((env = getenv("VDI_GLES2_TILE")) != NULL)
         opt.tile = (uint32_t)strtoul(env, NULL, 10);
+    if ((env = getenv("VDI_GLES2_SNAP")) != NULL)
+        opt.snap_bits = (uint32_t)strtoul(env, NULL, 10);
     memset(&e, 0, sizeof e);
     gr = vdi_gles2_create_from_memory(data, size, NULL, &opt, &c->r, &e);
     if (gr != VDI_GLES2_OK) {

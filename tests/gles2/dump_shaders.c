@@ -1,6 +1,7 @@
 /* dump_shaders.c — writes every shader variant of runtime-gles2, exactly
  * the strings glShaderSource receives (shaders.c), as OUTDIR/NAME.VARIANT
- * .vert|.frag, for glslangValidator (test_gles2_shaders.sh). */
+ * .vert|.frag, for glslangValidator (test_gles2_shaders.sh); box.vert's
+ * variants 16-31 are 0-15 with the tests' VDI_SNAP define. */
 #include "shaders.h"
 
 #include <stdio.h>
@@ -17,11 +18,15 @@ int main(int argc, char **argv)
     for (id = 0; id < VDI__SH_COUNT; id++) {
         /* every combination of the variant defines for every shader; the
          * walk shaders with 8 x 8 tiles, rays of up to 1026 columns and lists of up to 65 */
-        for (v = 0; v < VDI__SH_VARIANTS; v++) {
+        /* box.vert also with the tests' snapping (VDI_SNAP, files 16-31) */
+        unsigned nv = VDI__SH_VARIANTS * (id == VDI__SH_BOX_VERT ? 2u : 1u);
+        for (v = 0; v < nv; v++) {
             const char *strs[VDI__SH_MAX_STRINGS];
             const char *name = vdi__shader_name((vdi__shader_id)id);
-            vdi__shader_defs defs = { 8u, 1026u, 65u, { 0 } };
-            size_t n = vdi__shader_strings((vdi__shader_id)id, v, &defs, strs), i;
+            vdi__shader_defs defs = { 8u, 1026u, 65u, { 0 }, 0u };
+            size_t n, i;
+            defs.snap = v >= VDI__SH_VARIANTS ? 16u : 0u;
+            n = vdi__shader_strings((vdi__shader_id)id, v % VDI__SH_VARIANTS, &defs, strs);
             char path[512], base[64];
             const char *dot = strrchr(name, '.');
             FILE *f;

@@ -39,6 +39,7 @@ typedef struct config {
     int grey;               /* also on the synthetic grey VDI */
     int genview;            /* 1: the generating view against the raycast, RGBA16F bound;
                              * 2: with the RGBA8 bound */
+    const char *snap;       /* VDI_GLES2_SNAP (sub-pixel bits to emulate), NULL: none */
 } config;
 
 static float *cpu_images(const vdi_image *img, uint32_t w, uint32_t h, int poses)
@@ -106,6 +107,10 @@ static void use_config(const config *c)
         setenv("VDI_GLES2_TILE", c->tile, 1);
     else
         unsetenv("VDI_GLES2_TILE");
+    if (c->snap)
+        setenv("VDI_GLES2_SNAP", c->snap, 1);
+    else
+        unsetenv("VDI_GLES2_SNAP");
 }
 
 /* Returns 0 when the backend cannot run here (skip), 1 otherwise. */

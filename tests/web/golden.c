@@ -234,6 +234,7 @@ static void shader_variants(void)
                 defs[id].tile = sets[s][0];
                 defs[id].maxcells = sets[s][1];
                 defs[id].maxlist = sets[s][2];
+                defs[id].snap = 0;
                 sh[id] = compile((vdi__shader_id)id, v, &defs[id]);
                 compiles++;
             }
@@ -252,12 +253,12 @@ static void shader_variants(void)
 int main(void)
 {
     static const config all[] = {
-        { &render_backend_webgl, NULL, "webgl walk RGBA16F", 0, "walk", NULL, 1, 1 },
+        { &render_backend_webgl, NULL, "webgl walk RGBA16F", 0, "walk", NULL, 1, 1, NULL },
         { &render_backend_webgl, "GL_EXT_color_buffer_half_float", "webgl walk RGBA8", 1, "walk",
-          NULL, 1, 2 },
-        { &render_backend_webgl, NULL, "webgl boxes 32-bit RGBA16F", 0, "boxes", NULL, 1, 1 },
+          NULL, 1, 2, NULL },
+        { &render_backend_webgl, NULL, "webgl boxes 32-bit RGBA16F", 0, "boxes", NULL, 1, 1, NULL },
         { &render_backend_webgl, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
-          "webgl boxes 16-bit RGBA8", 1, "boxes", NULL, 1, 0 },
+          "webgl boxes 16-bit RGBA8", 1, "boxes", NULL, 1, 0, NULL },
     };
     config use[sizeof all / sizeof all[0]];
     EMSCRIPTEN_WEBGL_CONTEXT_HANDLE gl;
