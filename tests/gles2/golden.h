@@ -142,7 +142,8 @@ static int run_config(const config *c, const char *vdi_name, const unsigned char
             continue;
         }
         p = psnr(img, ref + (size_t)i * w * h * 4 * SCENE_REFS, (size_t)w * h, &mx, &nan);
-        CHECK(p >= (c->rgba8 ? MIN_PSNR_RGBA8 : MIN_PSNR) && !nan, "%s %s pose %d (%s): PSNR %.2f dB, max %.1f/255%s",
+        CHECK(p >= (c->rgba8 ? MIN_PSNR_RGBA8 : MIN_PSNR) && !nan,
+              "%s %s pose %d (%s): PSNR %.2f dB, max %.1f/255%s",
               c->name, vdi_name, i, pose, p, mx, nan ? ", NaN" : "");
         worst = fmin(worst, p);
         worst_max = fmax(worst_max, mx);

@@ -31,7 +31,8 @@ int main(int argc, char **argv)
         { &render_backend_gles2, NULL, "gles2 boxes 32-bit RGBA16F", 0, "boxes", NULL, 1, 1, NULL },
         { &render_backend_gles2, "GL_OES_element_index_uint GL_EXT_color_buffer_half_float",
           "gles2 boxes 16-bit RGBA8", 1, "boxes", NULL, 1, 0, NULL },
-        { &render_backend_osmesa, NULL, "osmesa boxes 32-bit RGBA16F", 0, "boxes", NULL, 0, 0, NULL },
+        { &render_backend_osmesa, NULL, "osmesa boxes 32-bit RGBA16F", 0, "boxes", NULL, 0, 0,
+          NULL },
         /* the boxes on a rasterizer with 4 sub-pixel bits (ES 2.0's least,
          * SwiftShader's), emulated by snapping the corners in box.vert */
         { &render_backend_gles2, NULL, "gles2 boxes snap 4 RGBA16F", 0, "boxes", NULL, 1, 0, "4" },
