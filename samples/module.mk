@@ -104,7 +104,8 @@ $(BIN)/vdi-headless: $(OBJ)/samples/headless/headless.o $(GLES2_LIB) $(FORMAT_LI
 
 # vdi-viewer and vdi-kiosk: GLFW (GLES2 API, EGL context creation); the
 # camera (orbit.c) and the file-in-runtime code (scene.c) are shared.
-SAMPLES_SCENE_OBJ := $(OBJ)/samples/viewer/scene.o $(OBJ)/samples/viewer/orbit.o
+SAMPLES_SCENE_OBJ := $(OBJ)/samples/viewer/scene.o $(OBJ)/samples/viewer/screenshot.o \
+                     $(OBJ)/samples/viewer/orbit.o
 SAMPLES_SCENE_LIBS := $(GLES2_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
 SAMPLES_SCENE_LDLIBS = $(SAMPLES_GLFW_LDLIBS) $(GLES2_LDLIBS) $(IMAGE_LDLIBS) $(FORMAT_LDLIBS)
 

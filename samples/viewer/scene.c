@@ -6,7 +6,6 @@
 #include <time.h>
 
 #include "scene.h"
-#include "vdi_image.h"
 
 /* A .vdi larger than this is refused before it is read: the runtime's own
  * limits (vdi_limits) apply to what is inside, this bounds the read. */
@@ -43,44 +42,35 @@ static unsigned char *read_file(const char *path, size_t *size, const char **why
     return data;
 }
 
-int scene_load(scene *s, const char *path, vdi_gles2_get_proc_fn get_proc,
-               void *get_proc_user, char *err, size_t errlen)
+int scene_load_memory(scene *s, const char *name, const void *data, size_t size,
+                      const vdi_gles2_options *opt, char *err, size_t errlen)
 {
-    vdi_gles2_options opt;
     vdi_gles2_stats st;
     vdi_reader *rd;
     vdi_error e;
     vdi_gles2_result gr;
     vdi_result vr;
-    const char *why;
-    size_t size = 0;
-    unsigned char *data;
     double t0 = now_ms();
 
     memset(s, 0, sizeof *s);
-    if (!(data = read_file(path, &size, &why))) {
-        snprintf(err, errlen, "%s: %s", path, why);
-        return -1;
-    }
     memset(&e, 0, sizeof e);
     if ((vr = vdi_reader_open(data, size, NULL, &rd, &e)) != VDI_OK) {
-        snprintf(err, errlen, "%s: %s%s%s", path, e.rule[0] ? e.rule : "",
+        snprintf(err, errlen, "%s: %s%s%s", name, e.rule[0] ? e.rule : "",
                  e.rule[0] ? " " : "", e.message[0] ? e.message : vdi_result_string(vr));
-        free(data);
         return -1;
     }
     s->h = *vdi_reader_header(rd);
     vdi_reader_close(rd);
 
-    memset(&opt, 0, sizeof opt);
-    opt.get_proc_address = get_proc;
-    opt.get_proc_user = get_proc_user;
-    gr = vdi_gles2_create_from_memory(data, size, NULL, &opt, &s->r, &e);
-    free(data);
+    gr = vdi_gles2_create_from_memory(data, size, NULL, opt, &s->r, &e);
     if (gr != VDI_GLES2_OK) {
-        snprintf(err, errlen, "%s: %s", path,
-                 gr == VDI_GLES2_ERR_FORMAT && e.message[0] ? e.message
-                                                            : vdi_gles2_result_string(gr));
+        s->result = gr;
+        if (gr == VDI_GLES2_ERR_FORMAT)
+            snprintf(err, errlen, "%s: %s%s%s", name, e.rule[0] ? e.rule : "",
+                     e.rule[0] ? " " : "",
+                     e.message[0] ? e.message : vdi_gles2_result_string(gr));
+        else
+            snprintf(err, errlen, "%s: %s", name, vdi_gles2_result_string(gr));
         s->r = NULL;
         return -1;
     }
@@ -88,6 +78,31 @@ int scene_load(scene *s, const char *path, vdi_gles2_get_proc_fn get_proc,
         s->supersegments = st.supersegments;
     s->load_ms = now_ms() - t0;
     return 0;
+}
+
+int scene_load(scene *s, const char *path, vdi_gles2_get_proc_fn get_proc,
+               void *get_proc_user, char *err, size_t errlen)
+{
+    vdi_gles2_options opt;
+    const char *why;
+    size_t size = 0;
+    unsigned char *data;
+    double t0 = now_ms();
+    int rc;
+
+    memset(s, 0, sizeof *s);
+    if (!(data = read_file(path, &size, &why))) {
+        snprintf(err, errlen, "%s: %s", path, why);
+        return -1;
+    }
+    memset(&opt, 0, sizeof opt);
+    opt.get_proc_address = get_proc;
+    opt.get_proc_user = get_proc_user;
+    rc = scene_load_memory(s, path, data, size, &opt, err, errlen);
+    free(data);
+    if (rc == 0)
+        s->load_ms = now_ms() - t0;
+    return rc;
 }
 
 int scene_draw(scene *s, const orbit_view *o, uint32_t width, uint32_t height,
@@ -118,35 +133,4 @@ void scene_free(scene *s)
     if (s->r)
         vdi_gles2_destroy(s->r);
     memset(s, 0, sizeof *s);
-}
-
-int scene_screenshot(const char *path, uint32_t width, uint32_t height, char *err,
-                     size_t errlen)
-{
-    vdi_rgb8 img = {0, 0, NULL};
-    unsigned char *rgba;
-    vdi_img_result ir;
-    uint32_t x, y;
-
-    if (vdi_rgb8_alloc(&img, width, height) != VDI_IMG_OK ||
-        !(rgba = malloc((size_t)width * height * 4))) {
-        vdi_rgb8_free(&img);
-        snprintf(err, errlen, "%s: out of memory", path);
-        return -1;
-    }
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, (GLsizei)width, (GLsizei)height, GL_RGBA, GL_UNSIGNED_BYTE, rgba);
-    /* GL's row 0 is the bottom one */
-    for (y = 0; y < height; y++)
-        for (x = 0; x < width; x++)
-            memcpy(img.pixels + ((size_t)y * width + x) * 3,
-                   rgba + ((size_t)(height - 1 - y) * width + x) * 4, 3);
-    free(rgba);
-    ir = vdi_png_write(path, &img);
-    vdi_rgb8_free(&img);
-    if (ir != VDI_IMG_OK) {
-        snprintf(err, errlen, "%s: %s", path, vdi_img_result_string(ir));
-        return -1;
-    }
-    return 0;
 }

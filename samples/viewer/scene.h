@@ -15,6 +15,7 @@ typedef struct scene {
     vdi_header h;             /* the file's header: generating camera, box */
     uint64_t supersegments;
     double load_ms;
+    vdi_gles2_result result;  /* of the renderer's creation when it failed */
 } scene;
 
 /* Reads the file, takes its header and creates the renderer (decoding tile
@@ -22,6 +23,11 @@ typedef struct scene {
  * (for a .vdi the broken spec rule); returns 0 on success. */
 int scene_load(scene *s, const char *path, vdi_gles2_get_proc_fn get_proc,
                void *get_proc_user, char *err, size_t errlen);
+
+/* The same from file bytes already in memory (not kept), with the
+ * runtime's options; `name` prefixes the error. */
+int scene_load_memory(scene *s, const char *name, const void *data, size_t size,
+                      const vdi_gles2_options *opt, char *err, size_t errlen);
 
 /* Clears the default framebuffer (width x height pixels) to black and
  * draws the scene for view o; 0 on success, else err names the reason. */

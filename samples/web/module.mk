@@ -2,7 +2,10 @@
 # OpenGL ES 2.0), built with Debian's emscripten. `make wasm-libs` compiles
 # zlib (Debian's source package: samples/web/zlib-source.sh) and
 # libvdi_format, libvdi_gles2 and libvdi_cpu, unchanged, into their own
-# build folder WASM_BUILD by the same rules as the native build.
+# build folder WASM_BUILD by the same rules as the native build. `make web`
+# links them with the page's C front (web.c, and scene.c and orbit.c of
+# samples/viewer) into WEB_DIR: index.html, viewer.js, viewer.css (plain
+# HTML/CSS/JS) and vdi.js + vdi.wasm (emscripten's loader and the code).
 EMCC ?= emcc
 EMAR ?= emar
 WASM_BUILD ?= build/wasm
@@ -23,7 +26,39 @@ $(WASM_BUILD)/lib/libz.a: $(WASM_ZLIB)/inflate.c
 	done
 	rm -f $@ && $(WASM_ENV) $(EMAR) rcs $@ $(WASM_ZLIB_SRC:%=$(WASM_BUILD)/obj/zlib/%.o)
 
-.PHONY: wasm-libs
+# The same rules, in the WebAssembly build folder.
+WASM_MAKE = $(WASM_ENV) $(MAKE) --no-print-directory BUILD=$(WASM_BUILD) OPT=-O2 \
+    CC="$(EMCC) -I$(WASM_ZLIB)" AR=$(EMAR)
+
+.PHONY: wasm-libs web
 wasm-libs: $(WASM_BUILD)/lib/libz.a
-	$(WASM_ENV) $(MAKE) --no-print-directory BUILD=$(WASM_BUILD) OPT=-O2 \
-	    CC="$(EMCC) -I$(WASM_ZLIB)" AR=$(EMAR) $(filter-out %/libz.a,$(WASM_LIBS))
+	$(WASM_MAKE) $(filter-out %/libz.a,$(WASM_LIBS))
+
+# ---- make web ---------------------------------------------------------------
+# The link runs in the sub-make above, where $(OBJ) and $(LIB) are those of
+# WASM_BUILD. Flags (emscripten 3.1.6): WASM_ASYNC_COMPILATION=0 so that
+# main has run before chromium --dump-dom reads the page (the test hook);
+# FILESYSTEM=0 (the bytes come from JS); memory grows up to 2 GiB for
+# large files; the wasm stays a file of its own (served, not file://).
+WEB_DIR ?= build/web
+WEB_OBJ = $(OBJ)/samples/web/web.o $(OBJ)/samples/viewer/scene.o $(OBJ)/samples/viewer/orbit.o
+WEB_STATIC := index.html viewer.js viewer.css
+WEB_LDFLAGS := -O2 -sENVIRONMENT=web -sWASM_ASYNC_COMPILATION=0 -sFILESYSTEM=0 \
+    -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2147483648 -sINITIAL_MEMORY=33554432 \
+    -sEXPORTED_FUNCTIONS=_main,_malloc,_free \
+    -sEXPORTED_RUNTIME_METHODS=UTF8ToString,stringToUTF8,lengthBytesUTF8
+
+$(OBJ)/samples/web/web.o: CPPFLAGS += -Isamples/viewer
+
+$(WEB_DIR)/vdi.js: $(WEB_OBJ) $(GLES2_LIB) $(FORMAT_LIB) $(LIB)/libz.a
+	@mkdir -p $(dir $@)
+	$(CC) $(WEB_LDFLAGS) -o $@ $^
+
+$(WEB_DIR)/%: samples/web/%
+	@mkdir -p $(dir $@)
+	cp $< $@
+
+web: $(WASM_BUILD)/lib/libz.a
+	$(WASM_MAKE) $(WEB_DIR)/vdi.js $(WEB_STATIC:%=$(WEB_DIR)/%)
+	@cd $(WEB_DIR) && total=$$(for f in $(WEB_STATIC) vdi.js vdi.wasm; do gzip -9c $$f; done | wc -c) && \
+	    echo "make web: $(WEB_DIR)/index.html, $$total bytes gzip -9 in all (without the .vdi)"
