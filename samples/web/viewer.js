@@ -347,7 +347,9 @@
     const pointer = window.PointerEvent && params.get('input') !== 'touch';
     if (pointer) {
       canvas.addEventListener('pointerdown', function (e) {
-        canvas.setPointerCapture && canvas.setPointerCapture(e.pointerId);
+        try {
+          canvas.setPointerCapture(e.pointerId);   /* moves outside the canvas still count */
+        } catch (err) { /* a pointer the browser does not know (synthesized) */ }
         down(e.pointerId, e.clientX, e.clientY, e.pointerType === 'mouse', e.button,
              e.timeStamp);
       });
@@ -415,6 +417,8 @@
   window.vdiViewer = {
     /* the camera (orbit.h's numbers), the divisor in effect and the frames drawn */
     state: function () {
+      if (!M)
+        return { loaded: false };
       const a = info();
       return { loaded: loaded, yaw: a[INFO.yaw], pitch: a[INFO.pitch], zoom: a[INFO.zoom],
         pan: [a[INFO.panX], a[INFO.panY]], scale: loaded ? a[INFO.scale] : 0, frames: frames,

@@ -100,3 +100,23 @@ assert u.startswith(p)
 open(sys.argv[2], "wb").write(base64.b64decode(u[len(p):]))' "$1" "$2" ||
         fail "no PNG in $1"
 }
+
+# web_site DIR FILE…: DIR holds the page (links to $WEB_DIR's files), the
+# test pages of tests/web and copies of FILE…, ready for web_serve.
+web_site() {
+    site=$1
+    shift
+    mkdir -p "$site"
+    for f in "$WEB_DIR"/* tests/web/*.html; do
+        ln -sf "$(cd "$(dirname "$f")" && pwd)/$(basename "$f")" "$site/"
+    done
+    [ $# -gt 0 ] && cp "$@" "$site/"
+    return 0
+}
+
+# web_hook GL QUERY OUT.json: the test hook index.html?QUERY&report=1 under
+# GL, its JSON in OUT.json.
+web_hook() {
+    web_dom "$1" "$WEB_URL/index.html?$2&report=1" "$WEB_TMP/dom.html"
+    web_report "$WEB_TMP/dom.html" "$3"
+}

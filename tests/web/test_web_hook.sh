@@ -1,0 +1,42 @@
+#!/bin/sh
+# The test hook of ../shared/CLI.md ("The web page") on an encoded phantom,
+# in headless chromium on ANGLE over SwiftShader and over Mesa llvmpipe:
+# every report has ok, path, frame_ms, load_ms, width, height and a PNG
+# that matches `vdi render --backend cpu` (runtime-cpu, the exact
+# reference) of the same orbit within PSNR >= 45 dB (the bound of
+# test_gles2_render and test_viewer.sh) and a worst pixel <= 8/255.
+# Configurations (GL:path): WEB_HOOK_CONFIGS. The box path on SwiftShader
+# is not among them: it has isolated 255/255 pixel errors today (issue 14
+# item 5, fixed on its own branch); add swiftshader:boxes once it passes.
+set -eu
+BUILD=${BUILD:-build}
+. tests/web/lib.sh
+web_need
+CONFIGS=${WEB_HOOK_CONFIGS:-"swiftshader:walk llvmpipe:walk llvmpipe:boxes"}
+t=$WEB_TMP
+"$VDI" encode phantom:shepp-logan:48 -o "$t/p.vdi" --size 96x80 >/dev/null || fail "vdi encode"
+"$VDI" render "$t/p.vdi" -o "$t/cpu30.png" --orbit 30 --backend cpu >/dev/null || fail "vdi render"
+"$VDI" render "$t/p.vdi" -o "$t/cpu0.png" --backend cpu >/dev/null || fail "vdi render"
+web_site "$t/site" "$t/p.vdi"
+web_serve "$t/site"
+for c in $CONFIGS; do
+    gl=${c%%:*} path=${c#*:}
+    web_hook "$gl" "vdi=p.vdi&orbit=30&path=$path" "$t/r.json"
+    [ "$(web_field "$t/r.json" ok)" = true ] || fail "$c: $(cat "$t/r.json")"
+    [ "$(web_field "$t/r.json" path)" = "$path" ] || fail "$c: path $(web_field "$t/r.json" path)"
+    [ "$(web_field "$t/r.json" width)x$(web_field "$t/r.json" height)" = 96x80 ] ||
+        fail "$c: not the file's size"
+    for k in frame_ms load_ms; do
+        at_least "$(web_field "$t/r.json" $k)" 0 || fail "$c: $k missing"
+    done
+    web_png "$t/r.json" "$t/$gl-$path.png"
+    d=$("$VDI" diff "$t/cpu30.png" "$t/$gl-$path.png" --json) || fail "$c: vdi diff: $d"
+    p=$(echo "$d" | sed -n 's/.*"psnr":\([-0-9.eE+]*\).*/\1/p')
+    m=$(echo "$d" | sed -n 's/.*"max_abs":\([0-9]*\).*/\1/p')
+    echo "$c: $p dB, worst pixel $m/255 against vdi render --backend cpu --orbit 30"
+    at_least "$p" 45 || fail "$c: $p dB against vdi render --orbit 30"
+    [ "$m" -le 8 ] || fail "$c: worst pixel $m/255 against vdi render --orbit 30"
+    # the orbit turned the camera: far from the generating view's image
+    at_least "$(psnr "$t/cpu0.png" "$t/$gl-$path.png")" 35 && fail "$c: orbit=30 shows the view of 0"
+done
+echo "test hook: $CONFIGS"
