@@ -3,44 +3,33 @@
 # chromium package): every shader variant compiled and linked by ANGLE, and
 # the golden images of test_gles2_render at its bounds on both paths and
 # both targets, on ANGLE over SwiftShader and on ANGLE over Mesa (llvmpipe
-# here). The page is built with emscripten (make web-golden) and opened as
-# file:// (one file). GOLDEN_GL=swiftshader|mesa runs one GL only.
-# Normal pass only: it builds its own wasm tree.
+# here). The page is one file (make web-golden, a prerequisite of this
+# test in make test), opened as file://. GOLDEN_GL=swiftshader|llvmpipe
+# runs one GL only; GOLDEN_QUERY (e.g. "?only=boxes&shaders=0") is passed
+# to the page. Normal pass only (the page is one build: build/wasm).
 set -eu
-if [ "${BUILD:-build}" != build ]; then
-    echo "runs in the normal pass only (it builds its own build/wasm)"
-    exit 77
-fi
-for c in chromium emcc; do
-    command -v $c >/dev/null 2>&1 || { echo "$c not installed (Debian: chromium, emscripten)"; exit 77; }
+BUILD=${BUILD:-build}
+. tests/web/lib.sh
+[ "$BUILD" = build ] || skip "runs in the normal pass only (the page is one build: build/wasm)"
+for c in chromium emcc python3; do
+    command -v $c >/dev/null 2>&1 || skip "$c not installed (Debian: chromium, emscripten, python3)"
 done
-make --no-print-directory -s web-golden >/dev/null
 page="$(pwd)/build/wasm/tests/web_golden.html"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-for gl in ${GOLDEN_GL:-swiftshader mesa}; do
+[ -f "$page" ] || fail "$page missing (make web-golden)"
+bad=0
+for gl in ${GOLDEN_GL:-swiftshader llvmpipe}; do
     case $gl in
-        swiftshader) flags="--use-angle=swiftshader --enable-unsafe-swiftshader"; want=SwiftShader ;;
-        mesa) flags="--use-gl=angle --use-angle=gl-egl --ignore-gpu-blocklist"; want="llvmpipe|softpipe|Mesa" ;;
-        *) echo "GOLDEN_GL: swiftshader or mesa"; exit 2 ;;
+        swiftshader) want=SwiftShader ;;
+        *) want="llvmpipe|softpipe|Mesa" ;;
     esac
-    rm -rf "$tmp/profile"
-    # shellcheck disable=SC2086
-    timeout 300 chromium --headless --no-sandbox --user-data-dir="$tmp/profile" $flags \
-        --virtual-time-budget=600000 --dump-dom "file://$page${GOLDEN_QUERY:-}" \
-        >"$tmp/dom" 2>"$tmp/err" || true
-    sed -n '/<pre id="report">/,/<\/pre>/p' "$tmp/dom" | sed 's/<[^>]*>//g' |
-        grep -v '^GL_EXTENSIONS' >"$tmp/report" || true
-    echo "== ANGLE on $gl"
-    cat "$tmp/report"
-    if ! grep -Eq "^GL_RENDERER .*($want)" "$tmp/report"; then
-        echo "FAIL: ANGLE on $gl did not run (renderer: $(grep '^GL_RENDERER' "$tmp/report" || echo none))"
-        tail -n 5 "$tmp/err"
-        fail=1
-    elif ! grep -qx 'golden: PASS' "$tmp/report"; then
-        fail=1
-    fi
+    web_dom "$gl" "file://$page${GOLDEN_QUERY:-}" "$WEB_TMP/dom.html"
+    web_report "$WEB_TMP/dom.html" "$WEB_TMP/report"
+    echo "== ANGLE over $gl"
+    grep -v '^GL_EXTENSIONS' "$WEB_TMP/report"
+    # the GL asked for, not a fallback
+    grep -Eq "^GL_RENDERER .*($want)" "$WEB_TMP/report" ||
+        fail "ANGLE over $gl did not run ($(grep '^GL_RENDERER' "$WEB_TMP/report" || echo no renderer))"
+    grep -qx 'golden: PASS' "$WEB_TMP/report" || bad=1
 done
-[ $fail -eq 0 ] || { echo "golden images in WebGL: FAIL"; exit 1; }
-echo "golden images in WebGL: PASS"
+[ $bad -eq 0 ] || fail "golden images or shader variants in WebGL"
+echo "golden images and shader variants in WebGL: PASS"
