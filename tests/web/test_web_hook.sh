@@ -5,14 +5,14 @@
 # that matches `vdi render --backend cpu` (runtime-cpu, the exact
 # reference) of the same orbit within PSNR >= 45 dB (the bound of
 # test_gles2_render and test_viewer.sh) and a worst pixel <= 8/255.
-# Configurations (GL:path): WEB_HOOK_CONFIGS. The box path on SwiftShader
-# is not among them: it has isolated 255/255 pixel errors today (issue 14
-# item 5, fixed on its own branch); add swiftshader:boxes once it passes.
+# Configurations (GL:path): WEB_HOOK_CONFIGS; the box path on SwiftShader
+# passes since its fix for 4 sub-pixel bits (docs/runtime-gles2.md,
+# "Sub-pixel snapping"): 69.6 dB, worst pixel 1/255.
 set -eu
 BUILD=${BUILD:-build}
 . tests/web/lib.sh
 web_need
-CONFIGS=${WEB_HOOK_CONFIGS:-"swiftshader:walk llvmpipe:walk llvmpipe:boxes"}
+CONFIGS=${WEB_HOOK_CONFIGS:-"swiftshader:walk swiftshader:boxes llvmpipe:walk llvmpipe:boxes"}
 t=$WEB_TMP
 "$VDI" encode phantom:shepp-logan:48 -o "$t/p.vdi" --size 96x80 >/dev/null || fail "vdi encode"
 "$VDI" render "$t/p.vdi" -o "$t/cpu30.png" --orbit 30 --backend cpu >/dev/null || fail "vdi render"
