@@ -52,7 +52,7 @@ static void try_read(const char *name, const uint8_t *data, size_t size, int nif
     r = nifti ? vdi_volume_read_nifti(path, &lim, &v, &err)
               : vdi_volume_read_nrrd(path, &lim, &v, &err);
     FUZZ_CHECK((r == VDI_ENC_OK) == (v != NULL));
-    FUZZ_CHECK(r == VDI_ENC_OK || (err.code == r && err.message[0] != '\0'));
+    FUZZ_CHECK(r == VDI_ENC_OK || (err.code == (int)r && err.message[0] != '\0'));
     if (v)
         check_volume(v);
     vdi_volume_destroy(v);

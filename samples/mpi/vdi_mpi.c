@@ -525,7 +525,10 @@ int main(int argc, char **argv)
     lap(PH_RAYCAST);
     /* The meta of `vdi encode --brick`, in its order, so that the merged
      * meta is the one `vdi merge` writes. */
-    if (ok && (vdi_image_set_meta(res.vdi, "source", j.input) != VDI_OK ||
+    /* As vdi encode: opacity code 0 changes no pixel from any view (vdi.h),
+     * so the partial lists leave them out before the exchange. */
+    if (ok && (vdi_image_drop_transparent(res.vdi, NULL) != VDI_OK ||
+               vdi_image_set_meta(res.vdi, "source", j.input) != VDI_OK ||
                encode_brick_meta(res.vdi, &br, vol, &j.ro, res.gamma, "mpi", j.out) != CLI_OK ||
                vdi_image_quantize(res.vdi) != VDI_OK)) {
         ok = 0;
