@@ -30,3 +30,12 @@ BENCH_FLAGS ?=
 
 bench: $(BIN)/vdi
 	$(BIN)/vdi bench --out $(BENCH_OUT) $(BENCH_FLAGS)
+
+# ---- make bench-web (issue 14 item 7): the page beside the native runtime ---
+# bench/web.sh: frame and load times and errors of both paths in headless
+# chromium (ANGLE over SwiftShader) and of `vdi render` on llvmpipe, on the
+# same VDIs; writes BENCH_OUT/web.md and web.csv. WEB_BENCH_SIZE, _VIEWS,
+# _RUNS change the plan (bench/web.sh).
+.PHONY: bench-web
+bench-web: web $(BIN)/vdi
+	BUILD=$(BUILD) sh bench/web.sh $(BENCH_OUT)

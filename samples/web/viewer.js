@@ -48,13 +48,15 @@
     return infoView;
   }
 
-  /* Into <pre id="report">, and as one console line "vdi-report {…}" for
-   * a browser run without virtual time (bench/web.sh: real clocks). */
+  /* Into <pre id="report">, and as one console line "vdi-report {…}" (no
+   * png) for a browser run without virtual time, whose clocks are real
+   * (bench/web.sh); under --virtual-time-budget the times are virtual. */
   function writeReport(obj) {
-    const json = JSON.stringify(obj);
-    reportEl.textContent = json;
+    reportEl.textContent = JSON.stringify(obj);
     reportEl.hidden = false;
-    console.log('vdi-report ' + json);
+    console.log('vdi-report ' + JSON.stringify(obj, function (k, v) {
+      return k === 'png' ? undefined : v;   /* the log line without the image */
+    }));
   }
 
   /* One sentence on the page; nothing of the file stays drawn. */
@@ -187,7 +189,9 @@
     const w = a[INFO.width], h = a[INFO.height];
     canvas.width = w;
     canvas.height = h;
-    if (M._web_draw(w, h) !== 0)
+    /* frame_ms is the second draw of the view: the first includes what
+     * the GL compiles lazily at its first draw (seconds on llvmpipe) */
+    if (M._web_draw(w, h) !== 0 || M._web_draw(w, h) !== 0)
       return fail(M.UTF8ToString(M._web_error()));
     const frameMs = info()[INFO.frameMs];
     const p = M._web_read_rgba(w, h);

@@ -40,6 +40,7 @@ static struct web {
     double info[INFO_COUNT];
     unsigned char *rgb;        /* web_read_rgb's buffer */
     size_t rgb_size;
+    double frame_ms;           /* of the last web_draw */
     int lost;                  /* the context is lost: draw nothing */
 } W;
 
@@ -53,6 +54,7 @@ static void update_info(void)
 {
     vdi_gles2_stats st;
     memset(W.info, 0, sizeof W.info);
+    W.info[INFO_FRAME_MS] = W.frame_ms;
     W.info[INFO_YAW] = W.view.yaw_deg;
     W.info[INFO_PITCH] = W.view.pitch_deg;
     W.info[INFO_ZOOM] = W.view.zoom;
@@ -217,13 +219,8 @@ EMSCRIPTEN_KEEPALIVE int web_draw(int width, int height)
         return -1;
     }
     glReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);
-    W.info[INFO_FRAME_MS] = emscripten_get_now() - t0;
+    W.frame_ms = emscripten_get_now() - t0;
     return 0;
-}
-
-EMSCRIPTEN_KEEPALIVE double web_frame_ms(void)
-{
-    return W.info[INFO_FRAME_MS];
 }
 
 /* The camera (orbit.h): the generating view turned by yaw_deg. */
