@@ -29,7 +29,7 @@ DATA=${WEB_BENCH_DATA:-../shared/data}
 web_need
 t=$WEB_TMP
 csv=$t/web.csv
-echo "vdi,view_deg,renderer,path,frame_ms,frame_ms_sd,load_ms,load_ms_sd,psnr_db,ssim,runs" >"$csv"
+echo "vdi,view_deg,renderer,path,frame_ms,frame_ms_sd,order_ms,load_ms,load_ms_sd,psnr_db,ssim,runs" >"$csv"
 
 # stats V…: "median sd" of the numbers
 stats() {
@@ -46,14 +46,14 @@ REAL_PID=
 trap '[ -n "$REAL_PID" ] && kill -KILL -"$REAL_PID" 2>/dev/null; web_cleanup' EXIT
 REAL_RUNS=0
 real_report() {
-    log=$t/real.log
     REAL_RUNS=$((REAL_RUNS + 1))
+    log=$t/real$REAL_RUNS.log   # one per run: the child opens it after we first look
     setsid chromium --headless --no-sandbox --user-data-dir="$t/real$REAL_RUNS" \
         $(web_flags swiftshader) --enable-logging=stderr --log-level=0 "$1" >/dev/null 2>"$log" &
     pid=$!
     REAL_PID=$pid
     i=0
-    while [ $i -lt 1200 ] && ! grep -q 'vdi-report' "$log"; do
+    while [ $i -lt 1200 ] && ! grep -q 'vdi-report' "$log" 2>/dev/null; do
         sleep 0.1
         i=$((i + 1))
     done
@@ -92,19 +92,21 @@ for d in "$@"; do
             done
             # shellcheck disable=SC2086
             set -- $(stats $f) $(stats $l)
-            echo "$name,$v,browser-swiftshader,$path,$1,$2,$3,$4,$(json "$t/d.json" psnr),$(json "$t/d.json" ssim),$RUNS" >>"$csv"
+            echo "$name,$v,browser-swiftshader,$path,$1,$2,0,$3,$4,$(json "$t/d.json" psnr),$(json "$t/d.json" ssim),$RUNS" >>"$csv"
             # native
-            f="" l=""
+            f="" l="" o=""
             for r in $(seq "$RUNS"); do
                 VDI_GLES2_PATH=$path "$VDI" render "$t/site/$name.vdi" --orbit "$v" --repeat 5 \
                     -o "$t/native.png" --json >"$t/n.json"
                 f="$f $(json "$t/n.json" frame_ms)" l="$l $(json "$t/n.json" load_ms)"
+                o="$o $(json "$t/n.json" order_ms)"
             done
+            o=$(stats $o | cut -d' ' -f1)
             VDI_GLES2_PATH=$path "$VDI" render "$t/site/$name.vdi" --orbit "$v" -o "$t/native.png" >/dev/null
             "$VDI" diff "$t/truth.png" "$t/native.png" --json >"$t/d.json"
             # shellcheck disable=SC2086
             set -- $(stats $f) $(stats $l)
-            echo "$name,$v,native-llvmpipe,$path,$1,$2,$3,$4,$(json "$t/d.json" psnr),$(json "$t/d.json" ssim),$RUNS" >>"$csv"
+            echo "$name,$v,native-llvmpipe,$path,$1,$2,$o,$3,$4,$(json "$t/d.json" psnr),$(json "$t/d.json" ssim),$RUNS" >>"$csv"
             tail -n 2 "$csv"
         done
     done
@@ -125,17 +127,21 @@ cp "$csv" "$OUT/web.csv"
     echo "Times: median of $RUNS runs ± their sample standard deviation. Browser frame: the view's"
     echo "second draw to a one-pixel read-back (the test hook's frame_ms, real clocks); native"
     echo "frame: \`vdi render --repeat 5\` frame_ms (median of 5 frames, 1° apart). load: the"
-    echo "page's fetch + decode + upload; native: read + decode + upload."
+    echo "page's fetch + decode + upload; native: read + decode + upload. The browser's frame"
+    echo "redraws an unchanged view, so the box path orders nothing in it; the native frames"
+    echo "move, and the box path re-orders each one (order ms, the native median, is part of"
+    echo "its frame ms: frame − order is the like-for-like draw). The walk orders nothing. The"
+    echo "native frame also reads the whole image back; the browser's reads one pixel."
     echo
     echo "Page: $page bytes gzip -9 in all (index.html, viewer.js, viewer.css, vdi.js, vdi.wasm;"
     echo "$raw bytes uncompressed), without the .vdi."
     echo
-    echo "| VDI | view | renderer | path | frame ms | load ms | PSNR dB | SSIM |"
-    echo "|---|---:|---|---|---:|---:|---:|---:|"
-    tail -n +2 "$csv" | awk -F, '{ printf "| %s | %s° | %s | %s | %s ± %s | %s ± %s | %.2f | %.4f |\n",
-        $1, $2, $3, $4, $5, $6, $7, $8, $9, $10 }'
+    echo "| VDI | view | renderer | path | frame ms | of it, order ms | load ms | PSNR dB | SSIM |"
+    echo "|---|---:|---|---|---:|---:|---:|---:|---:|"
+    tail -n +2 "$csv" | awk -F, '{ printf "| %s | %s° | %s | %s | %s ± %s | %s | %s ± %s | %.2f | %.4f |\n",
+        $1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11 }'
     echo
-    echo "The box path on SwiftShader has isolated pixels wrong by up to 255/255 (issue 14, item 5);"
-    echo "its PSNR here is that of the unfixed path."
+    echo "The box path runs with its fix for 4 sub-pixel bits (docs/runtime-gles2.md, \"Sub-pixel"
+    echo "snapping\"): SwiftShader has them through WebGL."
 } >"$OUT/web.md"
 cat "$OUT/web.md"

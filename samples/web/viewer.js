@@ -275,11 +275,12 @@
     redraw();
   }
 
+  /* t < 0: the browser cancelled the contact (never a tap) */
   function up(id, x, y, t) {
     const s = slotOf(id);
     if (!s)
       return;
-    const tap = !s.mouse && !moved && active === 1 && t - s.t0 < TAP_MS;
+    const tap = t >= 0 && !s.mouse && !moved && active === 1 && t - s.t0 < TAP_MS;
     s.id = -1;
     active--;
     if (active === 1) {
@@ -359,7 +360,7 @@
       });
       canvas.addEventListener('pointermove', function (e) { move(e.pointerId, e.clientX, e.clientY); });
       canvas.addEventListener('pointerup', function (e) { up(e.pointerId, e.clientX, e.clientY, e.timeStamp); });
-      canvas.addEventListener('pointercancel', function (e) { up(e.pointerId, e.clientX, e.clientY, -1e9); });
+      canvas.addEventListener('pointercancel', function (e) { up(e.pointerId, e.clientX, e.clientY, -1); });
     } else {
       const each = function (e, f) {
         e.preventDefault();
@@ -373,7 +374,9 @@
       }, { passive: false });
       canvas.addEventListener('touchmove', function (e) { each(e, move); }, { passive: false });
       canvas.addEventListener('touchend', function (e) { each(e, up); }, { passive: false });
-      canvas.addEventListener('touchcancel', function (e) { each(e, up); }, { passive: false });
+      canvas.addEventListener('touchcancel', function (e) {
+        each(e, function (id, x, y) { up(id, x, y, -1); });
+      }, { passive: false });
       canvas.addEventListener('mousedown', function (e) {
         down('mouse', e.clientX, e.clientY, true, e.button, e.timeStamp);
       });
@@ -381,6 +384,8 @@
       window.addEventListener('mouseup', function (e) { up('mouse', e.clientX, e.clientY, e.timeStamp); });
     }
     canvas.addEventListener('wheel', wheel, { passive: false });
+    /* web.c rebuilds the GPU objects on restore; the frame is drawn here */
+    canvas.addEventListener('webglcontextrestored', redraw);
     canvas.addEventListener('contextmenu', function (e) { e.preventDefault(); });
     window.addEventListener('keydown', key);
     window.addEventListener('resize', fitCanvas);

@@ -8,6 +8,9 @@
 #   web_report DOM OUT.json    the JSON of <pre id="report"> in a dumped DOM
 #   web_field JSON KEY         one field of that JSON (strings bare)
 #   web_png JSON OUT.png       its "png" data URL as a file
+#   web_site DIR FILE…         the page, tests/web/*.html and FILE… in DIR
+#   web_hook GL QUERY OUT.json the test hook's report for index.html?QUERY
+#   web_phantom N WxH OUT.vdi  an encoded Shepp–Logan phantom
 # Every temporary thing is under $WEB_TMP, removed (and the server killed)
 # on exit. The browser runs with a fresh profile each time.
 . tests/samples/lib.sh
@@ -119,4 +122,10 @@ web_site() {
 web_hook() {
     web_dom "$1" "$WEB_URL/index.html?$2&report=1" "$WEB_TMP/dom.html"
     web_report "$WEB_TMP/dom.html" "$3"
+}
+
+# web_phantom N WxH OUT.vdi: the Shepp–Logan phantom of N³ voxels encoded
+# at WxH with the encoder's defaults.
+web_phantom() {
+    "$VDI" encode "phantom:shepp-logan:$1" --size "$2" -o "$3" >/dev/null || fail "vdi encode"
 }

@@ -8,7 +8,7 @@ BUILD=${BUILD:-build}
 . tests/web/lib.sh
 web_need
 t=$WEB_TMP
-"$VDI" encode phantom:shepp-logan:32 -o "$t/p.vdi" --size 48x40 >/dev/null || fail "vdi encode"
+web_phantom 32 48x40 "$t/p.vdi"
 # one byte in the middle of the last chunk before the end (a tile's payload)
 n=$(wc -c <"$t/p.vdi")
 python3 -c 'import sys

@@ -11,7 +11,7 @@ BUILD=${BUILD:-build}
 . tests/web/lib.sh
 web_need
 t=$WEB_TMP
-"$VDI" encode phantom:shepp-logan:64 -o "$t/p.vdi" --size 160x160 >/dev/null || fail "vdi encode"
+web_phantom 64 160x160 "$t/p.vdi"
 web_site "$t/site" "$t/p.vdi"
 web_serve "$t/site"
 for input in pointer touch; do

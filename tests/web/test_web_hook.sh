@@ -14,7 +14,7 @@ BUILD=${BUILD:-build}
 web_need
 CONFIGS=${WEB_HOOK_CONFIGS:-"swiftshader:walk swiftshader:boxes llvmpipe:walk llvmpipe:boxes"}
 t=$WEB_TMP
-"$VDI" encode phantom:shepp-logan:48 -o "$t/p.vdi" --size 96x80 >/dev/null || fail "vdi encode"
+web_phantom 48 96x80 "$t/p.vdi"
 "$VDI" render "$t/p.vdi" -o "$t/cpu30.png" --orbit 30 --backend cpu >/dev/null || fail "vdi render"
 "$VDI" render "$t/p.vdi" -o "$t/cpu0.png" --backend cpu >/dev/null || fail "vdi render"
 web_site "$t/site" "$t/p.vdi"
