@@ -141,7 +141,7 @@ cp "$csv" "$OUT/web.csv"
     tail -n +2 "$csv" | awk -F, '{ printf "| %s | %s° | %s | %s | %s ± %s | %s | %s ± %s | %.2f | %.4f |\n",
         $1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11 }'
     echo
-    echo "The box path runs with its fix for 4 sub-pixel bits (docs/runtime-gles2.md, \"Sub-pixel"
-    echo "snapping\"): SwiftShader has them through WebGL."
+    echo "The box path runs with the fix for sub-pixel snapping (docs/runtime-gles2.md, \"Sub-pixel"
+    echo "snapping\"); without it SwiftShader's box path had isolated pixels wrong by 255/255."
 } >"$OUT/web.md"
 cat "$OUT/web.md"
