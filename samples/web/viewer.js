@@ -48,13 +48,15 @@
     return infoView;
   }
 
-  /* Into <pre id="report">, and as one console line "vdi-report {…}" for
-   * a browser run without virtual time (bench/web.sh: real clocks). */
+  /* Into <pre id="report">, and as one console line "vdi-report {…}" (no
+   * png) for a browser run without virtual time, whose clocks are real
+   * (bench/web.sh); under --virtual-time-budget the times are virtual. */
   function writeReport(obj) {
-    const json = JSON.stringify(obj);
-    reportEl.textContent = json;
+    reportEl.textContent = JSON.stringify(obj);
     reportEl.hidden = false;
-    console.log('vdi-report ' + json);
+    console.log('vdi-report ' + JSON.stringify(obj, function (k, v) {
+      return k === 'png' ? undefined : v;   /* the log line without the image */
+    }));
   }
 
   /* One sentence on the page; nothing of the file stays drawn. */
@@ -187,7 +189,9 @@
     const w = a[INFO.width], h = a[INFO.height];
     canvas.width = w;
     canvas.height = h;
-    if (M._web_draw(w, h) !== 0)
+    /* frame_ms is the second draw of the view: the first includes what
+     * the GL compiles lazily at its first draw (seconds on llvmpipe) */
+    if (M._web_draw(w, h) !== 0 || M._web_draw(w, h) !== 0)
       return fail(M.UTF8ToString(M._web_error()));
     const frameMs = info()[INFO.frameMs];
     const p = M._web_read_rgba(w, h);
@@ -271,11 +275,12 @@
     redraw();
   }
 
+  /* t < 0: the browser cancelled the contact (never a tap) */
   function up(id, x, y, t) {
     const s = slotOf(id);
     if (!s)
       return;
-    const tap = !s.mouse && !moved && active === 1 && t - s.t0 < TAP_MS;
+    const tap = t >= 0 && !s.mouse && !moved && active === 1 && t - s.t0 < TAP_MS;
     s.id = -1;
     active--;
     if (active === 1) {
@@ -355,7 +360,7 @@
       });
       canvas.addEventListener('pointermove', function (e) { move(e.pointerId, e.clientX, e.clientY); });
       canvas.addEventListener('pointerup', function (e) { up(e.pointerId, e.clientX, e.clientY, e.timeStamp); });
-      canvas.addEventListener('pointercancel', function (e) { up(e.pointerId, e.clientX, e.clientY, -1e9); });
+      canvas.addEventListener('pointercancel', function (e) { up(e.pointerId, e.clientX, e.clientY, -1); });
     } else {
       const each = function (e, f) {
         e.preventDefault();
@@ -369,7 +374,9 @@
       }, { passive: false });
       canvas.addEventListener('touchmove', function (e) { each(e, move); }, { passive: false });
       canvas.addEventListener('touchend', function (e) { each(e, up); }, { passive: false });
-      canvas.addEventListener('touchcancel', function (e) { each(e, up); }, { passive: false });
+      canvas.addEventListener('touchcancel', function (e) {
+        each(e, function (id, x, y) { up(id, x, y, -1); });
+      }, { passive: false });
       canvas.addEventListener('mousedown', function (e) {
         down('mouse', e.clientX, e.clientY, true, e.button, e.timeStamp);
       });
@@ -377,6 +384,8 @@
       window.addEventListener('mouseup', function (e) { up('mouse', e.clientX, e.clientY, e.timeStamp); });
     }
     canvas.addEventListener('wheel', wheel, { passive: false });
+    /* web.c rebuilds the GPU objects on restore; the frame is drawn here */
+    canvas.addEventListener('webglcontextrestored', redraw);
     canvas.addEventListener('contextmenu', function (e) { e.preventDefault(); });
     window.addEventListener('keydown', key);
     window.addEventListener('resize', fitCanvas);
