@@ -6,6 +6,7 @@
 #   make bench      the error-against-run-time report (bench/results/)
 #   make fuzz       libFuzzer targets for FUZZ_SECONDS each (default 60)
 #   make install    PREFIX=/usr/local
+#   make cross      aarch64 and 32-bit ARM builds, their tests under qemu-user
 # Sanitizer builds are a build folder, not an edit: make BUILD=build/asan SAN=1
 
 CC      ?= cc
@@ -13,12 +14,19 @@ BUILD   ?= build
 PREFIX  ?= /usr/local
 SAN     ?= 0
 OPT     ?= -O2
+# What the compiler builds for (e.g. aarch64-linux-gnu under make cross).
+CC_TARGET := $(shell $(CC) -dumpmachine)
 
 WARN     := -std=c99 -Wall -Wextra -pedantic -Werror
 CPPFLAGS := -D_POSIX_C_SOURCE=200809L -Iformat -Iencoder -Iruntime-cpu \
             -Iruntime-gles2 -Iimage -Itests
 CFLAGS   := $(WARN) $(OPT) -g -fPIC
 LDFLAGS  :=
+# 32-bit ARM GCC has _Float16 (the tests' mediump models) only in the IEEE
+# half format, which it does not select by default.
+ifneq ($(filter arm-%,$(CC_TARGET)),)
+CFLAGS   += -mfp16-format=ieee
+endif
 ifeq ($(SAN),1)
 CFLAGS   += -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 LDFLAGS  += -fsanitize=address,undefined
@@ -34,7 +42,7 @@ ALL_TARGETS :=
 UNIT_TESTS  :=   # programs or scripts run by tests/run.sh, in order
 INSTALL_LIBS :=
 
-.PHONY: all test test-unit demo bench fuzz install clean
+.PHONY: all test test-programs test-unit cross demo bench fuzz install clean
 all:
 
 include format/module.mk
@@ -55,8 +63,10 @@ $(OBJ)/%.o: %.c
 
 -include $(shell find $(OBJ) -name '*.d' 2>/dev/null)
 
-# The unit and integration tests of this build folder only.
-test-unit: all $(UNIT_TESTS)
+# Every program the tests of this build folder run (`make cross` builds
+# them for other architectures), then the tests themselves.
+test-programs: all $(UNIT_TESTS)
+test-unit: test-programs
 	@BUILD=$(BUILD) sh tests/run.sh $(UNIT_TESTS)
 
 clean:

@@ -2,11 +2,13 @@
 # tests/run.sh — runs each test given (a program or a .sh script) and counts.
 # Exit status of a test: 0 passed, 77 skipped (with a reason on its output),
 # anything else failed. Ends with the line "N passed, N failed, N skipped".
+# TEST_RUNNER, if set, is put before each program (not the scripts): e.g.
+# "qemu-aarch64 -L /" (tests/cross/cross.sh).
 pass=0; fail=0; skip=0; failed=""
 for t in "$@"; do
     case "$t" in
         *.sh) cmd="sh $t" ;;
-        *) cmd="$t" ;;
+        *) cmd="${TEST_RUNNER:+$TEST_RUNNER }$t" ;;
     esac
     start=$(date +%s)
     out=$($cmd 2>&1); rc=$?

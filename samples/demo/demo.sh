@@ -26,7 +26,8 @@ VIEWS="0 10 45 90"
 OUT=${DEMO_OUT:-out}
 
 # ---- 1. packages ------------------------------------------------------------
-PKGS=$(cat "${DEMO_PACKAGES:-.ci/packages}")
+# NAME:ARCH entries are the target libraries of `make cross`, not the demo's.
+PKGS=$(tr -s ' ' '\n' < "${DEMO_PACKAGES:-.ci/packages}" | grep -v :)
 if command -v dpkg-query >/dev/null 2>&1; then
     missing=""
     for p in $PKGS; do

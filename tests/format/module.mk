@@ -24,7 +24,7 @@ $(TBIN)/test_conformance: $(OBJ)/tests/format/test_conformance.o $(FORMAT_LIB)
 
 UNIT_TESTS += $(TBIN)/test_conformance
 
-test-unit: $(TBIN)/conformance_gen
+test-programs: $(TBIN)/conformance_gen
 UNIT_TESTS += tests/format/conformance_regen.sh tests/format/conformance_cli.sh \
               tests/format/conformance_py.sh
 
@@ -37,5 +37,5 @@ $(TBIN)/spec_tables: $(OBJ)/tests/format/spec_tables.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 
-test-unit: $(TBIN)/spec_tables
+test-programs: $(TBIN)/spec_tables
 UNIT_TESTS += tests/format/spec_tables.sh

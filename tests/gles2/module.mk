@@ -37,7 +37,7 @@ $(TBIN)/dump_shaders: $(OBJ)/tests/gles2/dump_shaders.o $(GLES2_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS)
 
-test-unit: $(TBIN)/dump_shaders
+test-programs: $(TBIN)/dump_shaders
 UNIT_TESTS += tests/gles2/test_gles2_shaders.sh
 
 # The API on EGL: create paths, 16-bit batches, context loss, errors.
@@ -48,7 +48,7 @@ $(TBIN)/test_gles2_api: $(OBJ)/tests/gles2/test_gles2_api.o $(GLES2_LIB) $(FORMA
 UNIT_TESTS += $(TBIN)/test_gles2_api
 
 # A small case on softpipe (uses test_gles2_render).
-test-unit: $(TBIN)/test_gles2_render
+test-programs: $(TBIN)/test_gles2_render
 UNIT_TESTS += tests/gles2/test_gles2_softpipe.sh
 
 # The fragment math in float and _Float16 (a GCC extension: no -pedantic).

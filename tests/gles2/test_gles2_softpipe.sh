@@ -4,4 +4,5 @@
 # independent of llvmpipe, against the CPU reference.
 set -eu
 : "${BUILD:=build}"
-GALLIUM_DRIVER=softpipe "$BUILD/tests/test_gles2_render" softpipe
+# TEST_RUNNER: e.g. qemu-aarch64 -L / (tests/cross/cross.sh, tests/run.sh).
+GALLIUM_DRIVER=softpipe ${TEST_RUNNER:-} "$BUILD/tests/test_gles2_render" softpipe

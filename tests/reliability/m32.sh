@@ -13,16 +13,23 @@ if ! command -v qemu-i386 >/dev/null 2>&1; then
 fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-printf '#include <zlib.h>\nint main(void){return zlibVersion()[0]==0;}\n' >"$tmp/t.c"
-if ! gcc -m32 "$tmp/t.c" -lz -o "$tmp/t" 2>/dev/null; then
-    echo "gcc -m32 cannot link zlib (packages gcc-multilib, lib32z1-dev)"
+M=build/m32
+# The kernel's <asm/…> headers serve both x86 ABIs; gcc-multilib only adds
+# the link /usr/include/asm to the 64-bit ones, and it cannot be installed
+# beside the ARM cross compilers (make cross), so the link is made here and
+# searched after the system directories, where that one would be.
+mkdir -p "$M/include"
+[ -e "$M/include/asm" ] || ln -s "/usr/include/$(gcc -print-multiarch)/asm" "$M/include/asm"
+CC32="gcc -m32 -D_FILE_OFFSET_BITS=64 -idirafter $M/include"
+printf '#include <errno.h>\n#include <zlib.h>\nint main(void){return zlibVersion()[0]==0 || EINVAL==0;}\n' >"$tmp/t.c"
+if ! $CC32 "$tmp/t.c" -lz -o "$tmp/t" 2>/dev/null; then
+    echo "gcc -m32 cannot link zlib (packages libc6-dev-i386, lib32gcc-12-dev, lib32z1-dev)"
     exit 77
 fi
-M=build/m32
 T="$M/tests/test_roundtrip $M/tests/test_conformance $M/tests/test_alloc_fail $M/tests/fuzz_read $M/tests/fuzz_roundtrip"
 # Large-file support as 32-bit distributions build: without it readdir()
 # fails on this 64-bit file system (EOVERFLOW on inode numbers).
-make --no-print-directory -s BUILD=$M CC="gcc -m32 -D_FILE_OFFSET_BITS=64" $T >/dev/null
+make --no-print-directory -s BUILD=$M CC="$CC32" $T >/dev/null
 for t in $T; do
     qemu-i386 -L / "$t" >"$tmp/out" 2>&1 || { cat "$tmp/out"; echo "FAIL (32-bit) $t"; exit 1; }
     tail -n 1 "$tmp/out"

@@ -5,8 +5,9 @@ STAB_OBJ := $(OBJ)/tests/stability/test_stability.o $(OBJ)/tests/stability/model
             $(OBJ)/tests/stability/half.o
 
 # model.c switches MXCSR through <pmmintrin.h>: SSE3 is part of every
-# x86-64 this runs on (elsewhere the FTZ runs are skipped, not faked).
-ifeq ($(shell uname -m),x86_64)
+# x86-64 this runs on (elsewhere the FTZ runs are skipped, not faked). The
+# compiler's target decides, not the build machine (make cross).
+ifneq ($(filter x86_64-%,$(CC_TARGET)),)
 $(OBJ)/tests/stability/model.o: CFLAGS += -msse3
 endif
 
