@@ -27,7 +27,7 @@ OUT=${DEMO_OUT:-out}
 
 # ---- 1. packages ------------------------------------------------------------
 # NAME:ARCH entries are the target libraries of `make cross`, not the demo's.
-PKGS=$(tr -s ' ' '\n' < "${DEMO_PACKAGES:-.ci/packages}" | grep -v :)
+PKGS=$(tr -s ' ' '\n' < "${DEMO_PACKAGES:-.ci/packages}" | sed /:/d)
 if command -v dpkg-query >/dev/null 2>&1; then
     missing=""
     for p in $PKGS; do
