@@ -2,8 +2,9 @@
 # tests/run.sh — runs each test given (a program or a .sh script) and counts.
 # Exit status of a test: 0 passed, 77 skipped (with a reason on its output),
 # anything else failed. Ends with the line "N passed, N failed, N skipped".
-# TEST_RUNNER, if set, is put before each program (not the scripts): e.g.
-# "qemu-aarch64 -L /" (tests/cross/cross.sh).
+# TEST_RUNNER, if set, is put before each program, e.g. "qemu-aarch64 -L /"
+# (tests/cross/cross.sh); a script that starts a program of $BUILD puts it
+# there itself (tests/gles2/test_gles2_softpipe.sh).
 pass=0; fail=0; skip=0; failed=""
 for t in "$@"; do
     case "$t" in
