@@ -30,3 +30,35 @@ BENCH_FLAGS ?=
 
 bench: $(BIN)/vdi
 	$(BIN)/vdi bench --out $(BENCH_OUT) $(BENCH_FLAGS)
+
+# ---- make bench-web (issue 20): our web viewer beside vtk.js ---------------
+# bench/web/README.md. vtk.js and esbuild come from the npm registry at the
+# versions of bench/web/package-lock.json (`npm ci`, into bench/web/
+# node_modules); the page loads only what this folder serves. Writes
+# BENCH_WEB_OUT/web_peer.{md,csv,*.png}. Needs ../shared/data/lidc2.nrrd
+# (skipped with a line when it is absent), node, npm, chromium, gnuplot.
+# Takes about 20 minutes on 2 shared cores (SwiftShader draws in software).
+BENCH_WEB_OUT ?= bench/results
+BENCH_WEB_DIR := $(BUILD)/bench-web
+VTK_CAMERA := $(BUILD)/bench/vtk_camera
+
+$(VTK_CAMERA): $(OBJ)/bench/web/vtk_camera.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+ALL_TARGETS += $(VTK_CAMERA)
+
+bench/web/node_modules/.package-lock.json: bench/web/package-lock.json bench/web/package.json
+	cd bench/web && npm ci --no-audit --no-fund
+	@touch $@
+
+$(BENCH_WEB_DIR)/vtk_bench.js: bench/web/vtk_bench.js bench/web/node_modules/.package-lock.json
+	@mkdir -p $(dir $@)
+	bench/web/node_modules/.bin/esbuild bench/web/vtk_bench.js --bundle --minify \
+	    --format=iife --target=es2020 --log-level=warning \
+	    --alias:xmlbuilder2=xmlbuilder2/lib/xmlbuilder2.min.js --outfile=$@
+
+.PHONY: bench-web
+bench-web: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
+	BIN=$(BIN) BUILD=$(BUILD) VTK_CAMERA=$(VTK_CAMERA) WEB_DIR=$(WEB_DIR) \
+	    BENCH_WEB_DIR=$(BENCH_WEB_DIR) sh bench/web/bench_web.sh $(BENCH_WEB_OUT)

@@ -15,6 +15,8 @@
 //   js_heap_used  performance.memory.usedJSHeapSize after the report
 //                 (--enable-precise-memory-info; ArrayBuffers' backing
 //                 stores, wasm memory among them, are not in it);
+//   array_buffer_bytes  those backing stores (Runtime.getHeapUsage's
+//                 backingStorageSize): typed arrays and wasm memory;
 //   gl            bytes of the WebGL textures, buffers and renderbuffers
 //                 alive after the report, counted by gl_bytes.js, injected
 //                 before any page script;
@@ -116,6 +118,7 @@ async function main() {
     returnByValue: true,
   }, sessionId);
   const p = JSON.parse(probe.result.value);
+  const heap = await send('Runtime.getHeapUsage', {}, sessionId).catch(() => ({}));
   const reqs = [...requests.values()];
   const result = {
     chromium: version.product,
@@ -124,6 +127,7 @@ async function main() {
     bytes: reqs.reduce((s, r) => s + r.bytes, 0),
     requests: reqs,
     js_heap_used: p.heap,
+    array_buffer_bytes: heap.backingStorageSize === undefined ? null : heap.backingStorageSize,
     gl: p.gl,
     first_image_ms: p.first,
   };

@@ -150,7 +150,10 @@ async function main() {
     unit_distance: prop.getScalarOpacityUnitDistance(0),
     dims: image.getDimensions(),
     spacing: image.getSpacing(),
-    renderer: gl.getParameter(gl.RENDERER),
+    renderer: (() => {
+      const e = gl.getExtension('WEBGL_debug_renderer_info');
+      return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
+    })(),
     angles,
     vtk_warnings: warnings,
   });

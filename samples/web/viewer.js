@@ -189,7 +189,7 @@
     canvas.height = h;
     if (M._web_draw(w, h) !== 0)
       return fail(M.UTF8ToString(M._web_error()));
-    const frameMs = info()[INFO.frameMs];
+    let frameMs = M._web_frame_ms();   /* before info(): web_info() zeroes it */
     const p = M._web_read_rgba(w, h);
     if (!p)
       return fail('The browser has no memory left to read the frame back.');
@@ -200,8 +200,24 @@
     const img = g.createImageData(w, h);
     img.data.set(M.HEAPU8.subarray(p, p + w * h * 4));
     g.putImageData(img, 0, 0);
-    writeReport({ ok: true, path: PATH_NAMES[info()[INFO.path]], frame_ms: frameMs,
-      load_ms: loadMs, width: w, height: h, png: c2.toDataURL('image/png') });
+    /* &frames=N (bench/web, beyond the contract): then N frames moving 1°
+     * per frame from D, as `vdi render --repeat N`; frame_ms is their
+     * median and frames_ms each one. */
+    const n = Math.floor(Number(params.get('frames') || 1));
+    const series = [];
+    for (let k = 0; n > 1 && k < n; k++) {
+      M._web_reset(orbitParam() + k);
+      if (M._web_draw(w, h) !== 0)
+        return fail(M.UTF8ToString(M._web_error()));
+      series.push(M._web_frame_ms());
+    }
+    if (series.length) {
+      const s = series.slice().sort(function (x, y) { return x - y; });
+      frameMs = s.length % 2 ? s[s.length >> 1] : 0.5 * (s[s.length / 2 - 1] + s[s.length / 2]);
+    }
+    writeReport(Object.assign({ ok: true, path: PATH_NAMES[info()[INFO.path]], frame_ms: frameMs,
+      load_ms: loadMs, width: w, height: h, png: c2.toDataURL('image/png') },
+      series.length ? { frames_ms: series } : {}));
   }
 
   /* ---- gestures -------------------------------------------------------- */

@@ -1,0 +1,274 @@
+#!/usr/bin/env python3
+"""report.py — the two steps of bench_web.sh that are not shell.
+
+  report.py config W TF STEP FINE
+      writes W/vtk_STEP.json and W/vtk_FINE.json, the vtk.js page's inputs:
+      the preset TF (read from encoder/tf.c, the one definition), the volume
+      range and spacing (W/volume.json), the cameras (W/cameras.json) and the
+      sample distance in world units.
+  report.py report W VDI OUT STEP FINE ANGLE...
+      decodes each page's images into W, compares each with W/raycast_D.png
+      by `VDI diff --json`, and writes OUT/web_peer.csv, OUT/web_peer.md and
+      OUT/web_peer_{frame,error}.png (gnuplot)."""
+import base64
+import csv
+import json
+import math
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def preset(name):
+    """The points of a preset of encoder/tf.c: VALUE R G B OPACITY lines."""
+    src = open(os.path.join(HERE, "..", "..", "encoder", "tf.c")).read()
+    m = re.search(r'\{\s*"%s",\s*((?:"[^"]*"\s*)+)\}' % re.escape(name), src)
+    if not m:
+        sys.exit(f"report.py: no preset '{name}' in encoder/tf.c")
+    text = "".join(re.findall(r'"([^"]*)"', m.group(1))).replace("\\n", "\n")
+    return [[float(x) for x in line.split()] for line in text.splitlines() if line.strip()]
+
+
+def config(w, tf, step, fine):
+    vol = json.load(open(os.path.join(w, "volume.json")))
+    cams = json.load(open(os.path.join(w, "cameras.json")))
+    voxel = min(vol["spacing"])
+    diag = math.sqrt(sum(((d - 1) * s) ** 2 for d, s in zip(vol["dims"], vol["spacing"])))
+    for sd in (step, fine):
+        dist = float(sd) * voxel
+        cfg = {
+            "vti": "lidc2.vti", "size": cams["width"], "vmin": vol["vmin"], "vmax": vol["vmax"],
+            "tf": preset(tf), "unit_distance": voxel, "sample_distance": dist,
+            # vtk.js's default bound (1000) or the longest ray's samples, if more
+            "max_samples": max(1000, math.ceil(diag / dist) + 2),
+            "angles": cams["angles"],
+        }
+        with open(os.path.join(w, f"vtk_{sd}.json"), "w") as f:
+            json.dump(cfg, f)
+
+
+def save_png(url, path):
+    with open(path, "wb") as f:
+        f.write(base64.b64decode(url.split(",", 1)[1]))
+
+
+def diff(vdi, a, b):
+    r = subprocess.run([vdi, "diff", a, b, "--json"], check=True, capture_output=True, text=True)
+    return json.loads(r.stdout)
+
+
+def split_bytes(page, data_suffix):
+    """(data bytes, viewer bytes): the volume or .vdi, and the page's own
+    files; the bench's config JSON and the 404 favicon are neither."""
+    data = viewer = 0
+    for r in page["requests"]:
+        u = r["url"].split("?")[0]
+        if u.endswith(data_suffix):
+            data += r["bytes"]
+        elif not (u.endswith(".json") or u.endswith("favicon.ico")):
+            viewer += r["bytes"]
+    return data, viewer
+
+
+def report(w, vdi, out, step, fine, angles):
+    rows = []
+    pages = {}
+    for d in angles:
+        p = json.load(open(os.path.join(w, f"page_vdi_{d}.json")))
+        r = p["report"]
+        if not r.get("ok"):
+            sys.exit(f"report.py: VDI viewer at {d}°: {r.get('error')}")
+        img = os.path.join(w, f"vdi_{d}.png")
+        save_png(r["png"], img)
+        e = diff(vdi, img, os.path.join(w, f"raycast_{d}.png"))
+        data, viewer = split_bytes(p, ".vdi")
+        pages.setdefault("vdi", []).append(p)
+        rows.append({
+            "viewer": "vdi", "config": f"walk,{r['path']}", "orbit": d,
+            "frame_ms": r["frame_ms"], "frames": len(r.get("frames_ms", [])),
+            "first_image_ms": p["first_image_ms"], "load_ms": r["load_ms"],
+            "data_bytes": data, "viewer_bytes": viewer, "js_heap": p["js_heap_used"],
+            "array_buffers": p["array_buffer_bytes"], "gl_bytes": sum(p["gl"].values()),
+            "psnr": e["psnr"], "ssim": e["ssim"], "rmse": e["rmse"], "max_abs": e["max_abs"],
+        })
+    for sd in (step, fine):
+        p = json.load(open(os.path.join(w, f"page_vtk_{sd}.json")))
+        r = p["report"]
+        if not r.get("ok"):
+            sys.exit(f"report.py: vtk.js at {sd}: {r.get('error')}")
+        pages[f"vtk_{sd}"] = p
+        data, viewer = split_bytes(p, ".vti")
+        for a in r["angles"]:
+            d = f"{a['orbit']:g}"
+            img = os.path.join(w, f"vtk_{sd}_{d}.png")
+            save_png(a["png"], img)
+            e = diff(vdi, img, os.path.join(w, f"raycast_{d}.png"))
+            rows.append({
+                "viewer": "vtk.js", "config": f"sample {sd} voxel", "orbit": d,
+                "frame_ms": a["frame_ms"], "frames": len(a["frames_ms"]),
+                "first_image_ms": p["first_image_ms"], "load_ms": r["load_ms"],
+                "data_bytes": data, "viewer_bytes": viewer, "js_heap": p["js_heap_used"],
+                "array_buffers": p["array_buffer_bytes"], "gl_bytes": sum(p["gl"].values()),
+                "psnr": e["psnr"], "ssim": e["ssim"], "rmse": e["rmse"], "max_abs": e["max_abs"],
+            })
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "web_peer.csv"), "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        wr.writeheader()
+        for r in rows:
+            wr.writerow(r)
+    plots(w, out, rows, step, fine)
+    markdown(w, out, rows, pages, step, fine, angles)
+
+
+def plots(w, out, rows, step, fine):
+    series = [("vdi", None, "VDI viewer (walk)"), ("vtk.js", f"sample {step} voxel", f"vtk.js, {step} voxel"),
+              ("vtk.js", f"sample {fine} voxel", f"vtk.js, {fine} voxel")]
+    dat = os.path.join(w, "web_peer.dat")
+    with open(dat, "w") as f:
+        for viewer, cfg, title in series:
+            f.write(f"# {title}\n")
+            for r in rows:
+                if r["viewer"] == viewer and (cfg is None or r["config"] == cfg):
+                    f.write(f"{r['orbit']} {r['frame_ms']} {r['psnr']} {r['ssim']}\n")
+            f.write("\n\n")
+    titles = [t for _, _, t in series]
+    gp = f"""set encoding utf8
+set terminal pngcairo size 900,420 font ',9'
+set grid
+set key top left font ',8'
+set xlabel 'orbit from the generating view (°)'
+set xtics (0, 5, 10, 45, 90)
+set output '{os.path.join(out, "web_peer_frame.png")}'
+set title 'Frame time, headless Chromium on ANGLE/SwiftShader, 512², lidc2 (median of 10 frames, 1°/frame)'
+set logscale y
+set ylabel 'frame ms (log)'
+plot for [i=0:2] '{dat}' index i using 1:2 with linespoints title word("{'|'.join(titles)}", i+1)
+unset logscale y
+set output '{os.path.join(out, "web_peer_error.png")}'
+set multiplot layout 1,2 title 'Error against vdi raycast --orbit D of the same view (vdi diff)'
+set key bottom left font ',8'
+set title 'PSNR'
+set ylabel 'dB'
+plot for [i=0:2] '{dat}' index i using 1:3 with linespoints title word("{'|'.join(titles)}", i+1)
+set title 'SSIM'
+set ylabel 'SSIM'
+plot for [i=0:2] '{dat}' index i using 1:4 with linespoints title word("{'|'.join(titles)}", i+1)
+unset multiplot
+"""
+    # gnuplot's word() splits on spaces: give it one token per title
+    gp = gp.replace("word(\"" + "|".join(titles) + "\", i+1)",
+                    "(i==0?'" + titles[0] + "':(i==1?'" + titles[1] + "':'" + titles[2] + "'))")
+    with open(os.path.join(w, "web_peer.gp"), "w") as f:
+        f.write(gp)
+    subprocess.run(["gnuplot", os.path.join(w, "web_peer.gp")], check=True)
+
+
+def machine():
+    cpu = "?"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{platform.system()} {platform.release()}, {os.cpu_count()} × {cpu}"
+
+
+def markdown(w, out, rows, pages, step, fine, angles):
+    def get(viewer, cfg, d, k):
+        for r in rows:
+            if r["viewer"] == viewer and str(r["orbit"]) == str(d) and (cfg is None or r["config"] == cfg):
+                return r[k]
+        return None
+    vc = f"sample {step} voxel"
+    fc = f"sample {fine} voxel"
+    v0 = pages["vdi"][0]
+    t0 = pages[f"vtk_{step}"]
+    load = open(os.path.join(w, "load_before.txt")).read().strip()
+    load2 = open(os.path.join(w, "load_after.txt")).read().strip()
+    enc = json.load(open(os.path.join(w, "encode.json")))
+    vol = json.load(open(os.path.join(w, "volume.json")))
+    L = []
+    L.append("# Our web viewer beside vtk.js (`make bench-web`)\n")
+    L.append("Written by `make bench-web` (bench/web/bench_web.sh, bench/web/report.py); "
+             "the method is in [bench/web/README.md](../web/README.md). "
+             "Raw numbers: [web_peer.csv](web_peer.csv).\n")
+    L.append(f"- **Machine:** {machine()}, no GPU; shared with other jobs: load average "
+             f"`{load.split('load average:')[-1].strip()}` before the page loads and "
+             f"`{load2.split('load average:')[-1].strip()}` after. Every time below is under that "
+             "contention; the ratios are of page loads taken one after the other in one run.")
+    L.append(f"- **Browser:** {v0['chromium']} (Debian's `chromium`), `--headless --no-sandbox "
+             "--use-angle=swiftshader --enable-unsafe-swiftshader`, a fresh `--user-data-dir` per "
+             f"page load; WebGL renderer `{t0['report'].get('renderer')}`.")
+    L.append(f"- **Data:** lidc2.nrrd, {'×'.join(map(str, vol['dims']))} {vol['type']} voxels, "
+             f"spacing {', '.join(map(str, vol['spacing']))} mm; transfer function `ct-bone`, no shading, "
+             f"sample distance {step} voxel ({float(step) * min(vol['spacing']):g} mm) for both; "
+             f"VDI {enc['width']}×{enc['height']} at the default γ ({enc['gamma']}): "
+             f"{enc['supersegments']} supersegments, {enc['bytes']} bytes. Canvas 512×512 for both.\n")
+    L.append("| viewer | orbit ° | frame ms | PSNR dB | SSIM | first image ms | data bytes | viewer bytes | "
+             "JS heap | ArrayBuffers | WebGL bytes |")
+    L.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    for r in rows:
+        name = "VDI viewer" if r["viewer"] == "vdi" else f"vtk.js, {r['config']}"
+        L.append(f"| {name} | {r['orbit']} | {r['frame_ms']:.1f} | {r['psnr']:.2f} | {r['ssim']:.4f} | "
+                 f"{r['first_image_ms']:.0f} | {r['data_bytes']} | {r['viewer_bytes']} | "
+                 f"{r['js_heap']} | {r['array_buffers']} | {r['gl_bytes']} |")
+    L.append("")
+    L.append("*frame ms*: the median of "
+             f"{rows[0]['frames']} frames moving 1° per frame from the orbit of the row, each closed by a "
+             "1-pixel `readPixels`; the image is the frame at the orbit itself. *first image ms*: from "
+             "navigation start to the return of the first `readPixels` after a draw (download, decode, "
+             "upload, shader compile, first frame); for our viewer the page load of that row, for vtk.js "
+             "its one page load (the generating view). *data bytes*: the `.vdi` or the `.vti` as sent "
+             "(Network domain, headers included); *viewer bytes*: the page's HTML, JS, CSS and wasm. "
+             "*JS heap*: `performance.memory.usedJSHeapSize`; *ArrayBuffers*: V8's backing stores "
+             "(typed arrays, wasm memory); *WebGL bytes*: textures, buffers and renderbuffers alive, "
+             "counted by bench/web/gl_bytes.js in both pages; all three after the last frame.\n")
+    # ratios
+    L.append("## Ratios (vtk.js at our sample distance ÷ VDI viewer)\n")
+    L.append("| orbit ° | frame time | PSNR dB (VDI − vtk.js) | SSIM (VDI, vtk.js) |")
+    L.append("| ---: | ---: | ---: | --- |")
+    for d in angles:
+        fv, ft = get("vdi", None, d, "frame_ms"), get("vtk.js", vc, d, "frame_ms")
+        L.append(f"| {d} | {ft / fv:.2f}× | {get('vdi', None, d, 'psnr') - get('vtk.js', vc, d, 'psnr'):+.2f} | "
+                 f"{get('vdi', None, d, 'ssim'):.4f}, {get('vtk.js', vc, d, 'ssim'):.4f} |")
+    dv, dt = get("vdi", None, angles[0], "data_bytes"), get("vtk.js", vc, angles[0], "data_bytes")
+    vv, vt = get("vdi", None, angles[0], "viewer_bytes"), get("vtk.js", vc, angles[0], "viewer_bytes")
+    fi_v = get("vdi", None, angles[0], "first_image_ms")
+    fi_t = get("vtk.js", vc, angles[0], "first_image_ms")
+    L.append("")
+    L.append(f"- **Bytes:** data {dt} (.vti) against {dv} (.vdi): {dt / dv:.2f}×; with the viewer's own "
+             f"files {dt + vt} against {dv + vv}: {(dt + vt) / (dv + vv):.2f}×.")
+    L.append(f"- **First image:** {fi_t:.0f} ms against {fi_v:.0f} ms: {fi_t / fi_v:.2f}×.")
+    gv = get("vdi", None, angles[0], "gl_bytes")
+    gt = get("vtk.js", vc, angles[0], "gl_bytes")
+    L.append(f"- **WebGL memory:** {gt} bytes against {gv}: {gt / gv:.2f}×.\n")
+    L.append("![frame time against angle](web_peer_frame.png)\n")
+    L.append("![error against angle](web_peer_error.png)\n")
+    open(os.path.join(out, "web_peer.md"), "w").write("\n".join(L))
+    # the notes that need reading are in bench/web/README.md; the summary
+    # with where vtk.js wins is appended by hand-checked text below
+    notes = os.path.join(HERE, "results_notes.md")
+    if os.path.exists(notes):
+        with open(os.path.join(out, "web_peer.md"), "a") as f:
+            f.write("\n" + open(notes).read())
+
+
+def main():
+    if len(sys.argv) >= 6 and sys.argv[1] == "config":
+        config(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5])
+    elif len(sys.argv) >= 8 and sys.argv[1] == "report":
+        report(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5], sys.argv[6], sys.argv[7:])
+    else:
+        sys.exit(__doc__)
+
+
+if __name__ == "__main__":
+    main()
