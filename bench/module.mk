@@ -56,7 +56,7 @@ $(BENCH_WEB_DIR)/vtk_bench.js: bench/web/vtk_bench.js bench/web/node_modules/.pa
 	@mkdir -p $(dir $@)
 	bench/web/node_modules/.bin/esbuild bench/web/vtk_bench.js --bundle --minify \
 	    --format=iife --target=es2020 --log-level=warning \
-	    --alias:xmlbuilder2=xmlbuilder2/lib/xmlbuilder2.min.js --outfile=$@
+	    --alias:xmlbuilder2=./bench/web/node_modules/xmlbuilder2/lib/xmlbuilder2.min.js --outfile=$@
 
 .PHONY: bench-web
 bench-web: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web

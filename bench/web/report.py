@@ -75,6 +75,25 @@ def split_bytes(page, data_suffix):
     return data, viewer
 
 
+def gzip_bytes(page, root, data_suffix):
+    """gzip -9 sizes of the files a page fetched (data, viewer), as a server
+    that compresses would send them; the files are read from root, the
+    folder the bench served."""
+    import gzip
+    data = viewer = 0
+    for r in page["requests"]:
+        u = r["url"].split("?")[0].split("/", 3)[-1]
+        f = os.path.join(root, u)
+        if u.endswith(".json") or u.endswith("favicon.ico") or not os.path.isfile(f):
+            continue
+        n = len(gzip.compress(open(f, "rb").read(), 9))
+        if u.endswith(data_suffix):
+            data += n
+        else:
+            viewer += n
+    return data, viewer
+
+
 def report(w, vdi, out, step, fine, angles):
     rows = []
     pages = {}
@@ -93,7 +112,7 @@ def report(w, vdi, out, step, fine, angles):
             "frame_ms": r["frame_ms"], "frames": len(r.get("frames_ms", [])),
             "first_image_ms": p["first_image_ms"], "load_ms": r["load_ms"],
             "data_bytes": data, "viewer_bytes": viewer, "js_heap": p["js_heap_used"],
-            "array_buffers": p["array_buffer_bytes"], "gl_bytes": sum(p["gl"].values()),
+            "array_buffers": p["array_buffer_bytes"], "wasm_memory": p.get("wasm_memory_bytes"), "gl_bytes": sum(p["gl"].values()),
             "psnr": e["psnr"], "ssim": e["ssim"], "rmse": e["rmse"], "max_abs": e["max_abs"],
         })
     for sd in (step, fine):
@@ -113,7 +132,7 @@ def report(w, vdi, out, step, fine, angles):
                 "frame_ms": a["frame_ms"], "frames": len(a["frames_ms"]),
                 "first_image_ms": p["first_image_ms"], "load_ms": r["load_ms"],
                 "data_bytes": data, "viewer_bytes": viewer, "js_heap": p["js_heap_used"],
-                "array_buffers": p["array_buffer_bytes"], "gl_bytes": sum(p["gl"].values()),
+                "array_buffers": p["array_buffer_bytes"], "wasm_memory": p.get("wasm_memory_bytes"), "gl_bytes": sum(p["gl"].values()),
                 "psnr": e["psnr"], "ssim": e["ssim"], "rmse": e["rmse"], "max_abs": e["max_abs"],
             })
     os.makedirs(out, exist_ok=True)
@@ -213,13 +232,13 @@ def markdown(w, out, rows, pages, step, fine, angles):
              f"VDI {enc['width']}×{enc['height']} at the default γ ({enc['gamma']}): "
              f"{enc['supersegments']} supersegments, {enc['bytes']} bytes. Canvas 512×512 for both.\n")
     L.append("| viewer | orbit ° | frame ms | PSNR dB | SSIM | first image ms | data bytes | viewer bytes | "
-             "JS heap | ArrayBuffers | WebGL bytes |")
-    L.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+             "JS heap | ArrayBuffers | wasm memory | WebGL bytes |")
+    L.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for r in rows:
         name = "VDI viewer" if r["viewer"] == "vdi" else f"vtk.js, {r['config']}"
         L.append(f"| {name} | {r['orbit']} | {r['frame_ms']:.1f} | {r['psnr']:.2f} | {r['ssim']:.4f} | "
                  f"{r['first_image_ms']:.0f} | {r['data_bytes']} | {r['viewer_bytes']} | "
-                 f"{r['js_heap']} | {r['array_buffers']} | {r['gl_bytes']} |")
+                 f"{r['js_heap']} | {r['array_buffers']} | {r['wasm_memory']} | {r['gl_bytes']} |")
     L.append("")
     L.append("*frame ms*: the median of "
              f"{rows[0]['frames']} frames moving 1° per frame from the orbit of the row, each closed by a "
@@ -229,7 +248,7 @@ def markdown(w, out, rows, pages, step, fine, angles):
              "its one page load (the generating view). *data bytes*: the `.vdi` or the `.vti` as sent "
              "(Network domain, headers included); *viewer bytes*: the page's HTML, JS, CSS and wasm. "
              "*JS heap*: `performance.memory.usedJSHeapSize`; *ArrayBuffers*: V8's backing stores "
-             "(typed arrays, wasm memory); *WebGL bytes*: textures, buffers and renderbuffers alive, "
+             "(typed arrays; not wasm memory); *wasm memory*: the emscripten heap's size; *WebGL bytes*: textures, buffers and renderbuffers alive, "
              "counted by bench/web/gl_bytes.js in both pages; all three after the last frame.\n")
     # ratios
     L.append("## Ratios (vtk.js at our sample distance ÷ VDI viewer)\n")
@@ -246,19 +265,60 @@ def markdown(w, out, rows, pages, step, fine, angles):
     L.append("")
     L.append(f"- **Bytes:** data {dt} (.vti) against {dv} (.vdi): {dt / dv:.2f}×; with the viewer's own "
              f"files {dt + vt} against {dv + vv}: {(dt + vt) / (dv + vv):.2f}×.")
+    root = os.path.dirname(os.path.abspath(w))
+    gdv, gvv = gzip_bytes(pages["vdi"][0], root, ".vdi")
+    gdt, gvt = gzip_bytes(t0, root, ".vti")
+    L.append(f"- **Bytes with gzip -9** (a server that compresses; the files themselves are "
+             f"deflated inside already): data {gdt} against {gdv} ({gdt / gdv:.2f}×), viewer "
+             f"{gvt} against {gvv} ({gvt / gvv:.2f}×), both {gdt + gvt} against {gdv + gvv} "
+             f"({(gdt + gvt) / (gdv + gvv):.2f}×).")
     L.append(f"- **First image:** {fi_t:.0f} ms against {fi_v:.0f} ms: {fi_t / fi_v:.2f}×.")
     gv = get("vdi", None, angles[0], "gl_bytes")
     gt = get("vtk.js", vc, angles[0], "gl_bytes")
     L.append(f"- **WebGL memory:** {gt} bytes against {gv}: {gt / gv:.2f}×.\n")
+    L.append(wins(rows, pages, vc, fc, angles))
     L.append("![frame time against angle](web_peer_frame.png)\n")
     L.append("![error against angle](web_peer_error.png)\n")
     open(os.path.join(out, "web_peer.md"), "w").write("\n".join(L))
-    # the notes that need reading are in bench/web/README.md; the summary
-    # with where vtk.js wins is appended by hand-checked text below
-    notes = os.path.join(HERE, "results_notes.md")
-    if os.path.exists(notes):
-        with open(os.path.join(out, "web_peer.md"), "a") as f:
-            f.write("\n" + open(notes).read())
+
+
+def wins(rows, pages, vc, fc, angles):
+    """Each measure, and which viewer it favours, from the numbers."""
+    def row(viewer, cfg, d):
+        return next(r for r in rows if r["viewer"] == viewer and str(r["orbit"]) == str(d)
+                    and (cfg is None or r["config"] == cfg))
+    vtk_wins, vdi_wins = [], []
+    for d in angles:
+        a, b = row("vdi", None, d), row("vtk.js", vc, d)
+        (vdi_wins if a["frame_ms"] < b["frame_ms"] else vtk_wins).append(
+            f"frame time at {d}°: {b['frame_ms']:.0f} ms (vtk.js) against {a['frame_ms']:.0f} ms (VDI), "
+            f"{max(a['frame_ms'], b['frame_ms']) / min(a['frame_ms'], b['frame_ms']):.2f}×")
+        for k, unit in (("psnr", " dB"), ("ssim", "")):
+            for cfg in (vc, fc):
+                c = row("vtk.js", cfg, d)
+                fmt = "{:.2f}" if k == "psnr" else "{:.4f}"
+                text = (f"{k.upper()} at {d}°: vtk.js ({cfg}) {fmt.format(c[k])}{unit} against "
+                        f"VDI {fmt.format(a[k])}{unit}")
+                (vtk_wins if c[k] > a[k] else vdi_wins).append(text)
+    a, b = row("vdi", None, angles[0]), row("vtk.js", vc, angles[0])
+    for r in (a, b):
+        r["page_memory"] = r["js_heap"] + (r["array_buffers"] or 0) + (r["wasm_memory"] or 0)
+    for k, name in (("data_bytes", "data bytes"), ("page_memory", "page memory (JS heap + ArrayBuffers + wasm)"), ("viewer_bytes", "viewer code bytes"),
+                    ("first_image_ms", "time to first image (ms)"), ("gl_bytes", "WebGL bytes")):
+        if a[k] is None or b[k] is None:
+            continue
+        text = f"{name}: vtk.js {b[k]:.0f} against VDI {a[k]:.0f} ({b[k] / a[k]:.2f}×)"
+        (vtk_wins if b[k] < a[k] else vdi_wins).append(text)
+    out = ["## Where vtk.js wins\n"]
+    out += [f"- {t}" for t in vtk_wins] or ["- nothing measured here"]
+    out.append("\n## Where the VDI viewer wins\n")
+    out += [f"- {t}" for t in vdi_wins] or ["- nothing measured here"]
+    out.append("")
+    out.append("What the VDI cannot do at all, and vtk.js can, is not in these numbers: vtk.js has the "
+               "volume, so it can change the transfer function, shade, clip, and look from any side; "
+               "a VDI holds one view's supersegments, its error grows with the angle from the "
+               "generating view, and a new transfer function needs a new encode.\n")
+    return "\n".join(out)
 
 
 def main():

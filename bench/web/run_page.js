@@ -16,7 +16,10 @@
 //                 (--enable-precise-memory-info; ArrayBuffers' backing
 //                 stores, wasm memory among them, are not in it);
 //   array_buffer_bytes  those backing stores (Runtime.getHeapUsage's
-//                 backingStorageSize): typed arrays and wasm memory;
+//                 backingStorageSize): typed arrays (wasm memory is not in
+//                 it: 3.6 MB for a page with 32 MB of it);
+//   wasm_memory_bytes  the size of an emscripten page's memory (the global
+//                 Module), 0 where there is none;
 //   gl            bytes of the WebGL textures, buffers and renderbuffers
 //                 alive after the report, counted by gl_bytes.js, injected
 //                 before any page script;
@@ -114,7 +117,8 @@ async function main() {
   const probe = await send('Runtime.evaluate', {
     expression: 'JSON.stringify({heap: performance.memory ? performance.memory.usedJSHeapSize : null,' +
       ' gl: window.__glBytes ? window.__glBytes.live() : null,' +
-      ' first: window.__glBytes ? window.__glBytes.firstImage : null})',
+      ' first: window.__glBytes ? window.__glBytes.firstImage : null,' +
+      " wasm: typeof Module !== 'undefined' && Module.HEAPU8 ? Module.HEAPU8.buffer.byteLength : 0})",
     returnByValue: true,
   }, sessionId);
   const p = JSON.parse(probe.result.value);
@@ -128,6 +132,7 @@ async function main() {
     requests: reqs,
     js_heap_used: p.heap,
     array_buffer_bytes: heap.backingStorageSize === undefined ? null : heap.backingStorageSize,
+    wasm_memory_bytes: p.wasm,
     gl: p.gl,
     first_image_ms: p.first,
   };
