@@ -58,12 +58,14 @@ BWREL=$(basename "$W")
 uptime > "$W/load_before.txt"
 for d in $ANGLES; do
     echo "bench-web: VDI viewer, orbit $d"
+    cut -d' ' -f1 /proc/loadavg > "$W/load_vdi_$d.txt"
     node "$HERE/run_page.js" \
         "$BASE/$WEBREL/index.html?vdi=../$BWREL/lidc2.vdi&orbit=$d&path=auto&report=1&frames=$FRAMES" \
         "$W/page_vdi_$d.json" 600
 done
 for sd in $STEP $FINE; do
     echo "bench-web: vtk.js, sample distance $sd voxels"
+    cut -d' ' -f1 /proc/loadavg > "$W/load_vtk_$sd.txt"
     node "$HERE/run_page.js" "$BASE/$BWREL/vtk.html?cfg=vtk_$sd.json" "$W/page_vtk_$sd.json" 1800
 done
 uptime > "$W/load_after.txt"

@@ -94,6 +94,14 @@ def gzip_bytes(page, root, data_suffix):
     return data, viewer
 
 
+def load1(w, name):
+    """The 1-minute load average when that page load began."""
+    try:
+        return float(open(os.path.join(w, f"load_{name}.txt")).read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def report(w, vdi, out, step, fine, angles):
     rows = []
     pages = {}
@@ -108,7 +116,7 @@ def report(w, vdi, out, step, fine, angles):
         data, viewer = split_bytes(p, ".vdi")
         pages.setdefault("vdi", []).append(p)
         rows.append({
-            "viewer": "vdi", "config": f"walk,{r['path']}", "orbit": d,
+            "viewer": "vdi", "config": r["path"], "orbit": d, "load1": load1(w, f"vdi_{d}"),
             "frame_ms": r["frame_ms"], "frames": len(r.get("frames_ms", [])),
             "first_image_ms": p["first_image_ms"], "load_ms": r["load_ms"],
             "data_bytes": data, "viewer_bytes": viewer, "js_heap": p["js_heap_used"],
@@ -129,6 +137,7 @@ def report(w, vdi, out, step, fine, angles):
             e = diff(vdi, img, os.path.join(w, f"raycast_{d}.png"))
             rows.append({
                 "viewer": "vtk.js", "config": f"sample {sd} voxel", "orbit": d,
+                "load1": load1(w, f"vtk_{sd}"),
                 "frame_ms": a["frame_ms"], "frames": len(a["frames_ms"]),
                 "first_image_ms": p["first_image_ms"], "load_ms": r["load_ms"],
                 "data_bytes": data, "viewer_bytes": viewer, "js_heap": p["js_heap_used"],
@@ -164,7 +173,7 @@ set key top left font ',8'
 set xlabel 'orbit from the generating view (°)'
 set xtics (0, 5, 10, 45, 90)
 set output '{os.path.join(out, "web_peer_frame.png")}'
-set title 'Frame time, headless Chromium on ANGLE/SwiftShader, 512², lidc2 (median of 10 frames, 1°/frame)'
+set title 'Frame time, headless Chromium on ANGLE/SwiftShader, 512², lidc2 (median of {rows[0]["frames"]} frames, 1°/frame)'
 set logscale y
 set ylabel 'frame ms (log)'
 plot for [i=0:2] '{dat}' index i using 1:2 with linespoints title word("{'|'.join(titles)}", i+1)
@@ -232,13 +241,14 @@ def markdown(w, out, rows, pages, step, fine, angles):
              f"VDI {enc['width']}×{enc['height']} at the default γ ({enc['gamma']}): "
              f"{enc['supersegments']} supersegments, {enc['bytes']} bytes. Canvas 512×512 for both.\n")
     L.append("| viewer | orbit ° | frame ms | PSNR dB | SSIM | first image ms | data bytes | viewer bytes | "
-             "JS heap | ArrayBuffers | wasm memory | WebGL bytes |")
-    L.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+             "JS heap | ArrayBuffers | wasm memory | WebGL bytes | load |")
+    L.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for r in rows:
-        name = "VDI viewer" if r["viewer"] == "vdi" else f"vtk.js, {r['config']}"
+        name = f"VDI viewer ({r['config']})" if r["viewer"] == "vdi" else f"vtk.js, {r['config']}"
         L.append(f"| {name} | {r['orbit']} | {r['frame_ms']:.1f} | {r['psnr']:.2f} | {r['ssim']:.4f} | "
                  f"{r['first_image_ms']:.0f} | {r['data_bytes']} | {r['viewer_bytes']} | "
-                 f"{r['js_heap']} | {r['array_buffers']} | {r['wasm_memory']} | {r['gl_bytes']} |")
+                 f"{r['js_heap']} | {r['array_buffers']} | {r['wasm_memory']} | {r['gl_bytes']} | "
+                 f"{r['load1']} |")
     L.append("")
     L.append("*frame ms*: the median of "
              f"{rows[0]['frames']} frames moving 1° per frame from the orbit of the row, each closed by a "
@@ -249,7 +259,8 @@ def markdown(w, out, rows, pages, step, fine, angles):
              "(Network domain, headers included); *viewer bytes*: the page's HTML, JS, CSS and wasm. "
              "*JS heap*: `performance.memory.usedJSHeapSize`; *ArrayBuffers*: V8's backing stores "
              "(typed arrays; not wasm memory); *wasm memory*: the emscripten heap's size; *WebGL bytes*: textures, buffers and renderbuffers alive, "
-             "counted by bench/web/gl_bytes.js in both pages; all three after the last frame.\n")
+             "counted by bench/web/gl_bytes.js in both pages; all four after the last frame. *load*: the "
+             "machine's 1-minute load average as the page load began (2 cores).\n")
     # ratios
     L.append("## Ratios (vtk.js at our sample distance ÷ VDI viewer)\n")
     L.append("| orbit ° | frame time | PSNR dB (VDI − vtk.js) | SSIM (VDI, vtk.js) |")
@@ -276,6 +287,8 @@ def markdown(w, out, rows, pages, step, fine, angles):
     gv = get("vdi", None, angles[0], "gl_bytes")
     gt = get("vtk.js", vc, angles[0], "gl_bytes")
     L.append(f"- **WebGL memory:** {gt} bytes against {gv}: {gt / gv:.2f}×.\n")
+    L.append("Why vtk.js's error hardly moves with its step, and what its sampling does to it: "
+             "[bench/web/README.md](../web/README.md), \"What differs\".\n")
     L.append(wins(rows, pages, vc, fc, angles))
     L.append("![frame time against angle](web_peer_frame.png)\n")
     L.append("![error against angle](web_peer_error.png)\n")
