@@ -33,6 +33,9 @@ echo "bench-web: encoding, ground truths, the volume for vtk.js"
 for d in $ANGLES; do
     "$BIN/vdi" raycast "$VOL" --tf $TF --step $STEP --orbit "$d" -o "$W/raycast_$d.png" --json \
         > "$W/raycast_$d.json"
+    # the same raycaster at vtk.js's finer step: what the step alone changes
+    "$BIN/vdi" raycast "$VOL" --tf $TF --step $FINE --orbit "$d" -o "$W/raycast_fine_$d.png" \
+        --json > "$W/raycast_fine_$d.json"
 done
 python3 "$HERE/nrrd2vti.py" "$VOL" "$W/lidc2.vti" > "$W/volume.json"
 # shellcheck disable=SC2086

@@ -52,6 +52,97 @@ def config(w, tf, step, fine):
             json.dump(cfg, f)
 
 
+def read_png(path):
+    """The RGB bytes of an 8-bit RGB or RGBA, non-interlaced PNG (what `vdi`
+    and a canvas's toDataURL write): (width, height, bytes)."""
+    import struct
+    import zlib
+    data = open(path, "rb").read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        raise ValueError(path + ": not a PNG")
+    pos, idat, w, h, bpp = 8, [], 0, 0, 3
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype, _, _, lace = struct.unpack(">IIBBBBB", body)
+            if depth != 8 or ctype not in (2, 6) or lace:
+                raise ValueError(path + ": not 8-bit RGB/RGBA")
+            bpp = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat.append(body)
+        pos += 12 + n
+    raw = zlib.decompress(b"".join(idat))
+    stride = w * bpp
+    prev = bytearray(stride)
+    out = bytearray()
+    for y in range(h):
+        f = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride) if f else ():   # PNG §9 filters 1-4
+            a = line[i - bpp] if i >= bpp else 0
+            b = prev[i]
+            if f == 1:
+                line[i] = (line[i] + a) & 255
+            elif f == 2:
+                line[i] = (line[i] + b) & 255
+            elif f == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                c = prev[i - bpp] if i >= bpp else 0
+                q = a + b - c
+                pa, pb, pc = abs(q - a), abs(q - b), abs(q - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        out += line if bpp == 3 else bytes(v for i, v in enumerate(line) if i % 4 != 3)
+        prev = line
+    return w, h, bytes(out)
+
+
+OUTLIER = 30   # of 255, in any channel
+
+
+def outliers(a_path, b_path):
+    """(pixels whose largest channel difference exceeds OUTLIER, PSNR over
+    the other pixels): whether an error is a few wrong pixels or all of
+    them a little."""
+    _, _, a = read_png(a_path)
+    _, _, b = read_png(b_path)
+    big, se, n = 0, 0, 0
+    for i in range(0, len(a), 3):
+        d0, d1, d2 = a[i] - b[i], a[i + 1] - b[i + 1], a[i + 2] - b[i + 2]
+        if max(abs(d0), abs(d1), abs(d2)) > OUTLIER:
+            big += 1
+        else:
+            se += d0 * d0 + d1 * d1 + d2 * d2
+            n += 3
+    mse = se / n if n else 0
+    return big, min(100.0, 10 * math.log10(255 ** 2 / mse)) if mse > 0 else 100.0
+
+
+def sampling(w, vdi, step, fine, angles):
+    """The table of what vtk.js's sampling does to its error."""
+    L = ["## What vtk.js's sampling does to its error\n",
+         f"PSNR dB (`vdi diff`) of the images at {step} and {fine} voxel against our raycast at the "
+         "same step, of the two steps' images against each other (vtk.js's and our raycaster's), and "
+         f"how many pixels differ by more than {OUTLIER}/255 in a channel from the raycast at "
+         f"{step} voxel, with the PSNR of the other pixels (the VDI's, for comparison).\n",
+         f"| orbit ° | vtk.js {step} | vtk.js {fine} vs raycast {fine} | vtk.js {step} vs {fine} | "
+         f"raycast {step} vs {fine} | vtk.js {step}: pixels > {OUTLIER}, PSNR of the rest | "
+         f"vtk.js {fine}: pixels > {OUTLIER}, PSNR of the rest | VDI: pixels > {OUTLIER}, PSNR of the rest |",
+         "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for d in angles:
+        j = lambda a, b: diff(vdi, os.path.join(w, a), os.path.join(w, b))["psnr"]
+        o = lambda a: outliers(os.path.join(w, a), os.path.join(w, f"raycast_{d}.png"))
+        c, f, v = o(f"vtk_{step}_{d}.png"), o(f"vtk_{fine}_{d}.png"), o(f"vdi_{d}.png")
+        L.append(f"| {d} | {j(f'vtk_{step}_{d}.png', f'raycast_{d}.png'):.2f} | "
+                 f"{j(f'vtk_{fine}_{d}.png', f'raycast_fine_{d}.png'):.2f} | "
+                 f"{j(f'vtk_{step}_{d}.png', f'vtk_{fine}_{d}.png'):.2f} | "
+                 f"{j(f'raycast_{d}.png', f'raycast_fine_{d}.png'):.2f} | "
+                 f"{c[0]}, {c[1]:.2f} | {f[0]}, {f[1]:.2f} | {v[0]}, {v[1]:.2f} |")
+    L.append("")
+    return "\n".join(L)
+
+
 def save_png(url, path):
     with open(path, "wb") as f:
         f.write(base64.b64decode(url.split(",", 1)[1]))
@@ -151,7 +242,7 @@ def report(w, vdi, out, step, fine, angles):
         for r in rows:
             wr.writerow(r)
     plots(w, out, rows, step, fine)
-    markdown(w, out, rows, pages, step, fine, angles)
+    markdown(w, out, rows, pages, step, fine, angles, sampling(w, vdi, step, fine, angles))
 
 
 def plots(w, out, rows, step, fine):
@@ -209,7 +300,7 @@ def machine():
     return f"{platform.system()} {platform.release()}, {os.cpu_count()} × {cpu}"
 
 
-def markdown(w, out, rows, pages, step, fine, angles):
+def markdown(w, out, rows, pages, step, fine, angles, sampling_table):
     def get(viewer, cfg, d, k):
         for r in rows:
             if r["viewer"] == viewer and str(r["orbit"]) == str(d) and (cfg is None or r["config"] == cfg):
@@ -287,8 +378,8 @@ def markdown(w, out, rows, pages, step, fine, angles):
     gv = get("vdi", None, angles[0], "gl_bytes")
     gt = get("vtk.js", vc, angles[0], "gl_bytes")
     L.append(f"- **WebGL memory:** {gt} bytes against {gv}: {gt / gv:.2f}×.\n")
-    L.append("Why vtk.js's error hardly moves with its step, and what its sampling does to it: "
-             "[bench/web/README.md](../web/README.md), \"What differs\".\n")
+    L.append(sampling_table)
+    L.append("Why: [bench/web/README.md](../web/README.md), \"What differs\".\n")
     L.append(wins(rows, pages, vc, fc, angles))
     L.append("![frame time against angle](web_peer_frame.png)\n")
     L.append("![error against angle](web_peer_error.png)\n")
