@@ -37,7 +37,7 @@ bench: $(BIN)/vdi
 # node_modules); the page loads only what this folder serves. Writes
 # BENCH_WEB_OUT/web_peer.{md,csv,*.png}. Needs ../shared/data/lidc2.nrrd
 # (skipped with a line when it is absent), node, npm, chromium, gnuplot.
-# Takes about 20 minutes on 2 shared cores (SwiftShader draws in software).
+# Takes 20-25 minutes on 2 shared cores (SwiftShader draws in software).
 BENCH_WEB_OUT ?= bench/results
 BENCH_WEB_DIR := $(BUILD)/bench-web
 VTK_CAMERA := $(BUILD)/bench/vtk_camera
