@@ -31,7 +31,16 @@ BENCH_FLAGS ?=
 bench: $(BIN)/vdi
 	$(BIN)/vdi bench --out $(BENCH_OUT) $(BENCH_FLAGS)
 
-# ---- make bench-web (issue 20): our web viewer beside vtk.js ---------------
+# ---- make bench-web-native (issue 14 item 7): the page beside the native runtime
+# bench/web.sh: frame and load times and errors of both paths in headless
+# chromium (ANGLE over SwiftShader) and of `vdi render` on llvmpipe, on the
+# same VDIs; writes BENCH_OUT/web.md and web.csv. WEB_BENCH_SIZE, _VIEWS,
+# _RUNS change the plan (bench/web.sh).
+.PHONY: bench-web-native
+bench-web-native: web $(BIN)/vdi
+	BUILD=$(BUILD) sh bench/web.sh $(BENCH_OUT)
+
+# ---- make bench-web-peer (issue 20): our web viewer beside vtk.js ----------
 # bench/web/README.md. vtk.js and esbuild come from the npm registry at the
 # versions of bench/web/package-lock.json (`npm ci`, into bench/web/
 # node_modules); the page loads only what this folder serves. Writes
@@ -58,7 +67,11 @@ $(BENCH_WEB_DIR)/vtk_bench.js: bench/web/vtk_bench.js bench/web/node_modules/.pa
 	    --format=iife --target=es2020 --log-level=warning \
 	    --alias:xmlbuilder2=./bench/web/node_modules/xmlbuilder2/lib/xmlbuilder2.min.js --outfile=$@
 
-.PHONY: bench-web
-bench-web: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
+.PHONY: bench-web-peer
+bench-web-peer: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
 	BIN=$(BIN) BUILD=$(BUILD) VTK_CAMERA=$(VTK_CAMERA) WEB_DIR=$(WEB_DIR) \
 	    BENCH_WEB_DIR=$(BENCH_WEB_DIR) sh bench/web/bench_web.sh $(BENCH_WEB_OUT)
+
+# ---- make bench-web: both browser benchmarks, one after the other ----------
+.PHONY: bench-web
+bench-web: bench-web-native bench-web-peer

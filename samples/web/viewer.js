@@ -48,13 +48,15 @@
     return infoView;
   }
 
-  /* Into <pre id="report">, and as one console line "vdi-report {…}" for
-   * a browser run without virtual time (bench/web.sh: real clocks). */
+  /* Into <pre id="report">, and as one console line "vdi-report {…}" (no
+   * png) for a browser run without virtual time, whose clocks are real
+   * (bench/web.sh); under --virtual-time-budget the times are virtual. */
   function writeReport(obj) {
-    const json = JSON.stringify(obj);
-    reportEl.textContent = json;
+    reportEl.textContent = JSON.stringify(obj);
     reportEl.hidden = false;
-    console.log('vdi-report ' + json);
+    console.log('vdi-report ' + JSON.stringify(obj, function (k, v) {
+      return k === 'png' ? undefined : v;   /* the log line without the image */
+    }));
   }
 
   /* One sentence on the page; nothing of the file stays drawn. */
@@ -187,9 +189,11 @@
     const w = a[INFO.width], h = a[INFO.height];
     canvas.width = w;
     canvas.height = h;
-    if (M._web_draw(w, h) !== 0)
+    /* frame_ms is the second draw of the view: the first includes what
+     * the GL compiles lazily at its first draw (seconds on llvmpipe) */
+    if (M._web_draw(w, h) !== 0 || M._web_draw(w, h) !== 0)
       return fail(M.UTF8ToString(M._web_error()));
-    let frameMs = M._web_frame_ms();   /* before info(): web_info() zeroes it */
+    let frameMs = info()[INFO.frameMs];
     const p = M._web_read_rgba(w, h);
     if (!p)
       return fail('The browser has no memory left to read the frame back.');
@@ -209,7 +213,7 @@
       M._web_reset(orbitParam() + k);
       if (M._web_draw(w, h) !== 0)
         return fail(M.UTF8ToString(M._web_error()));
-      series.push(M._web_frame_ms());
+      series.push(info()[INFO.frameMs]);
     }
     if (series.length) {
       const s = series.slice().sort(function (x, y) { return x - y; });
@@ -287,11 +291,12 @@
     redraw();
   }
 
+  /* t < 0: the browser cancelled the contact (never a tap) */
   function up(id, x, y, t) {
     const s = slotOf(id);
     if (!s)
       return;
-    const tap = !s.mouse && !moved && active === 1 && t - s.t0 < TAP_MS;
+    const tap = t >= 0 && !s.mouse && !moved && active === 1 && t - s.t0 < TAP_MS;
     s.id = -1;
     active--;
     if (active === 1) {
@@ -363,13 +368,15 @@
     const pointer = window.PointerEvent && params.get('input') !== 'touch';
     if (pointer) {
       canvas.addEventListener('pointerdown', function (e) {
-        canvas.setPointerCapture && canvas.setPointerCapture(e.pointerId);
+        try {
+          canvas.setPointerCapture(e.pointerId);   /* moves outside the canvas still count */
+        } catch (err) { /* a pointer the browser does not know (synthesized) */ }
         down(e.pointerId, e.clientX, e.clientY, e.pointerType === 'mouse', e.button,
              e.timeStamp);
       });
       canvas.addEventListener('pointermove', function (e) { move(e.pointerId, e.clientX, e.clientY); });
       canvas.addEventListener('pointerup', function (e) { up(e.pointerId, e.clientX, e.clientY, e.timeStamp); });
-      canvas.addEventListener('pointercancel', function (e) { up(e.pointerId, e.clientX, e.clientY, -1e9); });
+      canvas.addEventListener('pointercancel', function (e) { up(e.pointerId, e.clientX, e.clientY, -1); });
     } else {
       const each = function (e, f) {
         e.preventDefault();
@@ -383,7 +390,9 @@
       }, { passive: false });
       canvas.addEventListener('touchmove', function (e) { each(e, move); }, { passive: false });
       canvas.addEventListener('touchend', function (e) { each(e, up); }, { passive: false });
-      canvas.addEventListener('touchcancel', function (e) { each(e, up); }, { passive: false });
+      canvas.addEventListener('touchcancel', function (e) {
+        each(e, function (id, x, y) { up(id, x, y, -1); });
+      }, { passive: false });
       canvas.addEventListener('mousedown', function (e) {
         down('mouse', e.clientX, e.clientY, true, e.button, e.timeStamp);
       });
@@ -391,6 +400,8 @@
       window.addEventListener('mouseup', function (e) { up('mouse', e.clientX, e.clientY, e.timeStamp); });
     }
     canvas.addEventListener('wheel', wheel, { passive: false });
+    /* web.c rebuilds the GPU objects on restore; the frame is drawn here */
+    canvas.addEventListener('webglcontextrestored', redraw);
     canvas.addEventListener('contextmenu', function (e) { e.preventDefault(); });
     window.addEventListener('keydown', key);
     window.addEventListener('resize', fitCanvas);
@@ -431,6 +442,8 @@
   window.vdiViewer = {
     /* the camera (orbit.h's numbers), the divisor in effect and the frames drawn */
     state: function () {
+      if (!M)
+        return { loaded: false };
       const a = info();
       return { loaded: loaded, yaw: a[INFO.yaw], pitch: a[INFO.pitch], zoom: a[INFO.zoom],
         pan: [a[INFO.panX], a[INFO.panY]], scale: loaded ? a[INFO.scale] : 0, frames: frames,
