@@ -39,13 +39,13 @@ bench-mpi: all
 	python3 bench/mpi.py --build $(BUILD) --out $(BENCH_OUT)
 
 # ---- make bench-web-native (issue 14 item 7): the page beside the native runtime
-# bench/web.sh: frame and load times and errors of both paths in headless
+# bench/web/native.sh: frame and load times and errors of both paths in headless
 # chromium (ANGLE over SwiftShader) and of `vdi render` on llvmpipe, on the
 # same VDIs; writes BENCH_OUT/web.md and web.csv. WEB_BENCH_SIZE, _VIEWS,
-# _RUNS change the plan (bench/web.sh).
+# _RUNS change the plan (bench/web/native.sh).
 .PHONY: bench-web-native
 bench-web-native: web $(BIN)/vdi
-	BUILD=$(BUILD) sh bench/web.sh $(BENCH_OUT)
+	BUILD=$(BUILD) sh bench/web/native.sh $(BENCH_OUT)
 
 # ---- make bench-web-peer (issue 20): our web viewer beside vtk.js ----------
 # bench/web/README.md. vtk.js and esbuild come from the npm registry at the

@@ -50,7 +50,7 @@
 
   /* Into <pre id="report">, and as one console line "vdi-report {…}" (no
    * png) for a browser run without virtual time, whose clocks are real
-   * (bench/web.sh); under --virtual-time-budget the times are virtual. */
+   * (bench/web/native.sh); under --virtual-time-budget the times are virtual. */
   function writeReport(obj) {
     reportEl.textContent = JSON.stringify(obj);
     reportEl.hidden = false;

@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench/web.sh [OUT_DIR] — the page in the browser beside the native
+# bench/web/native.sh [OUT_DIR] — the page in the browser beside the native
 # runtime (issue 14 item 7): `make bench-web` writes OUT_DIR/web.md and
 # web.csv (default bench/results).
 #
@@ -120,7 +120,7 @@ cp "$csv" "$OUT/web.csv"
 {
     echo "# The page in the browser beside the native runtime"
     echo
-    echo "Written by \`make bench-web\` (bench/web.sh) on $(date -u +%Y-%m-%d) in ${secs} s, on $(nproc) cores"
+    echo "Written by \`make bench-web-native\` (bench/web/native.sh) on $(date -u +%Y-%m-%d) in ${secs} s, on $(nproc) cores"
     echo "shared with other work (timings under contention), $(chromium --version 2>/dev/null | head -n 1),"
     echo "ANGLE over SwiftShader in the browser, Mesa llvmpipe (EGL) natively. VDIs encoded at"
     echo "$SIZE with the encoder's defaults; error against \`vdi raycast\` of the same view."
