@@ -122,6 +122,7 @@ int scene_draw(scene *s, const orbit_view *o, uint32_t width, uint32_t height,
     if (gr == VDI_GLES2_OK)
         gr = vdi_gles2_draw(s->r);
     if (gr != VDI_GLES2_OK) {
+        s->result = gr;
         snprintf(err, errlen, "draw: %s", vdi_gles2_result_string(gr));
         return -1;
     }

@@ -15,7 +15,8 @@ typedef struct scene {
     vdi_header h;             /* the file's header: generating camera, box */
     uint64_t supersegments;
     double load_ms;
-    vdi_gles2_result result;  /* of the renderer's creation when it failed */
+    vdi_gles2_result result;  /* of the renderer's creation or of the
+                                 last scene_draw, when it failed */
 } scene;
 
 /* Reads the file, takes its header and creates the renderer (decoding tile

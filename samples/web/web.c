@@ -213,9 +213,10 @@ EMSCRIPTEN_KEEPALIVE int web_draw(int width, int height)
     t0 = emscripten_get_now();
     if (scene_draw(&W.sc, &W.view, (uint32_t)width, (uint32_t)height, detail,
                    sizeof detail) != 0) {
+        vdi_gles2_result gr = W.sc.result;
         scene_free(&W.sc);
         glClear(GL_COLOR_BUFFER_BIT);
-        runtime_error(VDI_GLES2_ERR_GL, detail);
+        runtime_error(gr, detail);
         return -1;
     }
     glReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, px);

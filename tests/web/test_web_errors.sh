@@ -1,8 +1,9 @@
 #!/bin/sh
 # The test hook's failures, one sentence each in {"ok":false,"error":…}: a
 # file with one flipped byte names the rule `vdi validate` names; a URL
-# that does not exist names the server's answer; a browser with no WebGL
-# says so. Nothing is drawn in any of them (no PNG).
+# that does not exist names the server's answer; a file wider than the
+# GL's limits (16384 columns, the largest the reader accepts, over
+# SwiftShader's) says so; a browser with no WebGL says so. Nothing is drawn in any of them (no PNG).
 set -eu
 BUILD=${BUILD:-build}
 . tests/web/lib.sh
@@ -17,7 +18,9 @@ b = bytearray(open(p, "rb").read()); b[n - 40] ^= 0x5a
 open(sys.argv[3], "wb").write(b)' "$t/p.vdi" "$n" "$t/bad.vdi"
 rule=$("$VDI" validate "$t/bad.vdi" | sed -n 's/^invalid: \(R-[0-9]*\) .*/\1/p')
 [ -n "$rule" ] || fail "vdi validate did not reject the flipped byte"
-web_site "$t/site" "$t/bad.vdi"
+"$VDI" encode phantom:shepp-logan:32 -o "$t/wide.vdi" --size 16384x8 >/dev/null ||
+    fail "cannot encode the 16384x8 file"
+web_site "$t/site" "$t/bad.vdi" "$t/wide.vdi"
 web_serve "$t/site"
 
 expect() {   # expect JSON WHAT TEXT: ok false and TEXT in the error
@@ -31,6 +34,8 @@ web_hook swiftshader "vdi=bad.vdi&path=walk" "$t/r.json"
 expect "$t/r.json" "corrupt file" "$rule"
 web_hook swiftshader "vdi=missing.vdi" "$t/r.json"
 expect "$t/r.json" "missing URL" "404"
+web_hook swiftshader "vdi=wide.vdi" "$t/r.json"
+expect "$t/r.json" "over the device's limits" "larger than this device can draw"
 web_dom swiftshader "$WEB_URL/index.html?vdi=bad.vdi&report=1" "$t/dom.html" --disable-3d-apis
 web_report "$t/dom.html" "$t/r.json"
 expect "$t/r.json" "no WebGL" "no WebGL"
