@@ -145,6 +145,7 @@ vdi_result vdi__offsets_check(const vdi__ctx *c, const vdi_image *img, uint64_t 
  * supersegment that breaks one (R-0301 checked first), or n; and its report
  * (prev: the supersegment before it, NULL for the first). validate.c. */
 uint64_t vdi__list_first_bad(const vdi_qsegment *q, uint64_t n);
+int vdi__seg_bad(const vdi_qsegment *prev, const vdi_qsegment *q); /* its test */
 vdi_result vdi__list_fail(const vdi__ctx *c, const vdi_qsegment *prev,
                           const vdi_qsegment *q, uint64_t e, uint64_t pixel);
 /* Whether (pixels + 1) 8-byte offsets fit 64 bits and size_t (R-0702). */
@@ -199,13 +200,25 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
                               const unsigned char *src, uint64_t packed,
                               unsigned char **dst, size_t *cap, uint64_t unpacked);
 
-/* Undoes the filter and splits the unpacked tile into counts and codes.
- * counts: pixels entries; q: room for n codes. */
-vdi_result vdi__tile_unfilter(const vdi__ctx *c, int64_t chunk, uint32_t layout,
-                              int filter, const unsigned char *data,
-                              uint64_t len, uint64_t pixels, uint64_t n,
-                              uint32_t max_per_list, uint32_t *counts,
-                              vdi_qsegment *q);
+/* A tile's unpacked bytes read in place, list by list, supersegment by
+ * supersegment (spec §9.2, §10.2): what the validator uses so that a tile
+ * costs its inflated bytes and nothing more. vdi__tile_open checks the
+ * counts (R-0406 in pixel order, then R-0405, then R-0407);
+ * then, for each of the `pixels` lists in turn, vdi__tile_list returns
+ * its length and vdi__tile_seg decodes its supersegments in order. */
+typedef struct vdi__tile_cur {
+    const unsigned char *cnt, *dep, *col;
+    uint64_t pixels, n, ndepth, nonempty; /* nonempty: lists with a count > 0 */
+    uint64_t p, k, s;                     /* next list, depth, supersegment */
+    uint32_t layout, e, left;             /* e: the list's next; left of it */
+    int filter, channels;
+    uint16_t prev;                        /* the last depth decoded */
+} vdi__tile_cur;
+vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int filter,
+                          const unsigned char *d, uint64_t len, uint64_t pixels,
+                          uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur);
+uint32_t vdi__tile_list(vdi__tile_cur *cur);
+void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *q);
 
 /* ---- writer without the validity check (for the conformance generator,
  * which must be able to write files that break semantic rules) --------- */

@@ -524,39 +524,35 @@ vdi_result vdi_reader_tile_info(const vdi_reader *rd, uint32_t i,
     return VDI_OK;
 }
 
-vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
-                                  vdi_error *err)
+/* Tile i's CRC, then its bytes inflated into rd->raw (or in place when
+ * stored), checked and opened for reading in place (vdi__tile_open). */
+static vdi_result tile_open(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi_error *err,
+                            vdi_tile_info *info, vdi__tile_cur *cur)
 {
-    vdi__ctx c;
     const tile_ref *t;
     const unsigned char *chunk, *packed, *src;
-    uint64_t pixels;
     vdi_result r;
-    if (!rd || !tile)
-        return VDI_ERR_ARG;
-    c = rd->ctx;
-    c.err = err;
-    c.fn = rd->fn;
-    c.user = rd->user;
+    *c = rd->ctx;
+    c->err = err;
+    c->fn = rd->fn;
+    c->user = rd->user;
     if (err) {
         memset(err, 0, sizeof *err);
         err->chunk = err->pixel = -1;
     }
     if (i >= rd->tile_count)
-        return vdi__fail(&c, VDI_ERR_ARG, "", -1, -1, "tile %u of %u", i, rd->tile_count);
+        return vdi__fail(c, VDI_ERR_ARG, "", -1, -1, "tile %u of %u", i, rd->tile_count);
     t = &rd->tiles[i];
     chunk = rd->data + t->offset;
     packed = chunk + 8 + VDI__TILE_HDR_LEN;
     /* CRC over type + payload (spec §3.2), deferred from the walk. */
     if (vdi__crc(chunk + 4, chunk + 8, vdi__rd32(chunk)) !=
         vdi__rd32(chunk + 8 + vdi__rd32(chunk)))
-        return vdi__fail(&c, VDI_ERR_CRC, "R-0104", t->chunk, -1,
+        return vdi__fail(c, VDI_ERR_CRC, "R-0104", t->chunk, -1,
                          "TILE %u: CRC mismatch", t->index);
-    if (vdi_reader_tile_info(rd, i, &tile->info) != VDI_OK)
-        return VDI_ERR_ARG;
-    pixels = (uint64_t)tile->info.w * tile->info.h;
+    vdi_reader_tile_info(rd, i, info);
     if (t->compression == 1) {
-        r = vdi__inflate_exact(&c, &rd->inf, t->chunk, packed, t->packed, &rd->raw,
+        r = vdi__inflate_exact(c, &rd->inf, t->chunk, packed, t->packed, &rd->raw,
                                &rd->raw_cap, t->unpacked);
         if (r != VDI_OK)
             return r;
@@ -564,18 +560,49 @@ vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
     } else {
         src = packed;
     }
-    if (!grow(&c.a, (void **)&rd->counts, &rd->counts_cap, pixels, sizeof *rd->counts) ||
-        !grow(&c.a, (void **)&rd->q, &rd->q_cap, t->supersegments, sizeof *rd->q))
-        return vdi__fail(&c, VDI_ERR_NOMEM, "", t->chunk, -1, "TILE %u: out of memory",
-                         t->index);
-    r = vdi__tile_unfilter(&c, t->chunk, rd->head.h.layout, t->filter, src,
-                           t->unpacked, pixels, t->supersegments,
-                           rd->head.max_per_list, rd->counts, rd->q);
+    return vdi__tile_open(c, t->chunk, rd->head.h.layout, t->filter, src, t->unpacked,
+                          (uint64_t)info->w * info->h, t->supersegments,
+                          rd->head.max_per_list, cur);
+}
+
+vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
+                                  vdi_error *err)
+{
+    vdi__ctx c;
+    vdi__tile_cur cur;
+    uint64_t p, s = 0;
+    uint32_t e;
+    vdi_result r;
+    if (!rd || !tile)
+        return VDI_ERR_ARG;
+    r = tile_open(rd, i, &c, err, &tile->info, &cur);
     if (r != VDI_OK)
         return r;
+    if (!grow(&c.a, (void **)&rd->counts, &rd->counts_cap, cur.pixels, sizeof *rd->counts) ||
+        !grow(&c.a, (void **)&rd->q, &rd->q_cap, cur.n, sizeof *rd->q))
+        return vdi__fail(&c, VDI_ERR_NOMEM, "", rd->tiles[i].chunk, -1,
+                         "TILE %u: out of memory", tile->info.index);
+    for (p = 0; p < cur.pixels; p++) {
+        rd->counts[p] = vdi__tile_list(&cur);
+        for (e = 0; e < rd->counts[p]; e++)
+            vdi__tile_seg(&cur, &rd->q[s++]);
+    }
     tile->counts = rd->counts;
     tile->qseg = rd->q;
     return VDI_OK;
+}
+
+vdi_result vdi_reader_check_tile(vdi_reader *rd, uint32_t i, vdi_tile_info *info,
+                                 uint64_t *nonempty, vdi_error *err)
+{
+    vdi__ctx c;
+    vdi__tile_cur cur;
+    vdi_result r;
+    if (!rd || !info || !nonempty)
+        return VDI_ERR_ARG;
+    r = tile_open(rd, i, &c, err, info, &cur);
+    *nonempty = r == VDI_OK ? cur.nonempty : 0;
+    return r;
 }
 
 /* ---- whole-file reading ------------------------------------------------ */
@@ -811,30 +838,35 @@ vdi_result vdi_validate_memory(const void *data, size_t size,
     if (r != VDI_OK)
         return r;
     for (i = 0; i < rd->tile_count && r == VDI_OK; i++) {
-        vdi_tile t;
-        uint64_t k, n, at = 0;
-        r = vdi_reader_decode_tile(rd, i, &t, err);
+        vdi_tile_info ti;
+        vdi__tile_cur cur;
+        vdi__ctx tc;
+        uint64_t k;
+        r = tile_open(rd, i, &tc, err, &ti, &cur);
         if (r != VDI_OK)
             break;
         /* Tile-local row-major order is pixel order within the tile, so
-         * the tile's first broken list is its lowest pixel index. */
-        n = (uint64_t)t.info.w * t.info.h;
-        for (k = 0; k < n; k++) {
-            uint32_t len = t.counts[k];
+         * the tile's first broken list is its lowest pixel index. The
+         * lists are read in place: nothing but the inflated bytes. */
+        for (k = 0; k < cur.pixels; k++) {
+            uint32_t len = vdi__tile_list(&cur), e;
+            uint64_t pix = (uint64_t)(ti.y0 + k / ti.w) * rd->head.h.width +
+                           ti.x0 + k % ti.w;
+            int look = pix < bad_pixel;
+            vdi_qsegment prev, q;
             if (len > maxlen)
                 maxlen = len;
-            {
-                uint64_t pix = (uint64_t)(t.info.y0 + k / t.info.w) * rd->head.h.width +
-                               t.info.x0 + k % t.info.w;
-                uint64_t e = pix < bad_pixel ? vdi__list_first_bad(t.qseg + at, len) : len;
-                if (e < len) {
+            for (e = 0; e < len; e++) {
+                vdi__tile_seg(&cur, &q);
+                if (look && vdi__seg_bad(e ? &prev : NULL, &q)) {
                     bad_pixel = pix;
                     bad_e = e;
-                    bad[0] = e ? t.qseg[at + e - 1] : t.qseg[at];
-                    bad[1] = t.qseg[at + e];
+                    bad[0] = e ? prev : q;
+                    bad[1] = q;
+                    look = 0;
                 }
+                prev = q;
             }
-            at += len;
         }
     }
     if (r == VDI_OK)

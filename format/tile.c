@@ -541,26 +541,24 @@ done:
     return r;
 }
 
-vdi_result vdi__tile_unfilter(const vdi__ctx *c, int64_t chunk, uint32_t layout,
-                              int filter, const unsigned char *d, uint64_t len,
-                              uint64_t pixels, uint64_t n, uint32_t max_per_list,
-                              uint32_t *counts, vdi_qsegment *q)
+vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int filter,
+                          const unsigned char *d, uint64_t len, uint64_t pixels,
+                          uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur)
 {
-    uint64_t p, sum = 0, nonempty = 0, want, k = 0, s = 0;
+    uint64_t p, sum = 0, nonempty = 0, want;
     tile_arrays t;
-    const unsigned char *dep, *col;
     if (len < 2 * pixels)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
                          "unpacked tile of %llu bytes cannot hold %llu counts",
                          (unsigned long long)len, (unsigned long long)pixels);
     for (p = 0; p < pixels; p++) {
-        counts[p] = get16(d, filter, pixels, p);
-        if (counts[p] > max_per_list)
+        uint16_t count = get16(d, filter, pixels, p);
+        if (count > max_per_list)
             return vdi__fail(c, VDI_ERR_SIZE, "R-0406", chunk, -1,
                              "a list of %u supersegments is longer than the header's "
-                             "max_per_list %u", counts[p], max_per_list);
-        sum += counts[p];
-        nonempty += counts[p] != 0;
+                             "max_per_list %u", count, max_per_list);
+        sum += count;
+        nonempty += count != 0;
     }
     if (sum != n)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0405", chunk, -1,
@@ -571,39 +569,57 @@ vdi_result vdi__tile_unfilter(const vdi__ctx *c, int64_t chunk, uint32_t layout,
                          "unpacked tile is %llu bytes, its counts imply %llu",
                          (unsigned long long)len, (unsigned long long)want);
     arrays_of(layout, pixels, n, nonempty, &t);
-    dep = d + t.depths;
-    col = d + t.colours;
-    for (p = 0; p < pixels; p++) {
-        uint32_t e;
-        uint16_t prev = 0;
-        for (e = 0; e < counts[p]; e++, s++) {
-            vdi_qsegment *o = &q[s];
-            uint16_t v;
-            if (!(layout & VDI_LAYOUT_CONTIGUOUS) || e == 0) {
-                v = get16(dep, filter, t.ndepth, k++);
-                o->front = (filter && e != 0) ? (uint16_t)(prev + v) : v;
-                prev = o->front;
-            } else {
-                o->front = q[s - 1].back;
-            }
-            v = get16(dep, filter, t.ndepth, k++);
-            o->back = filter ? (uint16_t)(prev + v) : v;
-            prev = o->back;
-            if (t.channels == 2) {
-                o->r = o->g = o->b = filter ? col[s] : col[2 * s];
-                o->a = filter ? col[t.n + s] : col[2 * s + 1];
-            } else if (filter) {
-                o->r = col[s];
-                o->g = col[t.n + s];
-                o->b = col[2 * t.n + s];
-                o->a = col[3 * t.n + s];
-            } else {
-                o->r = col[4 * s];
-                o->g = col[4 * s + 1];
-                o->b = col[4 * s + 2];
-                o->a = col[4 * s + 3];
-            }
-        }
-    }
+    memset(cur, 0, sizeof *cur);
+    cur->cnt = d;
+    cur->dep = d + t.depths;
+    cur->col = d + t.colours;
+    cur->pixels = pixels;
+    cur->n = n;
+    cur->ndepth = t.ndepth;
+    cur->nonempty = nonempty;
+    cur->layout = layout;
+    cur->filter = filter;
+    cur->channels = t.channels;
     return VDI_OK;
+}
+
+uint32_t vdi__tile_list(vdi__tile_cur *cur)
+{
+    cur->left = get16(cur->cnt, cur->filter, cur->pixels, cur->p++);
+    cur->e = 0;
+    return cur->left;
+}
+
+void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *o)
+{
+    const unsigned char *col = cur->col;
+    uint64_t s = cur->s++, n = cur->n;
+    int filter = cur->filter;
+    uint16_t v;
+    if (!(cur->layout & VDI_LAYOUT_CONTIGUOUS) || cur->e == 0) {
+        v = get16(cur->dep, filter, cur->ndepth, cur->k++);
+        o->front = (filter && cur->e != 0) ? (uint16_t)(cur->prev + v) : v;
+        cur->prev = o->front;
+    } else {
+        o->front = cur->prev; /* the previous supersegment's back */
+    }
+    v = get16(cur->dep, filter, cur->ndepth, cur->k++);
+    o->back = filter ? (uint16_t)(cur->prev + v) : v;
+    cur->prev = o->back;
+    cur->e++;
+    cur->left--;
+    if (cur->channels == 2) {
+        o->r = o->g = o->b = filter ? col[s] : col[2 * s];
+        o->a = filter ? col[n + s] : col[2 * s + 1];
+    } else if (filter) {
+        o->r = col[s];
+        o->g = col[n + s];
+        o->b = col[2 * n + s];
+        o->a = col[3 * n + s];
+    } else {
+        o->r = col[4 * s];
+        o->g = col[4 * s + 1];
+        o->b = col[4 * s + 2];
+        o->a = col[4 * s + 3];
+    }
 }

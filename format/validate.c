@@ -9,11 +9,16 @@
 /* One list of codes, supersegment by supersegment: R-0301 (front <= back)
  * before R-0302 (the previous one ends before this one starts). Returns
  * the index of the first supersegment that breaks one, or n. */
+int vdi__seg_bad(const vdi_qsegment *prev, const vdi_qsegment *q)
+{
+    return q->front > q->back || (prev && prev->back > q->front);
+}
+
 uint64_t vdi__list_first_bad(const vdi_qsegment *q, uint64_t n)
 {
     uint64_t e;
     for (e = 0; e < n; e++)
-        if (q[e].front > q[e].back || (e > 0 && q[e - 1].back > q[e].front))
+        if (vdi__seg_bad(e ? &q[e - 1] : NULL, &q[e]))
             return e;
     return n;
 }

@@ -250,8 +250,12 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
  * zlib tile (grown by doubling as the stream produces bytes, so a stream
  * that ends early costs what it produced), 4 P of counts and 8 n of codes;
  * 4 P + 8 n <= 2 U (spec §9.2), so one tile costs at most 3 U and the
- * buffers at most 5 U for the largest U of the file. The reader keeps a
- * pointer to `data`, which must stay valid until vdi_reader_close(). */
+ * buffers at most 5 U for the largest U of the file.
+ * vdi_reader_check_tile() keeps only the inflated bytes: at most 2 U for
+ * the largest U of the file (the buffer and its successor while a realloc
+ * grows it), beyond the tables and zlib's state (about 40 KiB). The reader
+ * keeps a pointer to `data`, which must stay valid until
+ * vdi_reader_close(). */
 typedef struct vdi_reader vdi_reader;
 
 typedef struct vdi_tile_info {
@@ -282,6 +286,13 @@ vdi_result vdi_reader_tile_info(const vdi_reader *rd, uint32_t i,
 vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
                                   vdi_error *err);
 
+/* Checks present tile i as vdi_reader_decode_tile() does (CRC, stream,
+ * counts: the same verdict) without building its counts or codes: the
+ * tile costs only its inflated bytes. *nonempty gets its lists with at
+ * least one supersegment (what `vdi info` counts). */
+vdi_result vdi_reader_check_tile(vdi_reader *rd, uint32_t i, vdi_tile_info *info,
+                                 uint64_t *nonempty, vdi_error *err);
+
 /* Chunk listing for `vdi info`. */
 typedef struct vdi_chunk_info {
     char type[5];
@@ -302,8 +313,10 @@ void vdi_reader_close(vdi_reader *rd);
 vdi_result vdi_validate(const vdi_image *img, vdi_error *err);
 
 /* Parse + validate in one call, as `vdi validate` and `vdi info` do. It
- * streams: each tile is decoded and its lists checked, then dropped, and no
- * image is built, so memory is the vdi_reader's bound above. The verdict
+ * streams: each tile is inflated and its lists checked in place, then
+ * dropped, and no image is built, so memory is the vdi_reader's tables and
+ * vdi_reader_check_tile()'s bound above: at most 2 U for the largest
+ * unpacked tile length U of the file (spec §12). The verdict
  * is the one vdi_read_memory() + vdi_validate() give (spec §13's order).
  * Time: linear in the file's bytes and in the tiles' unpacked bytes
  * (bounded by limits.max_unpacked_bytes), n log n in the meta pairs. A

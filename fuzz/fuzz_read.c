@@ -34,9 +34,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         uint32_t t;
         size_t c;
         for (t = 0; t < vdi_reader_tile_count(rd); t++) {
+            /* checking in place (vdi validate, vdi info) gives decoding's
+             * verdict and counts */
             vdi_tile tile;
-            if (vdi_reader_decode_tile(rd, t, &tile, &err) != VDI_OK)
+            vdi_tile_info ti;
+            vdi_error e2;
+            uint64_t k, nonempty = 0, checked;
+            vdi_result rc = vdi_reader_check_tile(rd, t, &ti, &checked, &e2);
+            r = vdi_reader_decode_tile(rd, t, &tile, &err);
+            FUZZ_CHECK(rc == r && strcmp(e2.rule, err.rule) == 0);
+            if (r != VDI_OK)
                 break;
+            for (k = 0; k < (uint64_t)tile.info.w * tile.info.h; k++)
+                nonempty += tile.counts[k] != 0;
+            FUZZ_CHECK(nonempty == checked && ti.index == tile.info.index);
         }
         for (c = 0; c < vdi_reader_chunk_count(rd); c++)
             FUZZ_CHECK(vdi_reader_chunk(rd, c) != NULL);

@@ -98,17 +98,15 @@ int cmd_info(int argc, char **argv)
         return fail("info", path, &err, r);
     }
     for (t = 0; t < vdi_reader_tile_count(rd); t++) {
-        vdi_tile tile;
-        uint64_t k, n;
-        r = vdi_reader_decode_tile(rd, t, &tile, &err);
+        vdi_tile_info ti;
+        uint64_t n;
+        r = vdi_reader_check_tile(rd, t, &ti, &n, &err);
         if (r != VDI_OK) {
             vdi_reader_close(rd);
             free(data);
             return fail("info", path, &err, r);
         }
-        n = (uint64_t)tile.info.w * tile.info.h;
-        for (k = 0; k < n; k++)
-            nonempty += tile.counts[k] != 0;
+        nonempty += n;
     }
     h = vdi_reader_header(rd);
     lists = (uint64_t)h->width * h->height;

@@ -267,6 +267,69 @@ static void claims_cost(void)
     free(b);
 }
 
+/* Item 1's bound for `vdi validate` and `vdi info` (vdi.h, spec §12): a
+ * valid file's tiles cost at most 2 U for its largest unpacked tile length
+ * U beyond the reader's tables (measured: the live bytes after
+ * vdi_reader_open) and zlib's inflate state and window (about 40 KiB; 64
+ * KiB allowed). GREY|CONTIGUOUS lists make 4 P + 8 n close to 2 U, so a
+ * validator that expands a zlib tile into counts and codes beside its
+ * inflated bytes needs about 3 U and fails. */
+static void stream_bound(uint32_t w, uint32_t hh, uint32_t tw, uint32_t th)
+{
+    vdi_image *img = tu_random(w, hh, tw, th, TU_GREY | TU_CONTIG, 8, 5);
+    vdi_reader *rd = NULL;
+    vdi_read_options o;
+    vdi_error err;
+    meter m;
+    unsigned char *b;
+    size_t size, i, tables, bound, zlib_tiles = 0;
+    uint64_t U = 0, nonempty = 0, want = 0, p;
+    uint32_t t;
+    CHECK(img && vdi_write_size(img, NULL, &size, &err) == VDI_OK, "write size");
+    b = (unsigned char *)malloc(size);
+    CHECK(vdi_write_memory(img, NULL, b, size, &size, &err) == VDI_OK, "%s", err.message);
+    for (p = 0; p < (uint64_t)w * hh; p++)
+        want += img->offsets[p + 1] != img->offsets[p];
+    memset(&m, 0, sizeof m);
+    memset(&o, 0, sizeof o);
+    o.alloc = meter_hooks(&m);
+    CHECK(vdi_reader_open(b, size, &o, &rd, &err) == VDI_OK, "%s", err.message);
+    tables = m.live;
+    for (i = 0; i < vdi_reader_chunk_count(rd); i++) {
+        const vdi_chunk_info *ci = vdi_reader_chunk(rd, i);
+        if (strcmp(ci->type, "TILE") == 0) {
+            if (ci->unpacked - VDI__TILE_HDR_LEN > U)
+                U = ci->unpacked - VDI__TILE_HDR_LEN;
+            zlib_tiles += ci->packed < ci->unpacked;
+        }
+    }
+    bound = tables + ((size_t)64 << 10) + 2 * (size_t)U;
+    CHECK(zlib_tiles == vdi_reader_tile_count(rd), "%zu of %u tiles are zlib", zlib_tiles,
+          vdi_reader_tile_count(rd));
+    /* `vdi info`: a second reader checks each tile and counts its lists */
+    for (t = 0; t < vdi_reader_tile_count(rd); t++) {
+        vdi_tile_info ti;
+        uint64_t n;
+        CHECK(vdi_reader_check_tile(rd, t, &ti, &n, &err) == VDI_OK, "%s", err.message);
+        nonempty += n;
+    }
+    CHECK(nonempty == want, "check_tile: %llu non-empty lists, %llu expected",
+          (unsigned long long)nonempty, (unsigned long long)want);
+    CHECK(m.peak <= bound, "info %ux%u tiles %ux%u: peak %zu > %zu (tables %zu + 64 KiB + "
+          "2 U, U = %llu)", w, hh, tw, th, m.peak, bound, tables, (unsigned long long)U);
+    printf("stream bound %ux%u, tiles %ux%u: U %llu, tables %zu; info peak %zu (%.2f U "
+           "beyond the tables)", w, hh, tw, th, (unsigned long long)U, tables, m.peak,
+           (double)(m.peak - tables) / (double)U);
+    vdi_reader_close(rd);
+    memset(&m, 0, sizeof m);
+    CHECK(vdi_validate_memory(b, size, &o, &err) == VDI_OK, "%s", err.message);
+    CHECK(m.peak <= bound, "validate %ux%u tiles %ux%u: peak %zu > %zu (tables %zu + 64 KiB "
+          "+ 2 U, U = %llu)", w, hh, tw, th, m.peak, bound, tables, (unsigned long long)U);
+    printf(", validate peak %zu (%.2f U)\n", m.peak, (double)(m.peak - tables) / (double)U);
+    vdi_image_destroy(img);
+    free(b);
+}
+
 /* Item 11: the determinant by cofactors along row 0 (element (r, c) is
  * m[c * 4 + r]) and the sum of its terms' absolute values. */
 static void det_row0(const double *m, double *d, double *p)
@@ -443,6 +506,8 @@ int main(void)
     write_modes();
     writer_limits();
     claims_cost();
+    stream_bound(512, 512, 256, 256); /* one tile size */
+    stream_bound(300, 300, 256, 256); /* 256, 44 wide and high: four sizes */
     near_singular();
     transparent();
     meta_cost();
