@@ -84,11 +84,16 @@
     }
   }
 
+  /* One frame per change, on the next animation frame; and 100 ms later
+   * at the latest, where the browser delivers no animation frames (a
+   * hidden iframe, a headless browser's virtual time): whichever comes
+   * first draws, the other finds nothing to do. */
   function redraw() {
     dirty = true;
     if (!frameQueued && loaded) {
       frameQueued = true;
       requestAnimationFrame(frame);
+      setTimeout(frame, 100);
     }
   }
 
