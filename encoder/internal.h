@@ -39,6 +39,29 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step);
 
+/* Gradient shading (shade.c): a shader made once per raycast from the
+ * volume and vdi_shade_options, then vdi__shade() per non-empty sample at
+ * voxel coordinates p (of vol) on a ray of world direction dir. */
+typedef struct vdi__shader {
+    const float *data;
+    uint32_t dim[3];
+    float inv_spacing[3];
+    float light[3];         /* unit, world space, towards the light */
+    float min_gradient;     /* |g| at or below it: no normal */
+    int specular;           /* Blinn-Phong */
+} vdi__shader;
+/* ERR_ARG for an unknown model or a zero or non-finite light direction. */
+vdi_enc_result vdi__shader_init(vdi__shader *sh, const vdi_volume *vol,
+                                const vdi_header *cam, const vdi_shade_options *o);
+void vdi__shade(const vdi__shader *sh, const double p[3], const double dir[3],
+                const float in[3], float out[3]);
+/* The segmenter fed a ray's shaded samples (colour col[j], opacity that of
+ * table entry hits[j].li) at the depths vdi__segmenter_feed_hits() uses. */
+void vdi__shade_feed(vdi_segmenter *s, const vdi__hit *hits, const float (*col)[3], size_t n,
+                     const float (*lut)[4], double dnear, double sc, double step);
+/* The value of the meta key `shade`; 0 if it does not fit. */
+int vdi__shade_meta(const vdi_shade_options *o, char *buf, size_t cap);
+
 /* Where the voxels of an uncompressed input lie, so that brick.c can read a
  * box of them without the rest (raw inputs and raw-encoded NRRD). */
 typedef struct vdi__stored {

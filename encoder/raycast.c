@@ -1,7 +1,8 @@
 /* raycast.c — the CPU raycaster: pixel-centre rays of the generating
  * camera, trilinear sampling, a 1D RGBA transfer function with opacity
  * correction (Eq. 2), front-to-back compositing with early ray termination,
- * empty-space skipping over min/max blocks, and the segmenter fed in the
+ * empty-space skipping over min/max blocks, optional gradient shading
+ * (shade.c), and the segmenter fed in the
  * same pass. Multi-threaded over bands of rows; every pixel is computed by
  * the same code whatever the thread, so the result does not depend on the
  * threads. */
@@ -59,6 +60,9 @@ typedef struct rc {
     /* sampling */
     double step;            /* world units */
     float ert;
+    int shade;              /* gradient shading (shade.c) */
+    vdi__shader shader;
+    vdi_shade_options shade_opt;
     int want_vdi, want_image;
     vdi_segmenter_options seg;
     uint32_t stride;        /* 1: every pixel; 4: the budget-search subset */
@@ -224,6 +228,7 @@ typedef vdi__hit hit;
 
 typedef struct hitbuf {
     hit *h;
+    float (*col)[3];        /* the shaded colour of each hit, when shading */
     size_t cap;
 } hitbuf;
 
@@ -285,6 +290,12 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             if (!nb)
                 return 0;
             hb->h = nb;
+            if (c->shade) {
+                float (*nc)[3] = (float (*)[3])realloc(hb->col, need * sizeof *nc);
+                if (!nc)
+                    return 0;
+                hb->col = nc;
+            }
             hb->cap = need;
         }
         hits = hb->h;
@@ -293,7 +304,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
         int ix = (int)px, iy = (int)py, iz = (int)pz;
-        float fx, fy, fz, val, a;
+        float fx, fy, fz, val, a, lit[3];
         int li;
         const float *p, *e;
         if (ix > (int)nx - 2) ix = (int)nx - 2;
@@ -361,6 +372,15 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         a = e[3];
         if (a == 0.0f)
             continue;
+        if (c->shade) {
+            /* Shading changes the colour only: a is the table's. */
+            double q[3];
+            q[0] = px;
+            q[1] = py;
+            q[2] = pz;
+            vdi__shade(&c->shader, q, d, e, lit);
+            e = lit;
+        }
         {
             float w = (1.0f - A) * a;   /* front to back, premultiplied */
             C0 += w * e[0];
@@ -371,6 +391,8 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         if (hits) {
             hits[nh].k = k;
             hits[nh].li = li;
+            if (c->shade)
+                memcpy(hb->col[nh], e, sizeof hb->col[nh]);
             nh++;
         }
         if (A >= c->ert)
@@ -381,7 +403,10 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     out[2] = C2;
     out[3] = A;
     *samples_out += samples;
-    if (sg && nh)
+    if (sg && nh && c->shade)
+        vdi__shade_feed(sg, hits, (const float (*)[3])hb->col, nh, (const float (*)[4])c->lut,
+                        dnear, sc, c->step);
+    else if (sg && nh)
         vdi__segmenter_feed_hits(sg, hits, nh, (const float (*)[4])c->lut,
                                  (const double (*)[3])c->bounds, dnear, sc, c->step);
     return 1;
@@ -458,7 +483,7 @@ static void *worker(void *arg)
     rc *c = (rc *)arg;
     vdi_segmenter *sg = NULL;
     vdi_enc_result st = VDI_ENC_OK;
-    hitbuf hb = { NULL, 0 };
+    hitbuf hb = { NULL, NULL, 0 };
     if (c->want_vdi && vdi_segmenter_create(&c->seg, &sg) != VDI_ENC_OK)
         st = VDI_ENC_ERR_NOMEM;
     for (;;) {
@@ -521,6 +546,7 @@ static void *worker(void *arg)
     pthread_mutex_unlock(&c->lock);
     vdi_segmenter_destroy(sg);
     free(hb.h);
+    free(hb.col);
     return NULL;
 }
 
@@ -694,7 +720,7 @@ static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
     vdi_image *img;
     uint64_t total = 0, ne = 0, p, np = (uint64_t)c->W * c->H;
     uint32_t i;
-    char buf[64];
+    char buf[128];
     vdi_result fr;
 
     h.layout = 0;
@@ -733,6 +759,9 @@ static vdi_enc_result assemble(rc *c, const vdi_tf *tf, double step_vox,
     snprintf(buf, sizeof buf, "%.9g", step_vox);
     if (fr == VDI_OK)
         fr = vdi_image_set_meta(img, "step", buf);
+    if (fr == VDI_OK && c->shade)
+        fr = vdi__shade_meta(&c->shade_opt, buf, sizeof buf)
+                 ? vdi_image_set_meta(img, "shade", buf) : VDI_ERR_ARG;
     if (fr != VDI_OK) {
         vdi_image_destroy(img);
         return VDI_ENC_ERR_NOMEM;
@@ -846,6 +875,18 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
         free(c.lut);
         free(c.bounds);
         return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "raycast: out of memory");
+    }
+    if (o.shade.model != VDI_SHADE_NONE) {
+        if (o.brick || vdi__shader_init(&c.shader, vol, cam, &o.shade) != VDI_ENC_OK) {
+            free(c.lut);
+            free(c.bounds);
+            return vdi__enc_fail(err, VDI_ENC_ERR_ARG, o.brick
+                                 ? "raycast: shading is not available with a brick (its ghost "
+                                   "layer is one voxel; the gradient needs two)"
+                                 : "raycast: bad shading options (model or light direction)");
+        }
+        c.shade = 1;
+        c.shade_opt = o.shade;
     }
     build_lut(&c, tf, step_vox);
     r = build_blocks(&c, o.block);

@@ -94,7 +94,12 @@
  *   in order; every ray is computed by the same code whatever thread runs
  *   it, so the result is the same bit for bit for any thread count.
  *
- * What it does not do: shading, segmentation, GPU raycasting, printing. It
+ * Shading (opt.shade, see vdi_shade_options): colour only, so Eq. 4 holds
+ *   for a shaded VDI exactly as for an unshaded one; the file records it in
+ *   the meta key `shade`. Not with bricks.
+ *
+ * What it does not do: segmentation, GPU raycasting, printing; shading
+ * that follows a moving light (a VDI's light is its generating camera's). It
  * never prints, exits or asserts on input data; errors come back as a
  * vdi_enc_result with a message naming the file and the field.
  */
@@ -278,6 +283,39 @@ typedef enum vdi_budget_strategy {
     VDI_BUDGET_PER_RAY      /* each ray bisects its own gamma */
 } vdi_budget_strategy;
 
+/* Gradient shading (encoder/shade.c), baked into the samples' colour; the
+ * opacity is never changed. The gradient is the central difference of the
+ * trilinear field one voxel each side along each axis (one-sided within a
+ * voxel of a face), in world units; the normal is -g/|g| taken two-sided
+ * (the side facing the light). Where |g| <= 1e-6 (vmax - vmin) / voxel
+ * (flat data; also NaN) there is no normal and the sample keeps its
+ * transfer-function colour. Colour c becomes
+ *     min(1, c (0.3 + 0.7 n.l))                       LAMBERT
+ *     min(1, c (0.3 + 0.7 n.l) + 0.25 max(0, n.h)^32) BLINN_PHONG
+ * with l the unit direction towards the light and h = normalize(l - dir),
+ * dir the ray's direction. A VDI keeps the light and the view of its
+ * generating camera: seen from elsewhere, its shading is that camera's. */
+typedef enum vdi_shade_model {
+    VDI_SHADE_NONE = 0,     /* default: the transfer function's colour */
+    VDI_SHADE_LAMBERT,      /* ambient + diffuse (`vdi --shade`) */
+    VDI_SHADE_BLINN_PHONG   /* ambient + diffuse + white specular */
+} vdi_shade_model;
+
+typedef struct vdi_shade_options {
+    vdi_shade_model model;  /* default VDI_SHADE_NONE: no shading */
+    int fixed_light;        /* 0 (default): a headlight, the light along the
+                               camera's view axis (vdi_shade_headlight);
+                               1: the direction light[] */
+    double light[3];        /* world space, towards the light (need not be
+                               unit); with fixed_light only */
+} vdi_shade_options;
+
+/* The headlight of a camera: the unit world direction from the scene
+ * towards the camera along its view axis (the third row of cam->view). A
+ * raycast at another view with fixed_light = 1 and this light[] has the
+ * light of the camera `cam` (the decomposition of bench/shade_study.c). */
+void vdi_shade_headlight(const vdi_header *cam, double light[3]);
+
 typedef void (*vdi_progress_fn)(void *user, double fraction);
 
 typedef struct vdi_raycast_options {
@@ -304,6 +342,8 @@ typedef struct vdi_raycast_options {
     uint64_t max_samples_per_ray;  /* default 1 << 21: an 8192^3 grid's
                                       diagonal at step 0.01 is 1.42 M */
     uint64_t max_samples;          /* default 1 << 40, all rays together */
+    vdi_shade_options shade;       /* default: none; not with brick (its ghost
+                                      layer is one voxel, the gradient needs two) */
 } vdi_raycast_options;
 
 typedef struct vdi_raycast_output {

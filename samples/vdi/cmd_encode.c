@@ -23,7 +23,7 @@ static void usage(FILE *f, int want_vdi)
 {
     if (want_vdi)
         fprintf(f,
-                "usage: vdi encode INPUT -o OUT.vdi [camera] [--tf NAME|FILE] [--step S]\n"
+                "usage: vdi encode INPUT -o OUT.vdi [camera] [--tf NAME|FILE] [--step S] [--shade]\n"
                 "                  [--gamma G] [--max-per-list K] [--cap merge|resegment|smear]\n"
                 "                  [--budget B] [--budget-mode global|per-ray]\n"
                 "                  [--image GT.png] [--background R,G,B] [--threads N] [--json]\n"
@@ -32,6 +32,7 @@ static void usage(FILE *f, int want_vdi)
     else
         fprintf(f,
                 "usage: vdi raycast INPUT -o OUT.png [camera] [--tf NAME|FILE] [--step S]\n"
+                "                   [--shade [--light camera|generating]]\n"
                 "                   [--background R,G,B] [--threads N] [--json]\n\n"
                 "The encoder's raycaster with no VDI output: the ground truth of the view\n"
                 "that `vdi render` shows for an encode with the same flags (--orbit included).\n");
@@ -49,6 +50,11 @@ static void usage(FILE *f, int want_vdi)
             "                   spacing). Default: phantom for shepp-logan, ml for\n"
             "                   marschner-lobb, ct-bone otherwise\n"
             "  --step S         sample distance in voxels of the smallest spacing (default 0.5)\n"
+            "  --shade          gradient shading baked into the colour (opacity unchanged):\n"
+            "                   colour x (0.3 + 0.7 |n.l|), n from central differences of the\n"
+            "                   trilinear field, l a headlight of the generating camera (along\n"
+            "                   its view axis); no normal where the gradient is 0: the TF's\n"
+            "                   colour. Off by default for every input and preset\n"
             "  --background C   R,G,B in 0..255 under PNG images (default 0,0,0)\n"
             "  --threads N      worker threads (default: all online cores)\n");
     if (want_vdi)
@@ -74,7 +80,10 @@ static void usage(FILE *f, int want_vdi)
                 "                   gamma (null for a per-ray budget), samples\n",
                 DEFAULT_GAMMA);
     else
-        fprintf(f, "  --json           ms (the raycast alone, as encode's ms), width, height,\n"
+        fprintf(f, "  --light L        with --shade: camera (default; the light follows the view,\n"
+                   "                   --orbit included) or generating (the light of the camera\n"
+                   "                   without --orbit, which a VDI encoded with these flags keeps)\n"
+                   "  --json           ms (the raycast alone, as encode's ms), width, height,\n"
                    "                   samples\n");
 }
 
@@ -135,7 +144,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     vdi_enc_result er;
     uint8_t bg[3] = { 0, 0, 0 };
     double bmin[3], bmax[3], t0, ms, write_ms = 0.0, d;
-    int json = 0, i, rc = CLI_FAIL, gamma_given = 0;
+    int json = 0, i, rc = CLI_FAIL, gamma_given = 0, light_generating = 0, light_given = 0;
     long n;
     cli_progress prog = { -1, NULL };
     uint64_t bytes = 0;
@@ -184,6 +193,18 @@ int encode_main(int argc, char **argv, int want_vdi)
             if (!cli_parse_int(v, 1, 256, &n))
                 return usage_error(cmd, want_vdi, "--threads wants 1..256, got '%s'", v);
             ro.threads = (int)n;
+        } else if (strcmp(a, "--shade") == 0) {
+            ro.shade.model = VDI_SHADE_LAMBERT;
+        } else if (!want_vdi && strcmp(a, "--light") == 0) {
+            if (!(v = cli_value(argc, argv, &i)))
+                return CLI_USAGE;
+            if (strcmp(v, "camera") == 0)
+                light_generating = 0;
+            else if (strcmp(v, "generating") == 0)
+                light_generating = 1;
+            else
+                return usage_error(cmd, want_vdi, "--light wants camera or generating, got '%s'", v);
+            light_given = 1;
         } else if (want_vdi && strcmp(a, "--gamma") == 0) {
             if (!(v = cli_value(argc, argv, &i)))
                 return CLI_USAGE;
@@ -238,6 +259,11 @@ int encode_main(int argc, char **argv, int want_vdi)
         return usage_error(cmd, want_vdi, want_vdi ? "needs -o OUT.vdi%s" : "needs -o OUT.png%s", "");
     if (json && (strcmp(out, "-") == 0 || (image && strcmp(image, "-") == 0)))
         return usage_error(cmd, want_vdi, "--json and an output '-' both want stdout%s", "");
+    if (light_given && ro.shade.model == VDI_SHADE_NONE)
+        return usage_error(cmd, want_vdi, "--light needs --shade%s", "");
+    if (eb.given && ro.shade.model != VDI_SHADE_NONE)
+        return usage_error(cmd, want_vdi, "--shade is not available with --brick (the "
+                                          "gradient needs two ghost voxels)%s", "");
     if (gamma_given && ro.budget > 0.0 && !json)
         fprintf(stderr, "vdi %s: --budget chooses gamma; --gamma is ignored\n", cmd);
     if (!tfname)
@@ -276,6 +302,19 @@ int encode_main(int argc, char **argv, int want_vdi)
     }
     hdr.width = cam.width;
     hdr.height = cam.height;
+    if (light_generating) {
+        /* The generating camera: these flags without --orbit. */
+        vdi_orbit g = cam.orbit;
+        vdi_header gh;
+        g.orbit_deg = 0.0;
+        memset(&gh, 0, sizeof gh);
+        if (vdi_camera_orbit(&g, bmin, bmax, cam.width, cam.height, &gh) != VDI_OK) {
+            cli_error(CLI_FAIL, cmd, "%s: no camera for this volume (is it flat?)", input);
+            goto done;
+        }
+        ro.shade.fixed_light = 1;
+        vdi_shade_headlight(&gh, ro.shade.light);
+    }
     ro.want_vdi = want_vdi;
     ro.no_image = want_vdi && !image;
     if (cli_stderr_is_tty()) {
