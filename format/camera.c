@@ -247,7 +247,7 @@ vdi_result vdi_camera_orbit(const vdi_orbit *o, const double bmin[3],
                             const double bmax[3], uint32_t width,
                             uint32_t height, vdi_header *cam)
 {
-    double c[3], ext[3], r, u[3], e1[3], e2[3], eye[3], dist, az, el;
+    double c[3], ext[3], r, u[3], e1[3], e2[3], eye[3], iup[3], dist, az, el, eld, cel, sel;
     double aspect, znear, zfar, dmin, dmax;
     int i;
 
@@ -269,13 +269,41 @@ vdi_result vdi_camera_orbit(const vdi_orbit *o, const double bmin[3],
     e1[2] = u[1] != 0.0 ? 1.0 : 0.0;
     cross3(u, e1, e2);
 
+    /* docs/camera.md. Elevation wraps to (-180, 180]; cos and sin of the
+     * poles +-90 are exactly 0 and +-1 (cos 90 deg in binary64 is 6e-17,
+     * which would leave the image's roll to rounding). The image's up is the
+     * direction in which elevation grows: the up axis for |el| < 90 (the
+     * lookat of every camera before the poles were defined, bit for bit),
+     * its opposite past the pole (the orbit goes on over the top rather than
+     * flipping the image), and at a pole the limit of both,
+     * -sign(el) (cos az e1 + sin az e2). */
+    if (!isfinite(o->elevation_deg) || !isfinite(o->azimuth_deg + o->orbit_deg))
+        return VDI_ERR_ARG;
     az = (o->azimuth_deg + o->orbit_deg) * VDI_PI / 180.0;
-    el = o->elevation_deg * VDI_PI / 180.0;
+    eld = fmod(o->elevation_deg, 360.0);
+    if (eld > 180.0)
+        eld -= 360.0;
+    else if (eld <= -180.0)
+        eld += 360.0;
+    el = eld * VDI_PI / 180.0;
+    if (eld == 90.0 || eld == -90.0) {
+        cel = 0.0;
+        sel = eld > 0.0 ? 1.0 : -1.0;
+    } else {
+        cel = cos(el);
+        sel = sin(el);
+    }
     dist = o->distance * r;
-    for (i = 0; i < 3; i++)
-        eye[i] = c[i] + dist * (cos(el) * cos(az) * e1[i] +
-                                cos(el) * sin(az) * e2[i] + sin(el) * u[i]);
-    vdi_mat4_lookat(eye, c, u, cam->view);
+    for (i = 0; i < 3; i++) {
+        eye[i] = c[i] + dist * (cel * cos(az) * e1[i] + cel * sin(az) * e2[i] + sel * u[i]);
+        if (eld > -90.0 && eld < 90.0)
+            iup[i] = u[i];
+        else if (cel == 0.0)
+            iup[i] = -sel * (cos(az) * e1[i] + sin(az) * e2[i]);
+        else
+            iup[i] = -u[i];
+    }
+    vdi_mat4_lookat(eye, c, iup, cam->view);
 
     aspect = (double)width / (double)height;
     box_depth_range(cam->view, bmin, bmax, &dmin, &dmax);

@@ -380,7 +380,10 @@ void vdi_orbit_defaults(vdi_orbit *o);
 void vdi_axis_vector(vdi_axis a, double v[3]);
 
 /* Camera for a scene box: fills view, proj, projection, up and the depth
- * range of the header (everything but width/height/tiles/layout). */
+ * range of the header (everything but width/height/tiles/layout). The full
+ * definition (azimuth basis and turning direction, the poles and past them,
+ * near and far planes, the sample grid) is docs/camera.md. VDI_ERR_ARG for
+ * a flat box, a distance <= 0, a bad fov or a non-finite angle. */
 vdi_result vdi_camera_orbit(const vdi_orbit *o, const double bmin[3],
                             const double bmax[3], uint32_t width,
                             uint32_t height, vdi_header *cam);

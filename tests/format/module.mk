@@ -13,7 +13,11 @@ $(TBIN)/test_hostile: $(OBJ)/tests/format/test_hostile.o $(FORMAT_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
 
-UNIT_TESTS += $(TBIN)/test_roundtrip $(TBIN)/test_api $(TBIN)/test_hostile
+$(TBIN)/test_camera: $(OBJ)/tests/format/test_camera.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_roundtrip $(TBIN)/test_api $(TBIN)/test_hostile $(TBIN)/test_camera
 
 # The conformance generator (spec/conformance/gen.c) uses the library's
 # internal unchecked writer to make files that break semantic rules.
