@@ -82,3 +82,22 @@ bench-web-peer: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
 # ---- make bench-web: both browser benchmarks, one after the other ----------
 .PHONY: bench-web
 bench-web: bench-web-native bench-web-peer
+
+# ---- make bench-shade (issue 19 §2, §8): shading baked into a VDI ----------
+# bench/shade_study.c: the error of a shaded VDI at 0-90 degrees against the
+# shaded raycast with the light following the camera and with it fixed at
+# the generating camera's, and the encode time of each model; writes
+# BENCH_OUT/shade.md and shade.csv. SHADE_STUDY_FLAGS: e.g. --quick, --size 512.
+SHADE_STUDY := $(BUILD)/bench/shade_study
+
+$(SHADE_STUDY): $(OBJ)/bench/shade_study.o $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(CPU_LIB) $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB) \
+	    $(CPU_LDLIBS) $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) $(FORMAT_LDLIBS)
+
+ALL_TARGETS += $(SHADE_STUDY)
+BENCH_STUDIES += bench-shade
+
+.PHONY: bench-shade
+bench-shade: $(SHADE_STUDY)
+	$(SHADE_STUDY) --out $(BENCH_OUT) $(SHADE_STUDY_FLAGS)
