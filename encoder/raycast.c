@@ -2,10 +2,9 @@
  * camera, trilinear sampling, a 1D RGBA transfer function with opacity
  * correction (Eq. 2), front-to-back compositing with early ray termination,
  * empty-space skipping over min/max blocks, optional gradient shading
- * (shade.c), and the segmenter fed in the
- * same pass. Multi-threaded over bands of rows; every pixel is computed by
- * the same code whatever the thread, so the result does not depend on the
- * threads. */
+ * (shade.c), and the segmenter fed in the same pass. Multi-threaded over
+ * bands of rows; every pixel is computed by the same code whatever the
+ * thread, so the result does not depend on the threads. */
 #include "internal.h"
 
 #include <math.h>
