@@ -45,9 +45,9 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
 typedef struct vdi__shader {
     const float *data;
     uint32_t dim[3];
-    float inv_spacing[3];
+    double inv_spacing[3];
     float light[3];         /* unit, world space, towards the light */
-    float min_gradient;     /* |g| at or below it: no normal */
+    double min_gradient;    /* |g| at or below it: no normal */
     int specular;           /* Blinn-Phong */
 } vdi__shader;
 /* ERR_ARG for an unknown model or a zero or non-finite light direction. */

@@ -34,7 +34,7 @@ vdi_enc_result vdi__shader_init(vdi__shader *sh, const vdi_volume *vol,
     voxel = vol->spacing[0];
     for (i = 0; i < 3; i++) {
         sh->light[i] = (float)(l[i] / n);
-        sh->inv_spacing[i] = (float)(1.0 / vol->spacing[i]);
+        sh->inv_spacing[i] = 1.0 / vol->spacing[i];
         if (vol->spacing[i] < voxel)
             voxel = vol->spacing[i];
         sh->dim[i] = vol->dim[i];
@@ -42,7 +42,7 @@ vdi_enc_result vdi__shader_init(vdi__shader *sh, const vdi_volume *vol,
     sh->data = vol->data;
     /* No normal below a millionth of the value range per voxel: the
      * gradient there is rounding, not a surface. */
-    sh->min_gradient = (float)(1e-6 * ((double)vol->vmax - (double)vol->vmin) / voxel);
+    sh->min_gradient = 1e-6 * ((double)vol->vmax - (double)vol->vmin) / voxel;
     sh->specular = o->model == VDI_SHADE_BLINN_PHONG;
     return VDI_ENC_OK;
 }
