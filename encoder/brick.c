@@ -139,6 +139,7 @@ vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits 
     }
     if (r == VDI_ENC_OK) {
         vdi_volume_update_range(vol);
+        vol->hu = whole ? whole->hu : st.hu;
         for (i = 0; i < 3; i++) {
             brick->lo[i] = lo[i];
             brick->hi[i] = hi[i];

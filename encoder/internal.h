@@ -45,6 +45,7 @@ typedef struct vdi__stored {
     char path[2048];        /* the file holding the voxels; "" when not stored */
     uint64_t offset;        /* byte of voxel (0, 0, 0) in it */
     int type, big_endian;   /* vdi__convert_voxels' codes */
+    int hu;                 /* the values are Hounsfield units */
     uint32_t dim[3];
     double spacing[3];
 } vdi__stored;

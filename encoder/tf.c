@@ -11,10 +11,14 @@
 #include <string.h>
 
 /* Presets on values normalised to [0, 1] over the volume's min ... max.
- * The text format itself, so that every preset is also an example file. */
+ * The text format itself, so that every preset is also an example file.
+ * The CT presets also have a form in Hounsfield units (`hu`), used for a
+ * volume whose file says its values are HU (vdi_volume.hu): air -1000,
+ * fat about -100, soft tissue 20 ... 80, bone 300 ... 1900. */
 static const struct {
     const char *name;
     const char *text;
+    const char *hu;
 } presets[] = {
     /* CT bone: air and soft tissue clear, a warm ramp into bone. */
     { "ct-bone",
@@ -22,7 +26,15 @@ static const struct {
       "0.40 0.60 0.45 0.35 0\n"
       "0.50 0.90 0.80 0.70 0.20\n"
       "0.70 1.00 0.97 0.90 0.60\n"
-      "1.00 1.00 1.00 1.00 0.80\n" },
+      "1.00 1.00 1.00 1.00 0.80\n",
+      /* soft tissue (< 150 HU) clear, the ramp over cancellous into
+       * cortical bone */
+      "units data\n"
+      "-1000 0 0 0 0\n"
+      "150 0.60 0.45 0.35 0\n"
+      "300 0.90 0.80 0.70 0.20\n"
+      "700 1.00 0.97 0.90 0.60\n"
+      "1500 1.00 1.00 1.00 0.80\n" },
     /* CT soft tissue: faint reddish skin and muscle, white bone. */
     { "ct-soft",
       "0.00 0 0 0 0\n"
@@ -30,13 +42,21 @@ static const struct {
       "0.25 0.85 0.45 0.35 0.015\n"
       "0.35 0.90 0.60 0.50 0.03\n"
       "0.45 0.95 0.90 0.80 0.25\n"
-      "1.00 1.00 1.00 1.00 0.60\n" },
+      "1.00 1.00 1.00 1.00 0.60\n",
+      /* air clear, fat faint, muscle and organs reddish, bone white */
+      "units data\n"
+      "-1000 0 0 0 0\n"
+      "-500 0.80 0.40 0.30 0\n"
+      "-100 0.85 0.45 0.35 0.015\n"
+      "40 0.90 0.60 0.50 0.03\n"
+      "300 0.95 0.90 0.80 0.25\n"
+      "1500 1.00 1.00 1.00 0.60\n" },
     /* MRI: a grey ramp that leaves the background clear. */
     { "mri",
       "0.00 0 0 0 0\n"
       "0.15 0.30 0.30 0.35 0\n"
       "0.40 0.70 0.70 0.75 0.03\n"
-      "1.00 1.00 1.00 1.00 0.20\n" },
+      "1.00 1.00 1.00 1.00 0.20\n", NULL },
     /* Shepp-Logan (vdi_volume_phantom: brain 0.2, lesions 0.3, skull 1). */
     { "phantom",
       "0.00 0 0 0 0\n"
@@ -47,14 +67,14 @@ static const struct {
       "0.40 1.00 0.50 0.20 0.200\n"
       "0.50 0.90 0.90 0.85 0\n"
       "0.90 0.95 0.95 0.90 0.050\n"
-      "1.00 1.00 1.00 0.95 0.080\n" },
+      "1.00 1.00 1.00 0.95 0.080\n", NULL },
     /* Marschner-Lobb: a band around the 0.5 isosurface. */
     { "ml",
       "0.00 0 0 0 0\n"
       "0.40 0.20 0.40 1.00 0\n"
       "0.50 1.00 0.90 0.30 0.25\n"
       "0.60 1.00 0.30 0.10 0\n"
-      "1.00 0 0 0 0\n" },
+      "1.00 0 0 0 0\n", NULL },
 };
 
 vdi_enc_result vdi_tf_parse(const char *text, const char *name, vdi_tf *tf,
@@ -139,12 +159,23 @@ vdi_enc_result vdi_tf_parse(const char *text, const char *name, vdi_tf *tf,
 
 vdi_enc_result vdi_tf_preset(const char *name, vdi_tf *tf)
 {
+    return vdi_tf_preset_for(name, NULL, tf);
+}
+
+vdi_enc_result vdi_tf_preset_for(const char *name, const vdi_volume *vol, vdi_tf *tf)
+{
     size_t i;
     if (!name || !tf)
         return VDI_ENC_ERR_ARG;
     for (i = 0; i < sizeof presets / sizeof presets[0]; i++)
-        if (strcmp(name, presets[i].name) == 0)
+        if (strcmp(name, presets[i].name) == 0) {
+            if (vol && vol->hu && presets[i].hu) {
+                char label[64];
+                snprintf(label, sizeof label, "%s (HU)", presets[i].name);
+                return vdi_tf_parse(presets[i].hu, label, tf, NULL);
+            }
             return vdi_tf_parse(presets[i].text, presets[i].name, tf, NULL);
+        }
     return VDI_ENC_ERR_ARG;
 }
 
@@ -174,9 +205,15 @@ vdi_enc_result vdi_tf_load(const char *path, vdi_tf *tf, vdi_enc_error *err)
 
 vdi_enc_result vdi_tf_resolve(const char *name_or_path, vdi_tf *tf, vdi_enc_error *err)
 {
+    return vdi_tf_resolve_for(name_or_path, NULL, tf, err);
+}
+
+vdi_enc_result vdi_tf_resolve_for(const char *name_or_path, const vdi_volume *vol,
+                                  vdi_tf *tf, vdi_enc_error *err)
+{
     if (!name_or_path || !tf)
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "transfer function: none given");
-    if (vdi_tf_preset(name_or_path, tf) == VDI_ENC_OK)
+    if (vdi_tf_preset_for(name_or_path, vol, tf) == VDI_ENC_OK)
         return VDI_ENC_OK;
     return vdi_tf_load(name_or_path, tf, err);
 }

@@ -148,6 +148,10 @@ typedef struct vdi_volume {
     float *data;            /* dim[0]*dim[1]*dim[2] finite values in data units
                                (the readers replace non-finite ones by 0) */
     float vmin, vmax;       /* range of data[] (presets normalise over it) */
+    int hu;                 /* 1: the file says the values are Hounsfield units
+                               (NRRD `sample units: HU`; NIfTI scl_slope 1 with
+                               scl_inter -1024 or -1000, DICOM CT's rescale);
+                               the CT presets then use their HU form */
 } vdi_volume;
 
 typedef struct vdi_volume_limits {
@@ -215,8 +219,12 @@ typedef struct vdi_tf {
     vdi_tf_point points[VDI_TF_MAX_POINTS];
 } vdi_tf;
 
-/* Presets: "ct-bone", "ct-soft", "mri", "phantom", "ml". */
+/* Presets: "ct-bone", "ct-soft", "mri", "phantom", "ml", on normalised
+ * values. */
 vdi_enc_result vdi_tf_preset(const char *name, vdi_tf *tf);
+/* The preset for vol: "ct-bone" and "ct-soft" in their Hounsfield-unit form
+ * (data units, named "ct-bone (HU)") when vol->hu, else vdi_tf_preset. */
+vdi_enc_result vdi_tf_preset_for(const char *name, const vdi_volume *vol, vdi_tf *tf);
 /* Text format, one item per line, '#' starts a comment:
  *     units normalized|data        (optional; default normalized)
  *     VALUE R G B OPACITY          (a control point; values ascending)
@@ -228,6 +236,9 @@ vdi_enc_result vdi_tf_parse(const char *text, const char *name, vdi_tf *tf,
 /* A preset name or else a file. */
 vdi_enc_result vdi_tf_resolve(const char *name_or_path, vdi_tf *tf,
                               vdi_enc_error *err);
+/* The same with the preset chosen for vol (vdi_tf_preset_for). */
+vdi_enc_result vdi_tf_resolve_for(const char *name_or_path, const vdi_volume *vol,
+                                  vdi_tf *tf, vdi_enc_error *err);
 /* Colour and opacity (per voxel length) at a data value; vmin/vmax give the
  * normalisation of a normalized TF. */
 void vdi_tf_eval(const vdi_tf *tf, double value, double vmin, double vmax,
@@ -345,8 +356,10 @@ typedef struct vdi_brick {
     uint32_t origin[3];     /* whole-volume index of the brick volume's
                                voxel (0, 0, 0): lo less its ghost layer */
     double spacing[3];      /* the whole volume's spacing */
-    int read_whole;         /* 1: the input had to be read whole (gzip NRRD,
-                               NIfTI, phantoms), 0: only the brick's bytes */
+    int read_whole;         /* 1: the input had to be read whole (compressed
+                               or text NRRD, several data files, a flipped or
+                               permuted orientation, NIfTI, phantoms), 0:
+                               only the brick's bytes */
 } vdi_brick;
 
 /* The size and spacing of INPUT. Raw and uncompressed NRRD inputs: the

@@ -46,7 +46,8 @@ vdi_enc_result vdi_volume_read_raw(const char *path, const uint32_t dim[3],
         return vdi__enc_fail(err, VDI_ENC_ERR_IO, "%s: cannot open", path);
     r = vdi_volume_create(dim, spacing, &l, &vol, err);
     if (r == VDI_ENC_OK) {
-        r = vdi__read_voxels(f, vol, tc, 0, path, err);
+        r = vdi__read_voxels(f, vol->data, (uint64_t)dim[0] * dim[1] * dim[2], tc, 0, path,
+                             err);
         if (r == VDI_ENC_OK) {
             vdi_volume_update_range(vol);
             *out = vol;
@@ -245,7 +246,7 @@ vdi_enc_result vdi__volume_locate(const char *input, const vdi_volume_limits *li
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "no input");
     *out = NULL;
     if (st)
-        st->path[0] = '\0';
+        memset(st, 0, sizeof *st);
     if (strncmp(input, "phantom:", 8) == 0) {
         const char *name = input + 8, *colon = strchr(name, ':');
         size_t len = colon ? (size_t)(colon - name) : strlen(name);
@@ -270,9 +271,11 @@ vdi_enc_result vdi__volume_locate(const char *input, const vdi_volume_limits *li
         return load_raw_spec(input, lim, st, out, err);
     if (ends_with(input, ".nrrd") || ends_with(input, ".nhdr"))
         return vdi__nrrd_read(input, lim, st, out, err);
-    if (ends_with(input, ".nii") || ends_with(input, ".nii.gz"))
+    if (ends_with(input, ".nii") || ends_with(input, ".nii.gz") || ends_with(input, ".hdr") ||
+        ends_with(input, ".hdr.gz"))
         return vdi_volume_read_nifti(input, lim, out, err);
     return vdi__enc_fail(err, VDI_ENC_ERR_ARG,
-                         "%s: unknown input kind (.nrrd, .nhdr, .nii, .nii.gz, raw:, phantom:)",
+                         "%s: unknown input kind (.nrrd, .nhdr, .nii, .nii.gz, .hdr, raw:, "
+                         "phantom:)",
                          input);
 }

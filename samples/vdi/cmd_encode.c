@@ -36,7 +36,10 @@ static void usage(FILE *f, int want_vdi)
                 "The encoder's raycaster with no VDI output: the ground truth of the view\n"
                 "that `vdi render` shows for an encode with the same flags (--orbit included).\n");
     fprintf(f,
-            "\nINPUT: FILE.nrrd, FILE.nhdr, FILE.nii, FILE.nii.gz,\n"
+            "\nINPUT: FILE.nrrd, FILE.nhdr (every scalar type; raw, gzip, bzip2, ascii, hex),\n"
+            "       FILE.nii, FILE.nii.gz, FILE.hdr (NIfTI-1 and -2, every scalar type);\n"
+            "       an axis-aligned orientation is reordered into index order, an oblique\n"
+            "       one refused;\n"
             "       raw:PATH:WxHxD:TYPE[:SX,SY,SZ] (TYPE u8, i16, u16, f32; little endian),\n"
             "       phantom:shepp-logan[:N] (default 128), phantom:marschner-lobb[:N] (default 64)\n"
             "camera: --size WxH (512x512) --azimuth DEG (30) --elevation DEG (20)\n"
@@ -47,7 +50,10 @@ static void usage(FILE *f, int want_vdi)
             "                   data values; default: values normalised to [0, 1] over the\n"
             "                   volume's min..max). OPACITY is per voxel length (the smallest\n"
             "                   spacing). Default: phantom for shepp-logan, ml for\n"
-            "                   marschner-lobb, ct-bone otherwise\n"
+            "                   marschner-lobb, ct-bone otherwise. ct-bone and ct-soft take\n"
+            "                   their form in Hounsfield units where the file says HU\n"
+            "                   (NRRD 'sample units: HU'; NIfTI scl_slope 1, scl_inter\n"
+            "                   -1024 or -1000)\n"
             "  --step S         sample distance in voxels of the smallest spacing (default 0.5)\n"
             "  --background C   R,G,B in 0..255 under PNG images (default 0,0,0)\n"
             "  --threads N      worker threads (default: all online cores)\n");
@@ -265,7 +271,7 @@ int encode_main(int argc, char **argv, int want_vdi)
         return rc;
     rc = CLI_FAIL;
     ro.brick = eb.given ? &brick : NULL;
-    if (vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
+    if (vdi_tf_resolve_for(tfname, vol, &tf, &ee) != VDI_ENC_OK) {
         cli_error(CLI_FAIL, cmd, "%s", ee.message);
         goto done;
     }

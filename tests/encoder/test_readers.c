@@ -114,7 +114,7 @@ static void test_nrrd(void)
     snprintf(hdr, sizeof hdr,
              "NRRD0005\r\ntype: short\r\ndimension: 3\r\nsizes: 4 3 2\r\nendian: big\r\n"
              "space: left-posterior-superior\r\n"
-             "space directions: (3,0,0) (0,0,4) (0.9,1.2,0)\r\nencoding: gzip\r\n\r\n");
+             "space directions: (3,0,0) (0,4,0) (0,0,-1.5)\r\nencoding: gzip\r\n\r\n");
     write_bytes(path("b.nrrd"), "wb", hdr, strlen(hdr));
     append_gzip(path("b.nrrd"), be, sizeof be);
     v = ok(path("b.nrrd"));
@@ -122,8 +122,9 @@ static void test_nrrd(void)
         CHECK(fabs(v->spacing[0] - 3.0) < 1e-12 && fabs(v->spacing[1] - 4.0) < 1e-12 &&
                   fabs(v->spacing[2] - 1.5) < 1e-12,
               "space directions %g %g %g", v->spacing[0], v->spacing[1], v->spacing[2]);
-        CHECK(v->data[0] == -1000.0f && v->data[23] == 1300.0f, "short values %g %g",
-              v->data[0], v->data[23]);
+        /* the flipped z: stored slice 1 is the first */
+        CHECK(v->data[12] == -1000.0f && v->data[11] == 1300.0f, "short values %g %g",
+              v->data[12], v->data[11]);
         vdi_volume_destroy(v);
     }
 
@@ -184,21 +185,24 @@ static void test_nrrd(void)
             { "m1.nrrd", "NRRX0004\ntype: uchar\n\n", "magic", VDI_ENC_ERR_HEADER },
             { "m2.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nencoding: raw\n\n", "sizes",
               VDI_ENC_ERR_HEADER },
-            { "m3.nrrd", "NRRD0004\ntype: double\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n\n",
+            { "m3.nrrd", "NRRD0004\ntype: block\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n\n",
               "type", VDI_ENC_ERR_UNSUPPORTED },
-            { "m4.nrrd", "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 1 4 3 2\nencoding: raw\n\n",
+            { "m4.nrrd", "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 4 3\nencoding: raw\n\n",
               "dimension", VDI_ENC_ERR_UNSUPPORTED },
             { "m5.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 0 2\nencoding: raw\n\n",
               "sizes", VDI_ENC_ERR_HEADER },
             { "m6.nrrd", "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n\n",
               "endian", VDI_ENC_ERR_HEADER },
-            { "m7.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: bzip2\n\n",
+            { "m7.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: zrl\n\n",
               "encoding", VDI_ENC_ERR_UNSUPPORTED },
             { "m8.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nspacings: 1 -1 1\n"
                          "encoding: raw\n\n", "spacings", VDI_ENC_ERR_HEADER },
             { "m9.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\n"
-                         "space directions: (1,0,0) none (0,0,1)\nencoding: raw\n\n",
+                         "space directions: (1,0,0) (0,1) (0,0,1)\nencoding: raw\n\n",
               "space directions", VDI_ENC_ERR_HEADER },
+            { "m9b.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nspace: RAS\n"
+                          "space directions: (1,0,0) (0,0.6,0.8) (0,0,1)\nencoding: raw\n\n",
+              "space directions", VDI_ENC_ERR_UNSUPPORTED },
             { "m10.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n"
                           "data file: missing.raw\n", "data file", VDI_ENC_ERR_IO },
             { "m11.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 3 2\nencoding: raw\n\n"
@@ -396,7 +400,7 @@ static void test_nifti(void)
     }
 
     /* Broken. */
-    nifti_header(h, 0, 64, 64, 0.0f, 0.0f);  /* float64 */
+    nifti_header(h, 0, 32, 64, 0.0f, 0.0f);  /* complex64 */
     write_bytes(path("c.nii"), "wb", h, sizeof h);
     bad(path("c.nii"), NULL, VDI_ENC_ERR_UNSUPPORTED, "datatype");
     nifti_header(h, 0, 2, 8, 0.0f, 0.0f);
@@ -406,7 +410,7 @@ static void test_nifti(void)
     nifti_header(h, 0, 2, 8, 0.0f, 0.0f);
     memcpy(h + 344, "ni1\0", 4);
     write_bytes(path("e.nii"), "wb", h, sizeof h);
-    bad(path("e.nii"), NULL, VDI_ENC_ERR_UNSUPPORTED, "magic");
+    bad(path("e.nii"), NULL, VDI_ENC_ERR_HEADER, "magic");
     nifti_header(h, 0, 2, 8, 0.0f, 0.0f);
     write_bytes(path("f.nii"), "wb", h, sizeof h);
     write_bytes(path("f.nii"), "ab", u8data, 5);
