@@ -98,19 +98,21 @@ static int parse_type(const char *v)
     };
     size_t i;
     for (i = 0; i < sizeof types / sizeof types[0]; i++)
-        if (strcmp(v, types[i].name) == 0)
+        if (strcasecmp(v, types[i].name) == 0)
             return types[i].code;
     return -1;
 }
 
-/* A kind that is one sample of a spatial domain (or says nothing). */
+/* A kind that is one sample of a spatial domain (or says nothing). Teem
+ * reads the names of types, encodings, endians, spaces and kinds in any
+ * case (and writes "ASCII"), so this reader does too. */
 static int kind_is_spatial(const char *k, size_t n)
 {
     static const char *const spatial[] = { "domain", "space", "time", "???", "none",
                                            "scalar" };
     size_t i;
     for (i = 0; i < sizeof spatial / sizeof spatial[0]; i++)
-        if (strlen(spatial[i]) == n && strncmp(k, spatial[i], n) == 0)
+        if (strlen(spatial[i]) == n && strncasecmp(k, spatial[i], n) == 0)
             return 1;
     return 0;
 }
@@ -194,7 +196,7 @@ static int space_dimension(const char *v)
     };
     size_t i;
     for (i = 0; i < sizeof spaces / sizeof spaces[0]; i++)
-        if (strcmp(v, spaces[i].name) == 0)
+        if (strcasecmp(v, spaces[i].name) == 0)
             return spaces[i].dim;
     return 0;
 }
@@ -356,25 +358,25 @@ static vdi_enc_result parse_field(nrrd_hdr *h, char *key, char *val,
         if (*skip_blank(p))
             return bad(err, file, key, "want one kind per axis");
     } else if (strcmp(key, "encoding") == 0) {
-        if (strcmp(val, "raw") == 0)
+        if (strcasecmp(val, "raw") == 0)
             h->encoding = ENC_RAW;
-        else if (strcmp(val, "gzip") == 0 || strcmp(val, "gz") == 0)
+        else if (strcasecmp(val, "gzip") == 0 || strcasecmp(val, "gz") == 0)
             h->encoding = ENC_GZIP;
-        else if (strcmp(val, "bzip2") == 0 || strcmp(val, "bz2") == 0)
+        else if (strcasecmp(val, "bzip2") == 0 || strcasecmp(val, "bz2") == 0)
             h->encoding = ENC_BZIP2;
-        else if (strcmp(val, "ascii") == 0 || strcmp(val, "text") == 0 ||
-                 strcmp(val, "txt") == 0)
+        else if (strcasecmp(val, "ascii") == 0 || strcasecmp(val, "text") == 0 ||
+                 strcasecmp(val, "txt") == 0)
             h->encoding = ENC_ASCII;
-        else if (strcmp(val, "hex") == 0)
+        else if (strcasecmp(val, "hex") == 0)
             h->encoding = ENC_HEX;
         else
             return vdi__enc_fail(err, VDI_ENC_ERR_UNSUPPORTED,
                                  "%s: field 'encoding': '%s' (raw, gzip, bzip2, ascii and "
                                  "hex are read)", file, val);
     } else if (strcmp(key, "endian") == 0) {
-        if (strcmp(val, "little") == 0)
+        if (strcasecmp(val, "little") == 0)
             h->endian = 0;
-        else if (strcmp(val, "big") == 0)
+        else if (strcasecmp(val, "big") == 0)
             h->endian = 1;
         else
             return bad(err, file, key, "want little or big");

@@ -1,7 +1,7 @@
 /* fuzz_volume.c — libFuzzer target for the volume readers (#16): each
  * input is written to a file in a private folder and read as NRRD (as
  * IN.nrrd, whose detached `data file:` can only name files of that empty
- * folder) and as NIfTI-1 (IN.nii, gzip or not). Whatever loads must hold
+ * folder) and as NIfTI-1 or -2 (IN.nii, gzip or not). Whatever loads must hold
  * finite voxels within its range. Limits are lowered so that no input can
  * ask for more memory than a fuzzing job has. Seeds: fuzz/seeds/. */
 #define _XOPEN_SOURCE 700 /* mkdtemp */

@@ -16,10 +16,10 @@ FUZZ_TARGETS := fuzz_read fuzz_roundtrip fuzz_volume
 $(FUZZ_OUT)/%: fuzz/%.c fuzz/replay.h $(FORMAT_SRC) format/vdi.h format/internal.h
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(FORMAT_SRC) -lz -lm
-# The volume readers (NRRD, NIfTI-1) with the encoder compiled in.
+# The volume readers (NRRD, NIfTI-1 and -2) with the encoder compiled in.
 $(FUZZ_OUT)/fuzz_volume: fuzz/fuzz_volume.c fuzz/replay.h $(ENCODER_SRC) $(FORMAT_SRC)
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(ENCODER_SRC) $(FORMAT_SRC) -lz -lm -lpthread
+	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(ENCODER_SRC) $(FORMAT_SRC) -lz -lbz2 -lm -lpthread
 
 # The plain replay build of fuzz_volume runs in `make test` over fuzz/seeds
 # and tests/crashers (fuzz_read and fuzz_roundtrip: tests/reliability/).
