@@ -39,7 +39,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 # What is missing, as one line of Debian package names.
 missing=""
-printf '#include <zlib.h>\n#include <png.h>\n#include <EGL/egl.h>\n#include <GLES2/gl2.h>\n#include <GL/osmesa.h>\n#include <GLFW/glfw3.h>\nint main(void){return zlibVersion()[0]==0 && png_access_version_number()==0;}\n' >"$tmp/probe.c"
+printf '#include <zlib.h>\n#include <bzlib.h>\n#include <png.h>\n#include <EGL/egl.h>\n#include <GLES2/gl2.h>\n#include <GL/osmesa.h>\n#include <GLFW/glfw3.h>\nint main(void){return zlibVersion()[0]==0 && BZ2_bzlibVersion()[0]==0 && png_access_version_number()==0;}\n' >"$tmp/probe.c"
 for t in $TARGETS; do
     IFS=: read -r arch triple deb qemu <<EOF
 $t
@@ -50,8 +50,8 @@ EOF
     fi
     command -v "$qemu" >/dev/null 2>&1 || missing="$missing qemu-user"
     if ! "$triple-gcc" "$tmp/probe.c" -o "$tmp/probe-$arch" \
-            -lglfw -lOSMesa -lEGL -lGLESv2 -lpng16 -lz 2>/dev/null; then
-        missing="$missing zlib1g-dev:$deb libpng-dev:$deb libegl-dev:$deb libgles-dev:$deb libosmesa6-dev:$deb libglfw3-dev:$deb"
+            -lglfw -lOSMesa -lEGL -lGLESv2 -lpng16 -lbz2 -lz 2>/dev/null; then
+        missing="$missing zlib1g-dev:$deb libbz2-dev:$deb libpng-dev:$deb libegl-dev:$deb libgles-dev:$deb libosmesa6-dev:$deb libglfw3-dev:$deb"
     fi
 done
 if [ -n "$missing" ]; then
