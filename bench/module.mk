@@ -82,3 +82,19 @@ bench-web-peer: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
 # ---- make bench-web: both browser benchmarks, one after the other ----------
 .PHONY: bench-web
 bench-web: bench-web-native bench-web-peer
+
+# ---- volume-readers (#17 item 9): vdi's readers against Teem and nifti_clib --
+# The table "Volume readers" of spec/rationale.md: each variant file read by
+# vdi's reader and by the field's library, with time and peak memory.
+# Needs libteem-dev, libnifti2-dev, teem-apps and nifti-bin (test packages);
+# not part of `all`.
+VOLUME_READERS := $(BUILD)/bench/volume_readers
+$(VOLUME_READERS): $(OBJ)/bench/volume_readers.o $(ENCODER_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(FORMAT_LIB) -lteem -lnifti2 -lznz \
+	    $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
+$(OBJ)/bench/volume_readers.o: CPPFLAGS += -I/usr/include/nifti
+
+.PHONY: volume-readers
+volume-readers: $(VOLUME_READERS)
+	sh bench/volume_readers.sh $(VOLUME_READERS)
