@@ -22,7 +22,8 @@ static vdi_enc_result locate(const char *input, const vdi_volume_limits *lim,
 }
 
 vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
-                                uint32_t dim[3], double spacing[3], vdi_enc_error *err)
+                                uint32_t dim[3], double spacing[3], int *hu,
+                                vdi_enc_error *err)
 {
     vdi__stored st;
     vdi_volume *whole = NULL;
@@ -32,10 +33,14 @@ vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
     if (whole) {
         memcpy(dim, whole->dim, sizeof whole->dim);
         memcpy(spacing, whole->spacing, sizeof whole->spacing);
+        if (hu)
+            *hu = whole->hu;
         vdi_volume_destroy(whole);
     } else {
         memcpy(dim, st.dim, sizeof st.dim);
         memcpy(spacing, st.spacing, sizeof st.spacing);
+        if (hu)
+            *hu = st.hu;
     }
     return VDI_ENC_OK;
 }

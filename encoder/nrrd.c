@@ -12,7 +12,9 @@
 #define _XOPEN_SOURCE 700 /* realpath (POSIX.1-2008, XSI) */
 #include "reader.h"
 
+#ifndef VDI_NO_BZIP2 /* the WebAssembly build (samples/web) has no libbz2 */
 #include <bzlib.h>
+#endif
 #include <ctype.h>
 #include <fcntl.h>
 #include <float.h>
@@ -363,7 +365,13 @@ static vdi_enc_result parse_field(nrrd_hdr *h, char *key, char *val,
         else if (strcasecmp(val, "gzip") == 0 || strcasecmp(val, "gz") == 0)
             h->encoding = ENC_GZIP;
         else if (strcasecmp(val, "bzip2") == 0 || strcasecmp(val, "bz2") == 0)
+#ifdef VDI_NO_BZIP2
+            return vdi__enc_fail(err, VDI_ENC_ERR_UNSUPPORTED,
+                                 "%s: field 'encoding': bzip2, and this build has no libbz2",
+                                 file);
+#else
             h->encoding = ENC_BZIP2;
+#endif
         else if (strcasecmp(val, "ascii") == 0 || strcasecmp(val, "text") == 0 ||
                  strcasecmp(val, "txt") == 0)
             h->encoding = ENC_ASCII;
@@ -503,7 +511,9 @@ typedef struct byte_src {
     FILE *f;
     int enc, ended;
     z_stream z;
+#ifndef VDI_NO_BZIP2
     bz_stream bz;
+#endif
     int z_on, bz_on;
     unsigned char in[1 << 16];
     const char *file;
@@ -520,11 +530,14 @@ static vdi_enc_result src_open(byte_src *s, FILE *f, int enc, const char *file,
         if (inflateInit2(&s->z, 15 + 32) != Z_OK)
             return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "%s: zlib init failed", file);
         s->z_on = 1;
-    } else if (enc == ENC_BZIP2) {
+    }
+#ifndef VDI_NO_BZIP2
+    if (enc == ENC_BZIP2) {
         if (BZ2_bzDecompressInit(&s->bz, 0, 0) != BZ_OK)
             return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "%s: bzip2 init failed", file);
         s->bz_on = 1;
     }
+#endif
     return VDI_ENC_OK;
 }
 
@@ -532,8 +545,10 @@ static void src_close(byte_src *s)
 {
     if (s->z_on)
         inflateEnd(&s->z);
+#ifndef VDI_NO_BZIP2
     if (s->bz_on)
         BZ2_bzDecompressEnd(&s->bz);
+#endif
 }
 
 static int hex_digit(int c)
@@ -594,6 +609,7 @@ static vdi_enc_result src_read(byte_src *s, unsigned char *out, size_t n, size_t
                                      "%s: data: corrupt gzip stream (%s)", s->file,
                                      s->z.msg ? s->z.msg : "zlib error");
         } else {
+#ifndef VDI_NO_BZIP2
             int br;
             if (s->bz.avail_in == 0) {
                 s->bz.avail_in = (unsigned)fread(s->in, 1, sizeof s->in, s->f);
@@ -609,6 +625,10 @@ static vdi_enc_result src_read(byte_src *s, unsigned char *out, size_t n, size_t
             else if (br != BZ_OK)
                 return vdi__enc_fail(err, VDI_ENC_ERR_DATA,
                                      "%s: data: corrupt bzip2 stream (code %d)", s->file, br);
+#else
+            more = 0;   /* unreachable: parse_field refuses bzip2 */
+            left = piece;
+#endif
         }
         *got += piece - left;
         if (!more && left == piece)

@@ -4,9 +4,13 @@
  *
  * How to use it
  *   1. Load a volume:  vdi_volume_load("phantom:shepp-logan:128", NULL, &vol, &err)
- *      (NRRD .nrrd/.nhdr, NIfTI-1 .nii/.nii.gz, "raw:PATH:WxHxD:TYPE[:SX,SY,SZ]",
- *      "phantom:shepp-logan[:N]", "phantom:marschner-lobb[:N]").
- *   2. A transfer function: vdi_tf_preset("ct-bone", &tf) or vdi_tf_load(path, ...).
+ *      (NRRD .nrrd/.nhdr, NIfTI-1/-2 .nii/.nii.gz/.hdr,
+ *      "raw:PATH:WxHxD:TYPE[:SX,SY,SZ]", "phantom:shepp-logan[:N]",
+ *      "phantom:marschner-lobb[:N]"). A file's axis-aligned orientation is
+ *      applied (the data reordered so that index axis k runs along +world
+ *      axis k of the file's space); an oblique one is refused.
+ *   2. A transfer function: vdi_tf_preset_for("ct-bone", vol, &tf) (the HU
+ *      form where vol->hu) or vdi_tf_load(path, ...).
  *   3. A camera: vdi_volume_bounds(vol, bmin, bmax), then vdi_camera_orbit()
  *      of format/vdi.h fills a vdi_header (set width/height there).
  *   4. vdi_raycast(vol, &tf, &header, &opt, &out, &err): out.rgba is the
@@ -362,10 +366,12 @@ typedef struct vdi_brick {
                                only the brick's bytes */
 } vdi_brick;
 
-/* The size and spacing of INPUT. Raw and uncompressed NRRD inputs: the
+/* The size and spacing of INPUT, and (hu non-NULL) whether its values are
+ * Hounsfield units (vdi_volume.hu). Raw and uncompressed NRRD inputs: the
  * header only; phantoms, NIfTI and gzip NRRD are loaded whole. */
 vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
-                                uint32_t dim[3], double spacing[3], vdi_enc_error *err);
+                                uint32_t dim[3], double spacing[3], int *hu,
+                                vdi_enc_error *err);
 /* Loads the voxels [lo - 1, hi + 1) of INPUT (clipped to the volume): the
  * brick and the ghost layer that trilinear interpolation and the skipping
  * blocks' apron need. Raw and uncompressed NRRD read only those bytes, row

@@ -380,6 +380,7 @@ int main(int argc, char **argv)
     uint32_t dim[3] = { 0, 0, 0 }, (*blo)[3] = NULL, (*bhi)[3] = NULL, t;
     double spacing[3], bmin[3], bmax[3], t0, t_all, write_ms = 0.0;
     vdi_tf tf;
+    vdi_volume units;
     vdi_enc_error ee;
     occupancy oc;
     unsigned char *flags = NULL, *mine = NULL;
@@ -423,11 +424,12 @@ int main(int argc, char **argv)
     t_all = phase_last = cli_now_ms();
 
     /* Step 1: the size, the TF, the occupancy and the range. */
-    if (vdi_volume_probe(j.input, NULL, dim, spacing, &ee) != VDI_ENC_OK) {
+    memset(&units, 0, sizeof units);   /* only its hu flag: the preset's form */
+    if (vdi_volume_probe(j.input, NULL, dim, spacing, &units.hu, &ee) != VDI_ENC_OK) {
         ok = 0;
         snprintf(msg, sizeof msg, "%s", ee.message);
-    } else if (vdi_tf_resolve(j.tfname ? j.tfname : encode_default_tf(j.input), &tf, &ee) !=
-               VDI_ENC_OK) {
+    } else if (vdi_tf_resolve_for(j.tfname ? j.tfname : encode_default_tf(j.input), &units,
+                                  &tf, &ee) != VDI_ENC_OK) {
         ok = 0;
         snprintf(msg, sizeof msg, "%s", ee.message);
     } else if (dim[0] < 2 || dim[1] < 2 || dim[2] < 2) {

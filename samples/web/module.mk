@@ -26,9 +26,10 @@ $(WASM_BUILD)/lib/libz.a: $(WASM_ZLIB)/inflate.c
 	done
 	rm -f $@ && $(WASM_ENV) $(EMAR) rcs $@ $(WASM_ZLIB_SRC:%=$(WASM_BUILD)/obj/zlib/%.o)
 
-# The same rules, in the WebAssembly build folder.
+# The same rules, in the WebAssembly build folder (the encoder of
+# tests/web's golden page without NRRD's bzip2: there is no libbz2 here).
 WASM_MAKE = $(WASM_ENV) $(MAKE) --no-print-directory BUILD=$(WASM_BUILD) OPT=-O2 \
-    CC="$(EMCC) -I$(WASM_ZLIB)" AR=$(EMAR)
+    CC="$(EMCC) -I$(WASM_ZLIB) -DVDI_NO_BZIP2" AR=$(EMAR)
 
 .PHONY: wasm-libs web
 wasm-libs: $(WASM_BUILD)/lib/libz.a
