@@ -31,7 +31,7 @@ flags_armhf="-D_FILE_OFFSET_BITS=64"
 # test_gles2_render on the target's own Mesa softpipe (EGL surfaceless)
 # against runtime-cpu (test_gles2_softpipe.sh).
 TESTS="test_roundtrip test_api test_conformance test_alloc_fail fuzz_read fuzz_roundtrip
-       test_segmenter test_raycast test_readers test_cpu test_cpu_encoder"
+       test_segmenter test_raycast test_readers test_volume_files test_cpu test_cpu_encoder"
 GL_TESTS="tests/gles2/test_gles2_softpipe.sh"
 
 tmp=$(mktemp -d)

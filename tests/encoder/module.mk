@@ -1,5 +1,6 @@
 # tests/encoder/ — the encoder's tests: segmenter on synthetic rays, the
-# raycaster (divisibility, threads, skipping, caps, budgets), the readers,
+# raycaster (divisibility, threads, skipping, caps, budgets), the readers (and
+# their oracle, Teem and nifti_clib: test_volume_oracle), the HU presets,
 # and `vdi encode` / `vdi raycast` end to end.
 ENCODER_TESTS := test_segmenter test_raycast test_readers test_work_limits test_volume_files \
                  test_volume_oracle
@@ -10,7 +11,8 @@ $(addprefix $(TBIN)/,$(ENCODER_TESTS)):
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(FORMAT_LIB) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
 
-UNIT_TESTS += $(addprefix $(TBIN)/,$(ENCODER_TESTS)) tests/encoder/test_encode_cli.sh
+UNIT_TESTS += $(addprefix $(TBIN)/,$(ENCODER_TESTS)) tests/encoder/test_encode_cli.sh \
+              tests/encoder/test_hu_cli.sh
 
 # The benchmark numbers of the issue (not a test; nothing asserted):
 #   make build/tests/measure_encoder && build/tests/measure_encoder INPUT TF [WxH] [tgcb]
