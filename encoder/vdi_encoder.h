@@ -4,9 +4,13 @@
  *
  * How to use it
  *   1. Load a volume:  vdi_volume_load("phantom:shepp-logan:128", NULL, &vol, &err)
- *      (NRRD .nrrd/.nhdr, NIfTI-1 .nii/.nii.gz, "raw:PATH:WxHxD:TYPE[:SX,SY,SZ]",
- *      "phantom:shepp-logan[:N]", "phantom:marschner-lobb[:N]").
- *   2. A transfer function: vdi_tf_preset("ct-bone", &tf) or vdi_tf_load(path, ...).
+ *      (NRRD .nrrd/.nhdr, NIfTI-1/-2 .nii/.nii.gz/.hdr,
+ *      "raw:PATH:WxHxD:TYPE[:SX,SY,SZ]", "phantom:shepp-logan[:N]",
+ *      "phantom:marschner-lobb[:N]"). A file's axis-aligned orientation is
+ *      applied (the data reordered so that index axis k runs along +world
+ *      axis k of the file's space); an oblique one is refused.
+ *   2. A transfer function: vdi_tf_preset_for("ct-bone", vol, &tf) (the HU
+ *      form where vol->hu) or vdi_tf_load(path, ...).
  *   3. A camera: vdi_volume_bounds(vol, bmin, bmax), then vdi_camera_orbit()
  *      of format/vdi.h fills a vdi_header (set width/height there).
  *   4. vdi_raycast(vol, &tf, &header, &opt, &out, &err): out.rgba is the
@@ -153,6 +157,10 @@ typedef struct vdi_volume {
     float *data;            /* dim[0]*dim[1]*dim[2] finite values in data units
                                (the readers replace non-finite ones by 0) */
     float vmin, vmax;       /* range of data[] (presets normalise over it) */
+    int hu;                 /* 1: the file says the values are Hounsfield units
+                               (NRRD `sample units: HU`; NIfTI scl_slope 1 with
+                               scl_inter -1024 or -1000, DICOM CT's rescale);
+                               the CT presets then use their HU form */
 } vdi_volume;
 
 typedef struct vdi_volume_limits {
@@ -220,8 +228,12 @@ typedef struct vdi_tf {
     vdi_tf_point points[VDI_TF_MAX_POINTS];
 } vdi_tf;
 
-/* Presets: "ct-bone", "ct-soft", "mri", "phantom", "ml". */
+/* Presets: "ct-bone", "ct-soft", "mri", "phantom", "ml", on normalised
+ * values. */
 vdi_enc_result vdi_tf_preset(const char *name, vdi_tf *tf);
+/* The preset for vol: "ct-bone" and "ct-soft" in their Hounsfield-unit form
+ * (data units, named "ct-bone (HU)") when vol->hu, else vdi_tf_preset. */
+vdi_enc_result vdi_tf_preset_for(const char *name, const vdi_volume *vol, vdi_tf *tf);
 /* Text format, one item per line, '#' starts a comment:
  *     units normalized|data        (optional; default normalized)
  *     VALUE R G B OPACITY          (a control point; values ascending)
@@ -233,6 +245,9 @@ vdi_enc_result vdi_tf_parse(const char *text, const char *name, vdi_tf *tf,
 /* A preset name or else a file. */
 vdi_enc_result vdi_tf_resolve(const char *name_or_path, vdi_tf *tf,
                               vdi_enc_error *err);
+/* The same with the preset chosen for vol (vdi_tf_preset_for). */
+vdi_enc_result vdi_tf_resolve_for(const char *name_or_path, const vdi_volume *vol,
+                                  vdi_tf *tf, vdi_enc_error *err);
 /* Colour and opacity (per voxel length) at a data value; vmin/vmax give the
  * normalisation of a normalized TF. */
 void vdi_tf_eval(const vdi_tf *tf, double value, double vmin, double vmax,
@@ -385,14 +400,18 @@ typedef struct vdi_brick {
     uint32_t origin[3];     /* whole-volume index of the brick volume's
                                voxel (0, 0, 0): lo less its ghost layer */
     double spacing[3];      /* the whole volume's spacing */
-    int read_whole;         /* 1: the input had to be read whole (gzip NRRD,
-                               NIfTI, phantoms), 0: only the brick's bytes */
+    int read_whole;         /* 1: the input had to be read whole (compressed
+                               or text NRRD, several data files, a flipped or
+                               permuted orientation, NIfTI, phantoms), 0:
+                               only the brick's bytes */
 } vdi_brick;
 
-/* The size and spacing of INPUT. Raw and uncompressed NRRD inputs: the
+/* The size and spacing of INPUT, and (hu non-NULL) whether its values are
+ * Hounsfield units (vdi_volume.hu). Raw and uncompressed NRRD inputs: the
  * header only; phantoms, NIfTI and gzip NRRD are loaded whole. */
 vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
-                                uint32_t dim[3], double spacing[3], vdi_enc_error *err);
+                                uint32_t dim[3], double spacing[3], int *hu,
+                                vdi_enc_error *err);
 /* Loads the voxels [lo - 1, hi + 1) of INPUT (clipped to the volume): the
  * brick and the ghost layer that trilinear interpolation and the skipping
  * blocks' apron need. Raw and uncompressed NRRD read only those bytes, row
