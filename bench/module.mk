@@ -21,6 +21,34 @@ ALL_TARGETS += $(ENCODING_STUDY)
 encoding-study: $(ENCODING_STUDY)
 	$(ENCODING_STUDY) --csv $(BUILD)/encoding_study.csv $(ENCODING_STUDY_FLAGS)
 
+# ---- coding-study (issue 19 item 3): the tile arrangements behind filter 2 --
+# Re-codes the tiles of each VDI by every candidate arrangement (bench/
+# coding_study.c) and prints bytes per supersegment and encode/decode times:
+# the table in spec/rationale.md, "Compression and the filter". The VDIs are
+# `vdi encode` defaults of lidc2 and headsq (skipped when ../shared/data lacks
+# them) and of the Shepp-Logan phantom, written into $(BUILD)/coding-study/.
+CODING_STUDY := $(BUILD)/bench/coding_study
+CODING_STUDY_DIR := $(BUILD)/coding-study
+CODING_STUDY_DATA ?= ../shared/data
+
+$(CODING_STUDY): $(OBJ)/bench/coding_study.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+ALL_TARGETS += $(CODING_STUDY)
+
+.PHONY: coding-study
+coding-study: $(CODING_STUDY) $(BIN)/vdi
+	@mkdir -p $(CODING_STUDY_DIR)
+	$(BIN)/vdi encode phantom:shepp-logan -o $(CODING_STUDY_DIR)/phantom.vdi
+	for v in lidc2 headsq; do \
+	    if [ -f $(CODING_STUDY_DATA)/$$v.nrrd ]; then \
+	        $(BIN)/vdi encode $(CODING_STUDY_DATA)/$$v.nrrd -o $(CODING_STUDY_DIR)/$$v.vdi || exit 1; \
+	    else echo "coding-study: $(CODING_STUDY_DATA)/$$v.nrrd absent, skipped"; \
+	        rm -f $(CODING_STUDY_DIR)/$$v.vdi; fi; \
+	done
+	$(CODING_STUDY) $(CODING_STUDY_FLAGS) $(CODING_STUDY_DIR)/*.vdi
+
 # ---- make bench (issue 7): the error-against-run-time report ----------------
 # `vdi bench` drives the libraries in-process (bench/bench.c, linked into the tool) and
 # writes CSV files, gnuplot PNG plots and summary.md into BENCH_OUT. The full

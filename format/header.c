@@ -17,7 +17,6 @@ enum {
 typedef char vdi__head_len_ok[H_END == VDI__HEAD_LEN ? 1 : -1];
 
 #define VDI__LAYOUT_KNOWN (VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS)
-#define VDI__MAX_TILE 4096u
 
 void vdi__head_encode(const vdi__head *hd, unsigned char p[VDI__HEAD_LEN])
 {

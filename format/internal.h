@@ -97,6 +97,7 @@ extern const unsigned char vdi__signature[8];
 #define VDI__CHUNK_OVERHEAD 12u   /* length + type + CRC */
 #define VDI__HEAD_LEN 376u        /* spec §4 */
 #define VDI__TILE_HDR_LEN 24u     /* spec §9 */
+#define VDI__MAX_TILE 4096u       /* tile_width, tile_height: spec §4.3 */
 #define VDI__TIDX_FIXED 12u       /* spec §8 */
 #define VDI__TIDX_ENTRY 24u
 
@@ -178,11 +179,13 @@ typedef struct vdi__deflater {
 } vdi__deflater;
 void vdi__deflater_end(vdi__deflater *d);
 
-/* Encodes one tile's payload (24-byte header + packed bytes) into *out;
- * zd NULL means stored. */
+/* Encodes one tile's payload (24-byte header + packed bytes) into *out
+ * with the smallest of filters 0 .. filters - 1 (2: a file format 1.0
+ * tile, 3: filter 2 too; spec §10.1); zd NULL means stored. */
+#define VDI__FILTERS 3
 vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
                             uint32_t layout, uint32_t tile, vdi__deflater *zd,
-                            const uint64_t *offsets, const vdi_qsegment *q,
+                            int filters, const uint64_t *offsets, const vdi_qsegment *q,
                             vdi__buf *out);
 
 /* One zlib inflate state shared by the tiles a reader decodes. */
@@ -201,21 +204,25 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
                               unsigned char **dst, size_t *cap, uint64_t unpacked);
 
 /* A tile's unpacked bytes read in place, list by list, supersegment by
- * supersegment (spec §9.2, §10.2): what the validator uses so that a tile
- * costs its inflated bytes and nothing more. vdi__tile_open checks the
+ * supersegment (spec §9.2, §10.2, §10.4): what the validator uses so that a
+ * tile costs its inflated bytes and nothing more. vdi__tile_open checks the
  * counts (R-0406 in pixel order, then R-0405, then R-0407);
- * then, for each of the `pixels` lists in turn, vdi__tile_list returns
- * its length and vdi__tile_seg decodes its supersegments in order. */
+ * then, for each of the `pixels` lists (w to a row) in turn, vdi__tile_list
+ * returns its length and vdi__tile_seg decodes its supersegments in order. */
 typedef struct vdi__tile_cur {
     const unsigned char *cnt, *dep, *col;
+    const unsigned char *firsts, *gaps, *lengths; /* filter 2's depth streams */
     uint64_t pixels, n, ndepth, nonempty; /* nonempty: lists with a count > 0 */
-    uint64_t p, k, s;                     /* next list, depth, supersegment */
-    uint32_t layout, e, left;             /* e: the list's next; left of it */
+    uint64_t nfirst, ngap;                /* filter 2: elements of firsts, gaps */
+    uint64_t p, k, s, kf, kg;             /* next list, depth, supersegment, first, gap */
+    uint32_t layout, e, left, w;          /* e: the list's next; left of it */
     int filter, channels;
     uint16_t prev;                        /* the last depth decoded */
+    uint16_t last;                        /* filter 2: the last first front decoded */
+    uint16_t up[VDI__MAX_TILE];           /* filter 2: each column's last first front */
 } vdi__tile_cur;
 vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int filter,
-                          const unsigned char *d, uint64_t len, uint64_t pixels,
+                          const unsigned char *d, uint64_t len, uint32_t w, uint64_t pixels,
                           uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur);
 uint32_t vdi__tile_list(vdi__tile_cur *cur);
 void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *q);

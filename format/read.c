@@ -258,10 +258,14 @@ static vdi_result parse_tile(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
     t->filter = p[5];
     t->unpacked = vdi__rd64(p + 8);
     t->packed = vdi__rd64(p + 16);
-    if (t->compression > 1 || t->filter > 1 || vdi__rd16(p + 6) != 0)
+    if (t->compression > 1 || t->filter > 2 || vdi__rd16(p + 6) != 0)
         return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0501", chunk, -1,
                          "TILE %u: compression %d / filter %d / reserved field unknown",
                          t->index, t->compression, t->filter);
+    if (t->filter == 2 && rd->head.minor < 1)
+        return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0507", chunk, -1,
+                         "TILE %u: filter 2 in a file of version %u.%u (it needs 1.1)",
+                         t->index, rd->head.major, rd->head.minor);
     if (t->packed != (uint64_t)len - VDI__TILE_HDR_LEN)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0502", chunk, -1,
                          "TILE %u: packed length %llu, the chunk holds %u", t->index,
@@ -561,7 +565,7 @@ static vdi_result tile_open(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi_error *
         src = packed;
     }
     return vdi__tile_open(c, t->chunk, rd->head.h.layout, t->filter, src, t->unpacked,
-                          (uint64_t)info->w * info->h, t->supersegments,
+                          info->w, (uint64_t)info->w * info->h, t->supersegments,
                           rd->head.max_per_list, cur);
 }
 

@@ -1,10 +1,12 @@
 /* tile.c — TILE payloads (spec §9) and their compression (spec §10):
- * the unpacked layout, the byte-plane/delta filter, zlib through the
+ * the unpacked layout, the byte-plane/delta filter (1) and the stream filter
+ * (2), zlib through the
  * caller's allocator, and an inflate that must end exactly where the packed
  * bytes and the declared unpacked length end. */
 #include "internal.h"
 
 #include <limits.h>
+#include <stddef.h>
 #include <string.h>
 #include <zlib.h>
 
@@ -267,24 +269,6 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
 
 /* ---- the unpacked layout and its filter (spec §9.2, §10.2) -------------- */
 
-/* Where each array starts in an unpacked tile, and how long it is. */
-typedef struct tile_arrays {
-    uint64_t pixels, n, ndepth;
-    size_t counts, depths, colours, channels;
-} tile_arrays;
-
-static void arrays_of(uint32_t layout, uint64_t pixels, uint64_t n,
-                      uint64_t nonempty, tile_arrays *t)
-{
-    t->pixels = pixels;
-    t->n = n;
-    t->ndepth = (layout & VDI_LAYOUT_CONTIGUOUS) ? n + nonempty : 2 * n;
-    t->channels = (layout & VDI_LAYOUT_GREY) ? 2 : 4;
-    t->counts = 0;
-    t->depths = (size_t)(2 * pixels);
-    t->colours = t->depths + (size_t)(2 * t->ndepth);
-}
-
 /* Stores u16 value v as element i of an array of `count` u16 at base: LE
  * pairs (filter 0) or a low plane then a high plane (filter 1). */
 static void put16(unsigned char *base, int planes, uint64_t count, uint64_t i,
@@ -304,6 +288,49 @@ static uint16_t get16(const unsigned char *base, int planes, uint64_t count,
     if (planes)
         return (uint16_t)(base[i] | (base[count + i] << 8));
     return vdi__rd16(base + 2 * i);
+}
+
+/* Where each array starts in an unpacked tile, and how long it is. */
+typedef struct tile_arrays {
+    uint64_t pixels, n, ndepth;
+    size_t counts, depths, colours, channels;
+    /* Filter 2's depth streams (spec §10.4), in u16 elements: first
+     * fronts (one per non-empty list), gaps (none when CONTIGUOUS),
+     * lengths (one per supersegment); byte offsets from d. */
+    uint64_t nfirst, ngap;
+    size_t firsts, gaps, lengths;
+} tile_arrays;
+
+static void arrays_of(uint32_t layout, uint64_t pixels, uint64_t n,
+                      uint64_t nonempty, tile_arrays *t)
+{
+    t->pixels = pixels;
+    t->n = n;
+    t->ndepth = (layout & VDI_LAYOUT_CONTIGUOUS) ? n + nonempty : 2 * n;
+    t->channels = (layout & VDI_LAYOUT_GREY) ? 2 : 4;
+    t->counts = 0;
+    t->depths = (size_t)(2 * pixels);
+    t->colours = t->depths + (size_t)(2 * t->ndepth);
+    t->nfirst = nonempty;
+    t->ngap = (layout & VDI_LAYOUT_CONTIGUOUS) ? 0 : n - nonempty;
+    t->firsts = t->depths;
+    t->gaps = t->firsts + (size_t)(2 * t->nfirst);
+    t->lengths = t->gaps + (size_t)(2 * t->ngap);
+}
+
+/* spec §10.4: the prediction of the first front of list (x, y) of a tile
+ * from the lists decoded before it: the left list's first front, else the
+ * upper list's, else the previous non-empty list's in tile order (`last`),
+ * else 0. `upper` is the first front of list (x, y - 1). */
+static uint16_t first_pred(const unsigned char *cnt, uint64_t pixels, uint32_t w,
+                           uint64_t p, uint16_t last, uint16_t upper)
+{
+    uint32_t x = (uint32_t)(p % w);
+    if (x > 0 && get16(cnt, 1, pixels, p - 1) != 0)
+        return last;
+    if (p >= w && get16(cnt, 1, pixels, p - w) != 0)
+        return upper;
+    return last;
 }
 
 /* Fills the unpacked tile with `filter` (0 or 1). */
@@ -362,6 +389,48 @@ static void tile_fill(unsigned char *d, const tile_arrays *t, uint32_t layout,
                     }
                 }
                 s++;
+            }
+        }
+}
+
+/* Fills the unpacked tile with filter 2 (spec §10.4): counts in byte
+ * planes as filter 1; the depths as three streams in byte planes, each
+ * first front as its difference from first_pred(), each later front as its
+ * gap after the previous back, each back as the length after its front
+ * (all mod 2^16); colours as filter 0's records. */
+static void tile_fill2(unsigned char *d, const tile_arrays *t, uint32_t layout,
+                       const vdi_header *h, uint32_t x0, uint32_t y0, uint32_t tw,
+                       uint32_t th, const uint64_t *offsets, const vdi_qsegment *q)
+{
+    uint64_t p = 0, kf = 0, kg = 0, s = 0;
+    uint32_t i, j;
+    uint16_t last = 0;
+    unsigned char *cnt = d + t->counts, *col = d + t->colours;
+    for (j = 0; j < th; j++)
+        for (i = 0; i < tw; i++, p++) {
+            uint64_t pix = (uint64_t)(y0 + j) * h->width + (x0 + i);
+            uint64_t a = offsets[pix], b = offsets[pix + 1], e;
+            put16(cnt, 1, t->pixels, p, (uint16_t)(b - a));
+            for (e = a; e < b; e++, s++) {
+                if (e == a) {
+                    uint16_t up = j > 0 && offsets[pix - h->width] < offsets[pix - h->width + 1]
+                                      ? q[offsets[pix - h->width]].front : 0;
+                    uint16_t pred = first_pred(cnt, t->pixels, tw, p, last, up);
+                    put16(d + t->firsts, 1, t->nfirst, kf++, (uint16_t)(q[e].front - pred));
+                    last = q[e].front;
+                } else if (!(layout & VDI_LAYOUT_CONTIGUOUS)) {
+                    put16(d + t->gaps, 1, t->ngap, kg++, (uint16_t)(q[e].front - q[e - 1].back));
+                }
+                put16(d + t->lengths, 1, t->n, s, (uint16_t)(q[e].back - q[e].front));
+                if (t->channels == 2) {
+                    col[2 * s] = q[e].r;
+                    col[2 * s + 1] = q[e].a;
+                } else {
+                    col[4 * s] = q[e].r;
+                    col[4 * s + 1] = q[e].g;
+                    col[4 * s + 2] = q[e].b;
+                    col[4 * s + 3] = q[e].a;
+                }
             }
         }
 }
@@ -441,15 +510,15 @@ static uint64_t lz_estimate(const unsigned char *b, size_t n)
 
 vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
                             uint32_t layout, uint32_t tile, vdi__deflater *zd,
-                            const uint64_t *offsets, const vdi_qsegment *q,
+                            int filters, const uint64_t *offsets, const vdi_qsegment *q,
                             vdi__buf *out)
 {
     uint32_t x0, y0, tw, th, i, j;
     uint64_t n = 0, nonempty = 0, len;
     tile_arrays t;
-    unsigned char *raw[2] = { NULL, NULL };
-    vdi__buf z[2];
-    int f, best_f = 0, best_comp = 0, nf, deflated[2] = { 0, 0 };
+    unsigned char *raw[VDI__FILTERS] = { NULL, NULL, NULL };
+    vdi__buf z[VDI__FILTERS];
+    int f, best_f = 0, best_comp = 0, nf, deflated[VDI__FILTERS] = { 0, 0, 0 };
     const unsigned char *best;
     uint64_t best_len;
     vdi_result r = VDI_OK;
@@ -464,33 +533,39 @@ vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
             nonempty += cnt != 0;
         }
     if (!vdi__tile_unpacked_len(layout, (uint64_t)tw * th, n, nonempty, &len) ||
-        len > SIZE_MAX / 2 || len + VDI__TILE_HDR_LEN > UINT32_MAX)
+        len > SIZE_MAX / VDI__FILTERS || len + VDI__TILE_HDR_LEN > UINT32_MAX)
         return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
                          "tile %u: %llu unpacked bytes do not fit a chunk", tile,
                          (unsigned long long)len);
     arrays_of(layout, (uint64_t)tw * th, n, nonempty, &t);
     memset(z, 0, sizeof z);
-    z[0].a = z[1].a = c->a;
-    nf = zd ? 2 : 1;
+    for (f = 0; f < VDI__FILTERS; f++)
+        z[f].a = c->a;
+    nf = zd ? filters : 1;
     for (f = 0; f < nf; f++) {
         raw[f] = (unsigned char *)vdi__malloc(&c->a, (size_t)len);
         if (!raw[f]) {
             r = vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "tile %u: out of memory", tile);
             goto done;
         }
-        tile_fill(raw[f], &t, layout, f, h, x0, y0, tw, th, offsets, q);
-    }
-    /* spec §10.1: deflate only the filter the estimate ranks first, unless
-     * the two estimates are within 5 % of each other: there the estimate
-     * is unreliable and both are deflated (spec/rationale.md). */
-    if (zd) {
-        uint64_t e0 = lz_estimate(raw[0], (size_t)len);
-        uint64_t e1 = lz_estimate(raw[1], (size_t)len);
-        uint64_t lo = e0 < e1 ? e0 : e1, gap = e0 < e1 ? e1 - e0 : e0 - e1;
-        if (gap * 20 < lo)
-            deflated[0] = deflated[1] = 1;
+        if (f == 2)
+            tile_fill2(raw[f], &t, layout, h, x0, y0, tw, th, offsets, q);
         else
-            deflated[e1 < e0] = 1;
+            tile_fill(raw[f], &t, layout, f, h, x0, y0, tw, th, offsets, q);
+    }
+    /* spec §10.1: deflate only the filter the estimate ranks first, and
+     * every other filter whose estimate is within 5 % of it: there the
+     * estimate is unreliable (spec/rationale.md). */
+    if (zd) {
+        uint64_t e[VDI__FILTERS];
+        int first = 0;
+        for (f = 0; f < nf; f++) {
+            e[f] = lz_estimate(raw[f], (size_t)len);
+            if (e[f] < e[first])
+                first = f;
+        }
+        for (f = 0; f < nf; f++)
+            deflated[f] = f == first || (e[f] - e[first]) * 20 < e[first];
     }
     for (f = 0; f < nf && zd; f++) {
         int zr;
@@ -534,7 +609,7 @@ vdi_result vdi__tile_encode(const vdi__ctx *c, const vdi_header *h,
         memcpy(out->p + out->len + VDI__TILE_HDR_LEN, best, (size_t)best_len);
     out->len += VDI__TILE_HDR_LEN + (size_t)best_len;
 done:
-    for (f = 0; f < 2; f++) {
+    for (f = 0; f < VDI__FILTERS; f++) {
         vdi__free(&c->a, raw[f]);
         vdi__buf_free(&z[f]);
     }
@@ -542,11 +617,14 @@ done:
 }
 
 vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int filter,
-                          const unsigned char *d, uint64_t len, uint64_t pixels,
+                          const unsigned char *d, uint64_t len, uint32_t w, uint64_t pixels,
                           uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur)
 {
     uint64_t p, sum = 0, nonempty = 0, want;
     tile_arrays t;
+    if (w < 1 || w > VDI__MAX_TILE || pixels % w != 0)
+        return vdi__fail(c, VDI_ERR_ARG, "", chunk, -1, "tile width %u for %llu lists", w,
+                         (unsigned long long)pixels);
     if (len < 2 * pixels)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
                          "unpacked tile of %llu bytes cannot hold %llu counts",
@@ -569,15 +647,22 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
                          "unpacked tile is %llu bytes, its counts imply %llu",
                          (unsigned long long)len, (unsigned long long)want);
     arrays_of(layout, pixels, n, nonempty, &t);
-    memset(cur, 0, sizeof *cur);
+    /* up[] as far as the tile is wide: a 1-pixel tile costs no 8 KiB. */
+    memset(cur, 0, offsetof(vdi__tile_cur, up) + (size_t)w * sizeof cur->up[0]);
     cur->cnt = d;
     cur->dep = d + t.depths;
     cur->col = d + t.colours;
+    cur->firsts = d + t.firsts;
+    cur->gaps = d + t.gaps;
+    cur->lengths = d + t.lengths;
     cur->pixels = pixels;
     cur->n = n;
     cur->ndepth = t.ndepth;
     cur->nonempty = nonempty;
+    cur->nfirst = t.nfirst;
+    cur->ngap = t.ngap;
     cur->layout = layout;
+    cur->w = w;
     cur->filter = filter;
     cur->channels = t.channels;
     return VDI_OK;
@@ -590,28 +675,51 @@ uint32_t vdi__tile_list(vdi__tile_cur *cur)
     return cur->left;
 }
 
+/* Filter 2's depths of the next supersegment (spec §10.4). */
+static void seg_depths2(vdi__tile_cur *cur, vdi_qsegment *o)
+{
+    if (cur->e == 0) {
+        uint64_t p = cur->p - 1;
+        uint32_t x = (uint32_t)(p % cur->w);
+        uint16_t pred = first_pred(cur->cnt, cur->pixels, cur->w, p, cur->last, cur->up[x]);
+        o->front = (uint16_t)(pred + get16(cur->firsts, 1, cur->nfirst, cur->kf++));
+        cur->last = cur->up[x] = o->front;
+    } else if (cur->layout & VDI_LAYOUT_CONTIGUOUS) {
+        o->front = cur->prev; /* the previous supersegment's back */
+    } else {
+        o->front = (uint16_t)(cur->prev + get16(cur->gaps, 1, cur->ngap, cur->kg++));
+    }
+    o->back = (uint16_t)(o->front + get16(cur->lengths, 1, cur->n, cur->s));
+    cur->prev = o->back;
+}
+
 void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *o)
 {
     const unsigned char *col = cur->col;
-    uint64_t s = cur->s++, n = cur->n;
-    int filter = cur->filter;
+    uint64_t s = cur->s, n = cur->n;
+    int filter = cur->filter, planes = filter == 1;
     uint16_t v;
-    if (!(cur->layout & VDI_LAYOUT_CONTIGUOUS) || cur->e == 0) {
+    if (filter == 2) {
+        seg_depths2(cur, o);
+    } else if (!(cur->layout & VDI_LAYOUT_CONTIGUOUS) || cur->e == 0) {
         v = get16(cur->dep, filter, cur->ndepth, cur->k++);
         o->front = (filter && cur->e != 0) ? (uint16_t)(cur->prev + v) : v;
         cur->prev = o->front;
     } else {
         o->front = cur->prev; /* the previous supersegment's back */
     }
-    v = get16(cur->dep, filter, cur->ndepth, cur->k++);
-    o->back = filter ? (uint16_t)(cur->prev + v) : v;
-    cur->prev = o->back;
+    if (filter != 2) {
+        v = get16(cur->dep, filter, cur->ndepth, cur->k++);
+        o->back = filter ? (uint16_t)(cur->prev + v) : v;
+        cur->prev = o->back;
+    }
+    cur->s++;
     cur->e++;
     cur->left--;
     if (cur->channels == 2) {
-        o->r = o->g = o->b = filter ? col[s] : col[2 * s];
-        o->a = filter ? col[n + s] : col[2 * s + 1];
-    } else if (filter) {
+        o->r = o->g = o->b = planes ? col[s] : col[2 * s];
+        o->a = planes ? col[n + s] : col[2 * s + 1];
+    } else if (planes) {
         o->r = col[s];
         o->g = col[n + s];
         o->b = col[2 * n + s];

@@ -46,7 +46,7 @@ extern "C" {
 #endif
 
 #define VDI_VERSION_MAJOR 1
-#define VDI_VERSION_MINOR 0
+#define VDI_VERSION_MINOR 1  /* the newest file format minor version read and written */
 #define VDI_VERSION_STRING "1.0.0"
 
 /* ---- results ----------------------------------------------------------- */
@@ -332,6 +332,10 @@ typedef struct vdi_write_options {
     int level;              /* zlib level 0..9; default (0 here) means 6. Use
                                VDI_LEVEL_STORE for no compression */
     int no_meta;            /* leave the metadata chunk out */
+    int format_1_0;         /* write a file format 1.0 file (filters 0 and 1
+                               only), which every 1.x reader reads. Default
+                               (0): filter 2 where it is smaller, and then
+                               version 1.1 (spec §4.2, §10.1) */
     vdi_allocator alloc;    /* zero: the image's allocator */
     vdi_message_fn on_error;
     void *user;

@@ -1,6 +1,7 @@
 /* write.c — the writer (spec §3–§10): picks the smallest lossless layout,
- * encodes every present tile with the filter that deflates smaller (chosen
- * by an estimate, tile.c; stored when zlib does not shrink), and writes to
+ * encodes every present tile with the filter that deflates smallest (chosen
+ * by an estimate, tile.c; stored when zlib does not shrink), marks the file
+ * version 1.1 when a tile uses filter 2, and writes to
  * memory, a FILE* or a path through a temporary file that is renamed on
  * success. */
 #include "internal.h"
@@ -81,7 +82,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
     uint64_t pixels, p, maxlen = 0, *tile_n = NULL;
     uint32_t ntiles, t, present = 0, k;
     size_t tidx_at;
-    int level;
+    int level, filter2 = 0;
     vdi__buf tb;
     vdi__deflater zd;
     unsigned char head[VDI__HEAD_LEN];
@@ -141,7 +142,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         }
     }
     hd.major = VDI_VERSION_MAJOR;
-    hd.minor = VDI_VERSION_MINOR;
+    hd.minor = 0; /* 1 once a tile uses filter 2, below */
     hd.h.layout = pick_layout(img, q, pixels);
     hd.total = img->count;
     for (p = 0; p < pixels; p++)
@@ -245,9 +246,11 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
             continue;
         tb.len = 0;
         r = vdi__tile_encode(&c, &hd.h, hd.h.layout, t,
-                              level == VDI_LEVEL_STORE ? NULL : &zd, img->offsets, q, &tb);
+                              level == VDI_LEVEL_STORE ? NULL : &zd,
+                              opt && opt->format_1_0 ? 2 : 3, img->offsets, q, &tb);
         if (r != VDI_OK)
             goto done;
+        filter2 |= tb.p[5] == 2;
         if (!vdi__add_u64(unpacked_sum, vdi__rd64(tb.p + 8), &unpacked_sum) ||
             unpacked_sum > lim.max_unpacked_bytes) {
             r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0703", -1, -1,
@@ -270,6 +273,14 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         uint32_t len = VDI__TIDX_FIXED + present * VDI__TIDX_ENTRY;
         unsigned char *ch = out->p + tidx_at;
         vdi__wr32(ch + 8 + len, vdi__crc(ch + 4, ch + 8, len));
+    }
+    /* spec §4.2: version 1.1 only when a tile uses filter 2, so that a file
+     * without one stays a 1.0 file, byte for byte, for 1.0 readers. */
+    if (filter2) {
+        unsigned char *ch = out->p + VDI__SIG_LEN;
+        hd.minor = 1;
+        vdi__head_encode(&hd, ch + 8);
+        vdi__wr32(ch + 8 + VDI__HEAD_LEN, vdi__crc(ch + 4, ch + 8, VDI__HEAD_LEN));
     }
     if (!vdi__buf_chunk(out, "VEND", NULL, 0)) {
         r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");

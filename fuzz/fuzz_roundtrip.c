@@ -1,7 +1,8 @@
 /* fuzz_roundtrip.c — libFuzzer target for write-then-read: the input is a
  * recipe (size, tiles, level, then per-pixel counts and codes); the image it
  * describes is written and read back, and the codes must come back bit for
- * bit whatever the writer chose (layout, filter, stored or zlib). Images
+ * bit whatever the writer chose (layout, filter, stored or zlib), from a
+ * file format 1.1 file and from a 1.0 one (format_1_0). Images
  * that break a rule must be refused by the writer with that rule. */
 #include "vdi.h"
 #include "replay.h"
@@ -98,16 +99,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         vdi_image_destroy(img);
         return 0;
     }
-    buf = (unsigned char *)malloc(n);
-    FUZZ_CHECK(buf && vdi_write_memory(img, &wo, buf, n, &n, &err) == VDI_OK);
-    FUZZ_CHECK(vdi_validate_memory(buf, n, NULL, &err) == VDI_OK);
-    FUZZ_CHECK(vdi_read_memory(buf, n, NULL, &back, &err) == VDI_OK);
-    FUZZ_CHECK(back->count == img->count);
-    FUZZ_CHECK(memcmp(back->offsets, img->offsets, (size_t)(pixels + 1) * 8) == 0);
-    FUZZ_CHECK(total == 0 ||
-               memcmp(back->qseg, img->qseg, (size_t)total * sizeof *img->qseg) == 0);
-    vdi_image_destroy(back);
-    free(buf);
+    /* Both writers: filter 2 where smaller (a 1.1 file), and format_1_0
+     * (filters 0 and 1 only, a 1.0 file, HEAD version_minor 0). */
+    for (wo.format_1_0 = 0; wo.format_1_0 < 2; wo.format_1_0++) {
+        FUZZ_CHECK(vdi_write_size(img, &wo, &n, &err) == VDI_OK);
+        buf = (unsigned char *)malloc(n);
+        FUZZ_CHECK(buf && vdi_write_memory(img, &wo, buf, n, &n, &err) == VDI_OK);
+        FUZZ_CHECK(!wo.format_1_0 || (buf[18] == 0 && buf[19] == 0));
+        FUZZ_CHECK(vdi_validate_memory(buf, n, NULL, &err) == VDI_OK);
+        FUZZ_CHECK(vdi_read_memory(buf, n, NULL, &back, &err) == VDI_OK);
+        FUZZ_CHECK(back->count == img->count);
+        FUZZ_CHECK(memcmp(back->offsets, img->offsets, (size_t)(pixels + 1) * 8) == 0);
+        FUZZ_CHECK(total == 0 ||
+                   memcmp(back->qseg, img->qseg, (size_t)total * sizeof *img->qseg) == 0);
+        vdi_image_destroy(back);
+        free(buf);
+    }
     vdi_image_destroy(img);
     return 0;
 }

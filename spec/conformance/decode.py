@@ -222,7 +222,8 @@ def unpacked_len(layout, pixels, n, nonempty):
 def check_tile_header(p, entry, h, tiles):
     idx, comp, filt, res, unpacked, packed = struct.unpack_from("<IBBHQQ", p, 0)
     need(idx == entry[0], "R-0404", "tile index")
-    need(comp in (0, 1) and filt in (0, 1) and res == 0, "R-0501", "tile method")
+    need(comp in (0, 1) and filt in (0, 1, 2) and res == 0, "R-0501", "tile method")
+    need(filt != 2 or h["minor"] >= 1, "R-0507", "filter 2 in a 1.0 file")
     need(packed == len(p) - 24, "R-0502", "packed length")
     need(comp == 1 or unpacked == packed, "R-0503", "stored sizes")
     total = sum(struct.unpack_from("<Q", t[0], 8)[0] for t in tiles)
@@ -265,8 +266,12 @@ def decode_tile(p, entry, h):
     nonempty = sum(1 for c in counts if c)
     need(len(data) == unpacked_len(layout, P, n, nonempty), "R-0407", "counts vs length")
     nd = n + nonempty if layout & 2 else 2 * n
-    depths = u16s(2 * P, nd)
     cbase, ch = 2 * P + 2 * nd, 2 if layout & 1 else 4
+    if filt == 2:
+        yield from decode_streams(data, counts, nonempty, cbase, ch, layout, x0, y0, w, hh,
+                                  h["w"], n)
+        return
+    depths = u16s(2 * P, nd)
 
     def colour(s, k):
         return data[cbase + k * n + s] if filt else data[cbase + ch * s + k]
@@ -289,6 +294,48 @@ def decode_tile(p, entry, h):
                 segs.append((f, b) + rgba)
                 s += 1
             yield (y0 + j) * h["w"] + x0 + i, segs
+
+
+def decode_streams(data, counts, m, cbase, ch, layout, x0, y0, w, hh, width, n):
+    """Filter 2 (spec 10.4): first fronts, gaps and lengths, each an array of
+    u16 in byte planes after the counts; colours as records."""
+    P = w * hh
+    ng = 0 if layout & 2 else n - m
+
+    def plane(base, count):
+        return [data[base + i] | data[base + count + i] << 8 for i in range(count)]
+    firsts = plane(2 * P, m)
+    gaps = plane(2 * P + 2 * m, ng)
+    lengths = plane(2 * P + 2 * m + 2 * ng, n)
+    first_of = {}                     # tile-local list index -> its first front
+    last = 0                          # the previous non-empty list's first front
+    kf = kg = s = 0
+    for j in range(hh):
+        for i in range(w):
+            p, c = j * w + i, counts[j * w + i]
+            segs = []
+            for e in range(c):
+                if e == 0:
+                    if i > 0 and counts[p - 1]:
+                        pred = first_of[p - 1]
+                    elif j > 0 and counts[p - w]:
+                        pred = first_of[p - w]
+                    else:
+                        pred = last
+                    f = (pred + firsts[kf]) & 0xFFFF
+                    kf += 1
+                    first_of[p] = last = f
+                elif layout & 2:
+                    f = segs[-1][1]
+                else:
+                    f = (segs[-1][1] + gaps[kg]) & 0xFFFF
+                    kg += 1
+                b = (f + lengths[s]) & 0xFFFF
+                rec = data[cbase + ch * s:cbase + ch * (s + 1)]
+                rgba = (rec[0],) * 3 + (rec[1],) if ch == 2 else tuple(rec)
+                segs.append((f, b) + rgba)
+                s += 1
+            yield (y0 + j) * width + x0 + i, segs
 
 
 def check_semantics(h, lists, meta):

@@ -193,8 +193,10 @@ static void emit(const char *name, gfile *g, int fix_offsets, const char *rule,
     free(b);
 }
 
-/* Writes img (unchecked when check == 0) into *g. */
-static void build(const vdi_image *img, int level, int no_meta, int check, gfile *g)
+/* Writes img (unchecked when check == 0) into *g, as a file format 1.0
+ * file (filters 0 and 1) or, v11, with filter 2 where it is smaller. */
+static void build_v(const vdi_image *img, int level, int no_meta, int check, int v11,
+                    gfile *g)
 {
     vdi__buf b;
     vdi_write_options o;
@@ -203,12 +205,19 @@ static void build(const vdi_image *img, int level, int no_meta, int check, gfile
     memset(&o, 0, sizeof o);
     o.level = level;
     o.no_meta = no_meta;
+    o.format_1_0 = !v11;
     if (vdi__write_buf(img, &o, check, &b, &err) != VDI_OK) {
         fprintf(stderr, "write: %s %s\n", err.rule, err.message);
         die("writer failed");
     }
     parse(b.p, b.len, g);
     vdi__buf_free(&b);
+}
+
+/* The files of spec 1.1 and before: format 1.0, byte for byte as then. */
+static void build(const vdi_image *img, int level, int no_meta, int check, gfile *g)
+{
+    build_v(img, level, no_meta, check, 0, g);
 }
 
 /* A valid file: its dump digest comes from the source image, with the
@@ -1003,6 +1012,132 @@ static void limit_rules(const gfile *empty1, const gfile *base)
     release(&g);
 }
 
+/* ---- filter 2 (spec §10.4, file format 1.1) ------------------------------ */
+
+/* Surfaces seen through a w x h image: 0..3 supersegments per pixel, about
+ * a quarter of the lists empty (so every case of the first-front
+ * prediction occurs: left, upper, previous list, none), fronts rising and
+ * falling across the image (the residuals wrap mod 2^16), colours that
+ * repeat from list to list. The writer picks filter 2 for every tile. */
+static vdi_image *surfaces(uint32_t w, uint32_t h, uint32_t t, int kind)
+{
+    vdi_header hd;
+    vdi_image *img;
+    uint64_t p, pixels = (uint64_t)w * h, s = 0;
+    tu_camera(&hd, w, h, 0);
+    hd.tile_width = hd.tile_height = t;
+    if (vdi_image_create(&hd, NULL, &img) != VDI_OK)
+        die("create");
+    for (p = 0; p < pixels; p++) {
+        uint32_t x = (uint32_t)(p % w), y = (uint32_t)(p / w);
+        uint32_t hsh = (x * 73856093u) ^ (y * 19349663u);
+        img->offsets[p + 1] = img->offsets[p] + ((hsh >> 4) % 4 == 0 ? 0 : 1 + (x + 2 * y) % 3);
+    }
+    vdi_image_alloc(img, img->offsets[pixels], 0, 1);
+    for (p = 0; p < pixels; p++) {
+        uint32_t x = (uint32_t)(p % w), y = (uint32_t)(p / w), e;
+        uint32_t n = (uint32_t)(img->offsets[p + 1] - img->offsets[p]);
+        uint32_t d = 20000 + 40 * x + 900 * (uint32_t)(x > w / 2) - 25 * y;
+        for (e = 0; e < n; e++, s++) {
+            vdi_qsegment *q = &img->qseg[s];
+            q->front = (uint16_t)(e && (kind & TU_CONTIG) ? img->qseg[s - 1].back
+                                                          : d + (e ? 200 + 3 * e : 0));
+            q->back = (uint16_t)(q->front + 100 + (x + y) % 13);
+            d = q->back;
+            q->r = (uint8_t)(200 - 40 * e);
+            q->g = (kind & TU_GREY) ? q->r : (uint8_t)(90 + 30 * e);
+            q->b = (kind & TU_GREY) ? q->r : (uint8_t)(30 + 50 * e);
+            q->a = (uint8_t)(60 + 60 * e);
+        }
+    }
+    vdi_image_set_meta(img, "generator", "spec/conformance/gen.c");
+    return img;
+}
+
+/* Dies unless every tile of g has filter 2 (the file must test it). */
+static void need_filter2(const gfile *g)
+{
+    int i;
+    for (i = 0; i < g->n; i++)
+        if (memcmp(g->c[i].type, "TILE", 4) == 0 && g->c[i].d[5] != 2)
+            die("a tile the suite needs in filter 2 is not");
+    if (vdi__rd16(g->c[0].d + 2) != 1)
+        die("a file with filter 2 is not version 1.1");
+}
+
+static void filter2_files(void)
+{
+    static const struct { const char *name; int kind; } valid[] = {
+        { "valid_filter2_rgba.vdi", TU_RGBA },
+        { "valid_filter2_grey.vdi", TU_GREY },
+        { "valid_filter2_contiguous.vdi", TU_CONTIG },
+        { "valid_filter2_grey_contiguous.vdi", TU_GREY | TU_CONTIG },
+    };
+    size_t i;
+    gfile g, h;
+    vdi_image *img;
+    uint64_t at;
+    for (i = 0; i < sizeof valid / sizeof valid[0]; i++) {
+        img = surfaces(37, 29, 8, valid[i].kind);
+        build_v(img, 0, 0, 1, 1, &g);
+        need_filter2(&g);
+        emit_valid(valid[i].name, img, tu_layout(img), &g, i == 0);
+        if (i == 0) {
+            /* The same tiles stored (compression 0 keeps filter 2). */
+            int k;
+            copy(&g, &h);
+            for (k = 0; k < h.n; k++)
+                if (memcmp(h.c[k].type, "TILE", 4) == 0) {
+                    size_t len;
+                    unsigned char *raw = tile_inflate(&h.c[k], &len);
+                    tile_repack(&h.c[k], raw, len);
+                    h.c[k].d[4] = 0;
+                    free(raw);
+                }
+            {
+                size_t n;
+                unsigned char *b = serialize(&h, &n, 1);
+                release(&h);
+                parse(b, n, &h);
+                free(b);
+            }
+            emit_valid("valid_filter2_stored.vdi", img, tu_layout(img), &h, 0);
+            release(&h);
+            /* R-0507: filter 2 in a file that says 1.0. */
+            copy(&g, &h);
+            vdi__wr16(h.c[0].d + 2, 0);
+            emit("R-0507_filter2_in_version_1_0.vdi", &h, 0, "R-0507", NULL);
+            release(&h);
+        }
+        release(&g);
+        vdi_image_destroy(img);
+    }
+    /* Lengths and gaps are differences mod 2^16: a back before its front
+     * and a front before the previous back decode as such, and break the
+     * list rules, not a filter rule. */
+    img = surfaces(37, 29, 8, TU_RGBA);
+    for (at = 0; img->offsets[at + 1] - img->offsets[at] < 2; at++)
+        ;
+    at = img->offsets[at];
+    {
+        vdi_qsegment keep = img->qseg[at];
+        img->qseg[at].back = (uint16_t)(img->qseg[at].front - 1);
+        build_v(img, 0, 1, 0, 1, &g);
+        need_filter2(&g);
+        emit("R-0301_filter2_length_wraps.vdi", &g, 0, "R-0301", NULL);
+        release(&g);
+        img->qseg[at] = keep;
+        keep = img->qseg[at + 1];
+        img->qseg[at + 1].front = (uint16_t)(img->qseg[at].back - 1);
+        build_v(img, 0, 1, 0, 1, &g);
+        need_filter2(&g);
+        emit("R-0302_filter2_gap_wraps.vdi", &g, 0, "R-0302", NULL);
+        release(&g);
+        img->qseg[at + 1] = keep;
+    }
+    vdi_image_destroy(img);
+}
+
 int main(int argc, char **argv)
 {
     vdi_image *img, *one, *empty;
@@ -1137,6 +1272,8 @@ int main(int argc, char **argv)
         release(&g);
         vdi_image_destroy(ll);
     }
+
+    filter2_files();
 
     /* ---- invalid files ---- */
     bytes = serialize(&base, &size, 0);

@@ -23,7 +23,7 @@ static int cmp_d(const void *a, const void *b)
 }
 
 /* Walks the TILE chunks: filter and compression choices, unpacked bytes. */
-static void tile_stats(const unsigned char *b, size_t n, int counts[2][2],
+static void tile_stats(const unsigned char *b, size_t n, int counts[2][3],
                        uint64_t *unpacked)
 {
     size_t pos = 8;
@@ -31,7 +31,7 @@ static void tile_stats(const unsigned char *b, size_t n, int counts[2][2],
     while (pos + 12 <= n) {
         uint32_t len = vdi__rd32(b + pos);
         if (memcmp(b + pos + 4, "TILE", 4) == 0) {
-            counts[b[pos + 12] & 1][b[pos + 13] & 1]++;
+            counts[b[pos + 12] & 1][b[pos + 13] % 3]++;
             *unpacked += vdi__rd64(b + pos + 16);
         }
         pos += (size_t)len + 12;
@@ -44,7 +44,7 @@ static void bench(const char *name, const vdi_image *img)
     size_t n, i;
     unsigned char *b;
     double dec[5], enc[5];
-    int counts[2][2] = { { 0, 0 }, { 0, 0 } };
+    int counts[2][3] = { { 0, 0, 0 }, { 0, 0, 0 } };
     uint64_t unpacked;
     TU_CHECK(vdi_write_size(img, NULL, &n, &err) == VDI_OK);
     b = (unsigned char *)malloc(n);
@@ -64,12 +64,13 @@ static void bench(const char *name, const vdi_image *img)
     qsort(dec, 5, sizeof dec[0], cmp_d);
     tile_stats(b, n, counts, &unpacked);
     printf("%-28s %9llu ssegs %9zu B %6.3f B/sseg  unpacked %6.3f B/sseg  "
-           "tiles: stored %d, zlib f0 %d, zlib f1 %d  encode %6.1f MB/s  "
+           "tiles: stored %d, zlib f0 %d, f1 %d, f2 %d  encode %6.1f MB/s  "
            "decode %6.1f MB/s (%5.1f Mssegs/s)\n",
            name, (unsigned long long)img->count, n,
            img->count ? (double)n / (double)img->count : 0.0,
            img->count ? (double)unpacked / (double)img->count : 0.0,
-           counts[0][0] + counts[0][1], counts[1][0], counts[1][1],
+           counts[0][0] + counts[0][1] + counts[0][2], counts[1][0], counts[1][1],
+           counts[1][2],
            unpacked / 1e3 / enc[2], unpacked / 1e3 / dec[2],
            img->count / 1e3 / dec[2]);
     free(b);

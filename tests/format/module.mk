@@ -15,6 +15,13 @@ $(TBIN)/test_hostile: $(OBJ)/tests/format/test_hostile.o $(FORMAT_LIB)
 
 UNIT_TESTS += $(TBIN)/test_roundtrip $(TBIN)/test_api $(TBIN)/test_hostile
 
+# Filter 2 on real VDIs (spec §10.4): raycasts them, so it links the encoder.
+$(TBIN)/test_filter2: $(OBJ)/tests/format/test_filter2.o $(ENCODER_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(FORMAT_LIB) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_filter2
+
 # The conformance generator (spec/conformance/gen.c) uses the library's
 # internal unchecked writer to make files that break semantic rules.
 $(TBIN)/conformance_gen: $(OBJ)/spec/conformance/gen.o $(FORMAT_LIB)
