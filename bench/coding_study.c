@@ -282,6 +282,7 @@ static int study(const char *path, int level, int runs)
     uint32_t ti, nt;
     uint64_t other, total, tiles_packed = 0;
     uint32_t file2 = 0, same2 = 0;
+    uint64_t apart[3][3];        /* f0, f1, C: counts, depths, colours */
     row rows[NROWS];
     int r, c, ok = 1;
     if (!f) {
@@ -305,6 +306,7 @@ static int study(const char *path, int level, int runs)
         return 1;
     }
     memset(rows, 0, sizeof rows);
+    memset(apart, 0, sizeof apart);
     for (c = 0; c < NCAND; c++)
         rows[c].name = cand_name[c];
     rows[NCAND].name = "f0|f1 (the 1.0 writer)";
@@ -363,6 +365,21 @@ static int study(const char *path, int level, int runs)
                 uLongf bl = (uLongf)len;
                 lv = c == NCAND ? 9 : level;
                 arrange(&t, cc, raw);
+                if (r == 0 && (c == C_F0 || c == C_F1 || c == C_C)) {
+                    /* Where the bytes go: each array deflated apart. */
+                    size_t cut[4], a;
+                    int ai = c == C_F0 ? 0 : c == C_F1 ? 1 : 2;
+                    cut[0] = 0;
+                    cut[1] = 2 * (size_t)t.w * t.h;
+                    cut[2] = cut[1] + 2 * (size_t)(t.contiguous ? t.n + t.m : 2 * t.n);
+                    cut[3] = (size_t)len;
+                    for (a = 0; a < 3; a++) {
+                        uLongf al = compressBound((uLong)(cut[a + 1] - cut[a]));
+                        if (compress2(z, &al, raw + cut[a], (uLong)(cut[a + 1] - cut[a]),
+                                      level) == Z_OK)
+                            apart[ai][a] += al;
+                    }
+                }
                 if (c == C_C && r == 0) {
                     int same = file_tile_is(data, rd, ti, raw, (size_t)len);
                     file2 += same >= 0;
@@ -426,6 +443,14 @@ static int study(const char *path, int level, int runs)
         printf("\nC|f0|f1: tiles won by f0 / f1 / C: %u / %u / %u; the file's filter-2 "
                "tiles equal to C: %u of %u\n", rows[NCAND + 1].wins[0],
                rows[NCAND + 1].wins[1], rows[NCAND + 1].wins[2], same2, file2);
+        printf("\nWhere the bytes go (each array of each tile deflated apart; bytes per "
+               "supersegment):\n\n| filter | counts | depths | colours | sum |\n"
+               "| --- | ---: | ---: | ---: | ---: |\n");
+        for (c = 0; c < 3; c++)
+            printf("| %s | %.3f | %.3f | %.3f | %.3f |\n", c == 0 ? "f0" : c == 1 ? "f1" : "C",
+                   (double)apart[c][0] / (double)total, (double)apart[c][1] / (double)total,
+                   (double)apart[c][2] / (double)total,
+                   (double)(apart[c][0] + apart[c][1] + apart[c][2]) / (double)total);
         if (library_times(data, (size_t)size, level, runs) != 0) {
             fprintf(stderr, "coding_study: %s: the library's round trip failed\n", path);
             ok = 0;
