@@ -132,11 +132,12 @@ run 0 "$VDI" info --json "$tmp/sp.vdi"
 run 0 "$VDI" dump "$tmp/sp.vdi"
 mv "$out" "$tmp/sp.dump"
 "$VDI" info --json "$tmp/sp.vdi" >"$out"
-python3 - "$out" "$tmp/sp.dump" <<'PY' || fail "info --json fields"
+python3 - "$out" "$tmp/sp.dump" "$tmp/sp.vdi" <<'PY' || fail "info --json fields"
 import json, sys
 d = json.load(open(sys.argv[1]))
 dump = dict(l.split(" ", 1) for l in open(sys.argv[2]).read().splitlines() if " " in l)
-assert d["version"] == "1.0", d["version"]
+head = open(sys.argv[3], "rb").read()[16:20]  # HEAD version_major, version_minor
+assert d["version"] == "%d.%d" % (head[0] | head[1] << 8, head[2] | head[3] << 8), d["version"]
 assert d["meta"]["source"] == "phantom:shepp-logan:16", d["meta"]
 assert d["meta"]["gamma"] == "0.1", d["meta"]
 cam = d["camera"]

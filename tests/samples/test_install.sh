@@ -63,10 +63,11 @@ fi
 
 # ---- file(1): the magic entry names the format, its version and size --------
 if command -v file >/dev/null 2>&1; then
+    # a 1.1 file: its tiles use filter 2 (spec §4.2)
     "$STAGE/bin/vdi" encode phantom:shepp-logan:16 --size 24x20 -o "$tmp/m.vdi" >/dev/null
     [ "$(grep -c '^# >>> vdi$' "$STAGE/etc/magic")" = 1 ] || fail "etc/magic: one vdi block"
     [ "$(file -b -m "$STAGE/etc/magic" "$tmp/m.vdi")" = \
-      "Volumetric Depth Image, version 1.0, 24x20" ] ||
+      "Volumetric Depth Image, version 1.1, 24x20" ] ||
         fail "file(1) with the installed magic: $(file -b -m "$STAGE/etc/magic" "$tmp/m.vdi")"
     [ "$(file -b --mime-type -m "$STAGE/etc/magic" "$tmp/m.vdi")" = application/x-vdi ] ||
         fail "file --mime-type"
