@@ -14,9 +14,11 @@
  *              spec's formulas exactly (spec §6, §7).
  *   - Write:   vdi_write_size() then vdi_write_memory(), or vdi_write_path()
  *              (temporary file + rename: an existing file is never left
- *              half-overwritten).
+ *              half-overwritten). A file is format 1.1 when a tile uses
+ *              filter 2 (spec §10.4), else 1.0; format_1_0 keeps to 1.0.
  *   - Read:    vdi_read_memory() / vdi_read_path(), or a vdi_reader for
- *              tile-level access without decoding the whole image.
+ *              tile-level access without decoding the whole image (file
+ *              formats 1.0 and 1.1).
  *   - Check:   vdi_validate() reports the first broken rule (R-xxxx).
  *
  * Errors: every call returns a vdi_result; a caller-owned vdi_error (may be
