@@ -1,8 +1,7 @@
 /* tile.c — TILE payloads (spec §9) and their compression (spec §10):
- * the unpacked layout, the byte-plane/delta filter (1) and the stream filter
- * (2), zlib through the
- * caller's allocator, and an inflate that must end exactly where the packed
- * bytes and the declared unpacked length end. */
+ * the unpacked layout, the byte-plane/delta filter (1) and the stream
+ * filter (2), zlib through the caller's allocator, and an inflate that must
+ * end exactly where the packed bytes and the declared unpacked length end. */
 #include "internal.h"
 
 #include <limits.h>
@@ -267,10 +266,10 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
     return VDI_OK;
 }
 
-/* ---- the unpacked layout and its filter (spec §9.2, §10.2) -------------- */
+/* ---- the unpacked layout and its filters (spec §9.2, §10.2, §10.4) ----- */
 
 /* Stores u16 value v as element i of an array of `count` u16 at base: LE
- * pairs (filter 0) or a low plane then a high plane (filter 1). */
+ * pairs (filter 0) or a low plane then a high plane (filters 1 and 2). */
 static void put16(unsigned char *base, int planes, uint64_t count, uint64_t i,
                   uint16_t v)
 {
