@@ -14,9 +14,11 @@
  *              spec's formulas exactly (spec §6, §7).
  *   - Write:   vdi_write_size() then vdi_write_memory(), or vdi_write_path()
  *              (temporary file + rename: an existing file is never left
- *              half-overwritten).
+ *              half-overwritten). A file is format 1.1 when a tile uses
+ *              filter 2 (spec §10.4), else 1.0; format_1_0 keeps to 1.0.
  *   - Read:    vdi_read_memory() / vdi_read_path(), or a vdi_reader for
- *              tile-level access without decoding the whole image.
+ *              tile-level access without decoding the whole image (file
+ *              formats 1.0 and 1.1).
  *   - Check:   vdi_validate() reports the first broken rule (R-xxxx).
  *
  * Errors: every call returns a vdi_result; a caller-owned vdi_error (may be
@@ -46,7 +48,7 @@ extern "C" {
 #endif
 
 #define VDI_VERSION_MAJOR 1
-#define VDI_VERSION_MINOR 0
+#define VDI_VERSION_MINOR 1  /* the newest file format minor version read and written */
 #define VDI_VERSION_STRING "1.0.0"
 
 /* ---- results ----------------------------------------------------------- */
@@ -332,6 +334,10 @@ typedef struct vdi_write_options {
     int level;              /* zlib level 0..9; default (0 here) means 6. Use
                                VDI_LEVEL_STORE for no compression */
     int no_meta;            /* leave the metadata chunk out */
+    int format_1_0;         /* write a file format 1.0 file (filters 0 and 1
+                               only), which every 1.x reader reads. Default
+                               (0): filter 2 where it is smaller, and then
+                               version 1.1 (spec §4.2, §10.1) */
     vdi_allocator alloc;    /* zero: the image's allocator */
     vdi_message_fn on_error;
     void *user;
