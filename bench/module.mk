@@ -82,3 +82,25 @@ bench-web-peer: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
 # ---- make bench-web: both browser benchmarks, one after the other ----------
 .PHONY: bench-web
 bench-web: bench-web-native bench-web-peer
+
+# ---- make bench-sampling (issue 19 items 1, 6, 8): sampling error against time
+# bench/sampling_study.c: point sampling and pre-integration at steps 1 .. 1/8
+# against the pre-integrated raycast at step 1/16, on the Shepp-Logan and
+# Marschner-Lobb phantoms and lidc2 (skipped when absent); writes
+# BENCH_OUT/sampling.md and sampling.csv. SAMPLING_STUDY_FLAGS: e.g. --quick.
+SAMPLING_STUDY := $(BUILD)/bench/sampling_study
+
+$(SAMPLING_STUDY): $(OBJ)/bench/sampling_study.o $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(IMAGE_LIB) $(FORMAT_LIB) \
+	    $(ENCODER_LDLIBS) $(IMAGE_LDLIBS) $(FORMAT_LDLIBS)
+
+ALL_TARGETS += $(SAMPLING_STUDY)
+
+.PHONY: bench-sampling
+bench-sampling: $(SAMPLING_STUDY)
+	@mkdir -p $(BENCH_OUT)
+	$(SAMPLING_STUDY) --csv $(BENCH_OUT)/sampling.csv $(SAMPLING_STUDY_FLAGS) > $(BENCH_OUT)/sampling.md
+	@cat $(BENCH_OUT)/sampling.md
+
+BENCH_STUDIES += bench-sampling

@@ -114,10 +114,12 @@ vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits 
                                  dim[1], dim[2]);
         }
     /* Ghost layer: voxel hi for the interpolation of the cells before it,
-     * one more each side for the skipping blocks' one-voxel apron. */
+     * one more each side for the skipping blocks' one-voxel apron, and one
+     * more above for the back end of a step (of up to one voxel) that starts
+     * in the brick: the raycaster pre-integrates between a step's two ends. */
     for (i = 0; i < 3; i++) {
         a[i] = lo[i] > 0 ? lo[i] - 1 : 0;
-        b[i] = hi[i] + 1 < dim[i] ? hi[i] + 1 : dim[i];
+        b[i] = hi[i] + 2 < dim[i] ? hi[i] + 2 : dim[i];
         if (b[i] - a[i] < 2) {   /* the raycaster needs two voxels per axis */
             if (b[i] < dim[i])
                 b[i]++;

@@ -24,19 +24,16 @@ static inline int vdi__enc_mul(uint64_t a, uint64_t b, uint64_t *out)
     return 1;
 }
 
-/* The raycaster's path into the segmenter: a ray's non-empty samples as
- * (step index, table entry), the table of colour and opacity per step, and
- * per entry {optical depth, Eq. 5 lower and upper bound} from
- * vdi__segmenter_bounds() at the segmenter's gamma. Equivalent to pushing
- * each sample (with an empty one wherever k jumps), without the per-sample
- * cache lookups. Sample k spans depths dnear + k sc .. dnear + (k + 1) sc. */
+/* The raycaster's path into the segmenter: a ray's non-empty steps as
+ * (step index, non-premultiplied colour and opacity in (0, 1]).
+ * Equivalent to pushing each step (with an empty one wherever k jumps),
+ * without the per-sample call overhead. Step k spans depths
+ * dnear + k sc .. dnear + (k + 1) sc and has length `step`. */
 typedef struct vdi__hit {
     int64_t k;
-    int li;
+    float c[4];
 } vdi__hit;
-void vdi__segmenter_bounds(double gamma, float alpha, double out[3]);
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
-                              const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step);
 
 /* Where the voxels of an uncompressed input lie, so that brick.c can read a

@@ -1,11 +1,13 @@
 /* raycast.c — the CPU raycaster: pixel-centre rays of the generating
- * camera, trilinear sampling, a 1D RGBA transfer function with opacity
- * correction (Eq. 2), front-to-back compositing with early ray termination,
+ * camera, trilinear sampling, the 1D RGBA transfer function evaluated
+ * exactly and pre-integrated over each step (preint.h), front-to-back
+ * compositing with early ray termination,
  * empty-space skipping over min/max blocks, and the segmenter fed in the
  * same pass. Multi-threaded over bands of rows; every pixel is computed by
  * the same code whatever the thread, so the result does not depend on the
  * threads. */
 #include "internal.h"
+#include "preint.h"
 
 #include <math.h>
 #include <pthread.h>
@@ -14,7 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#define LUT_N 4096     /* transfer-function table entries over vmin..vmax */
+#define REFINE 4       /* sub-steps of a step whose value changes sharply */
 #define BAND 4         /* image rows per work unit of the threads */
 #define MAX_THREADS 256
 
@@ -47,10 +49,9 @@ typedef struct rc {
      * in it, and the box of samples it owns; without one, the volume's own */
     const vdi_brick *brick;
     uint32_t gdim[3], off[3];
-    /* transfer function: r, g, b, alpha of one step (Eq. 2) */
-    float (*lut)[4];
-    double (*bounds)[3];    /* the segmenter's Eq. 5 bounds per entry */
-    float lut_lo, lut_scale;
+    /* transfer function, exact, per step (preint.h) */
+    vdi__preint pre;
+    int point_sampling;     /* VDI_SAMPLING_POINT */
     /* empty-space skipping */
     unsigned char *empty;
     uint32_t nb[3];
@@ -97,51 +98,16 @@ static int pixel_ray(const vdi_header *cam, const double inv[16], uint32_t x,
     return 1;
 }
 
-/* Table of the transfer function over the volume's range, with each
- * entry's opacity turned into the opacity of one step (Eq. 2):
- * alpha = 1 - (1 - a)^(step / voxel) = -expm1(step/voxel * log1p(-a)). */
-static void build_lut(rc *c, const vdi_tf *tf, double step_vox)
-{
-    const vdi_volume *v = c->vol;
-    double lo = v->vmin, hi = v->vmax;
-    int i;
-    c->lut_lo = (float)lo;
-    c->lut_scale = hi > lo ? (float)((LUT_N - 1) / (hi - lo)) : 0.0f;
-    for (i = 0; i < LUT_N; i++) {
-        double val = hi > lo ? lo + (hi - lo) * i / (LUT_N - 1) : lo;
-        float e[4];
-        vdi_tf_eval(tf, val, v->vmin, v->vmax, e);
-        c->lut[i][0] = e[0];
-        c->lut[i][1] = e[1];
-        c->lut[i][2] = e[2];
-        if (e[3] >= 1.0f)
-            c->lut[i][3] = 1.0f;
-        else
-            c->lut[i][3] = e[3] > 0.0f ? (float)-expm1(step_vox * log1p(-(double)e[3])) : 0.0f;
-    }
-}
-
-/* Nearest table entry; written so that NaN and infinities (a caller's
- * volume may hold them) land on an end without undefined conversions. */
-static int lut_index(const rc *c, float val)
-{
-    float f = (val - c->lut_lo) * c->lut_scale + 0.5f;
-    if (!(f >= 0.0f))
-        return 0;
-    if (f >= (float)(LUT_N - 1))
-        return LUT_N - 1;
-    return (int)f;
-}
-
-/* Min/max blocks: a block of 2^bshift cells is empty when every table entry
- * that the values of its voxels, with a one-voxel apron (so that rounding
- * of a sample position never leaves the block's data), can reach, plus one
- * entry each side (rounding of the interpolation), has zero opacity. */
-static vdi_enc_result build_blocks(rc *c, uint32_t block)
+/* Min/max blocks: a block of 2^bshift cells is empty when the transfer
+ * function has zero opacity over the whole range of the values of its
+ * voxels, with a one-voxel apron (so that rounding of a sample position
+ * never leaves the block's data) and 2^-20 of the range's magnitude each
+ * side (float rounding of the interpolation). A step whose two ends lie in
+ * the block then has zero opacity: its values lie between theirs. */
+static vdi_enc_result build_blocks(rc *c, const vdi_tf *tf, uint32_t block)
 {
     const vdi_volume *v = c->vol;
     uint32_t B, bx, by, bz, cells[3];
-    int *prefix;
     int i;
     size_t nblocks;
     c->bshift = 0;
@@ -154,20 +120,14 @@ static vdi_enc_result build_blocks(rc *c, uint32_t block)
     }
     nblocks = (size_t)c->nb[0] * c->nb[1] * c->nb[2];
     c->empty = (unsigned char *)malloc(nblocks);
-    prefix = (int *)malloc((LUT_N + 1) * sizeof *prefix);
-    if (!c->empty || !prefix) {
-        free(prefix);
+    if (!c->empty)
         return VDI_ENC_ERR_NOMEM;
-    }
-    prefix[0] = 0;
-    for (i = 0; i < LUT_N; i++)
-        prefix[i + 1] = prefix[i] + (c->lut[i][3] > 0.0f);
     for (bz = 0; bz < c->nb[2]; bz++)
         for (by = 0; by < c->nb[1]; by++)
             for (bx = 0; bx < c->nb[0]; bx++) {
                 uint32_t lo[3], hi[3], b3[3] = { bx, by, bz }, x, y, z;
                 float mn = INFINITY, mx = -INFINITY;
-                int i0, i1;
+                double margin;
                 for (i = 0; i < 3; i++) {
                     lo[i] = b3[i] * B > 0 ? b3[i] * B - 1 : 0;
                     hi[i] = b3[i] * B + B + 1;
@@ -182,14 +142,11 @@ static vdi_enc_result build_blocks(rc *c, uint32_t block)
                             if (row[x] > mx) mx = row[x];
                         }
                     }
-                i0 = lut_index(c, mn) - 1;
-                i1 = lut_index(c, mx) + 1;
-                if (i0 < 0) i0 = 0;
-                if (i1 > LUT_N - 1) i1 = LUT_N - 1;
+                margin = (fabs((double)mn) + fabs((double)mx)) * 0x1p-20;
                 c->empty[((size_t)bz * c->nb[1] + by) * c->nb[0] + bx] =
-                    prefix[i1 + 1] - prefix[i0] == 0;
+                    mn <= mx &&
+                    !vdi_tf_visible(tf, mn - margin, mx + margin, v->vmin, v->vmax);
             }
-    free(prefix);
     return VDI_ENC_OK;
 }
 
@@ -217,8 +174,8 @@ static int slab(const double o[3], const double d[3], const double lo[3],
     return a <= b;
 }
 
-/* Non-empty samples of one ray (step index, table entry), kept while the
- * ray is marched and fed to the segmenter afterwards: the marching loop
+/* Non-empty steps of one ray (step index, colour and opacity), kept while
+ * the ray is marched and fed to the segmenter afterwards: the marching loop
  * then makes no calls, which keeps its state in registers. */
 typedef vdi__hit hit;
 
@@ -227,23 +184,96 @@ typedef struct hitbuf {
     size_t cap;
 } hitbuf;
 
+/* Trilinear interpolation at voxel coordinates p of vol's own grid,
+ * clamped to the grid (a step's back end may lie up to a step outside). */
+static inline float trilinear(const vdi_volume *v, double px, double py, double pz)
+{
+    const size_t sy = v->dim[0], sz = (size_t)v->dim[0] * v->dim[1];
+    int ix = (int)px, iy = (int)py, iz = (int)pz;
+    float fx, fy, fz;
+    const float *p;
+    if (ix > (int)v->dim[0] - 2) ix = (int)v->dim[0] - 2;
+    if (iy > (int)v->dim[1] - 2) iy = (int)v->dim[1] - 2;
+    if (iz > (int)v->dim[2] - 2) iz = (int)v->dim[2] - 2;
+    if (ix < 0) ix = 0;
+    if (iy < 0) iy = 0;
+    if (iz < 0) iz = 0;
+    fx = (float)(px - ix);
+    fy = (float)(py - iy);
+    fz = (float)(pz - iz);
+    fx = fx < 0.0f ? 0.0f : fx > 1.0f ? 1.0f : fx;
+    fy = fy < 0.0f ? 0.0f : fy > 1.0f ? 1.0f : fy;
+    fz = fz < 0.0f ? 0.0f : fz > 1.0f ? 1.0f : fz;
+    p = v->data + (size_t)iz * sz + (size_t)iy * sy + (size_t)ix;
+    {
+        float c00 = p[0] + fx * (p[1] - p[0]);
+        float c10 = p[sy] + fx * (p[sy + 1] - p[sy]);
+        float c01 = p[sz] + fx * (p[sz + 1] - p[sz]);
+        float c11 = p[sz + sy] + fx * (p[sz + sy + 1] - p[sz + sy]);
+        float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+        return c0 + fz * (c1 - c0);
+    }
+}
+
+/* A step whose value changes by more than the refinement threshold
+ * (preint.h) is split into REFINE sub-steps of the same ray, each
+ * pre-integrated between values interpolated from the volume, and
+ * composited front to back into the one colour and opacity of the step: the
+ * linear ramp between two samples misplaces where along the step a sharp
+ * boundary of the data crosses the TF's features (the wood grain). */
+static void refine(const rc *c, const double ov[3], const double dv[3], const double off[3],
+                   double t, const vdi__tfpt *pf, const vdi__tfpt *pb, float e[4])
+{
+    double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
+    vdi__tfpt pts[2];
+    const vdi__tfpt *p = pf;
+    int j, i;
+    for (j = 1; j <= REFINE; j++) {
+        const vdi__tfpt *q = pb;
+        float es[4];
+        if (j < REFINE) {
+            double ts = t + c->step * j / REFINE;
+            vdi__tfpt *w = &pts[j & 1];
+            vdi__preint_point(&c->pre,
+                              trilinear(c->vol, ov[0] + ts * dv[0] - off[0],
+                                        ov[1] + ts * dv[1] - off[1], ov[2] + ts * dv[2] - off[2]),
+                              w);
+            q = w;
+        }
+        vdi__preint_segment(&c->pre, p, q, c->pre.step_vox / REFINE, es);
+        for (i = 0; i < 3; i++)
+            C[i] += T * es[3] * es[i];
+        T *= 1.0 - es[3];
+        p = q;
+    }
+    e[3] = (float)(1.0 - T);
+    for (i = 0; i < 3; i++) {
+        double x = T < 1.0 ? C[i] / (1.0 - T) : 0.0;
+        e[i] = (float)(x < 1.0 ? x : 1.0);   /* rounding */
+    }
+}
+
 /* One pixel: composites the image and, with sg, feeds the segmenter.
- * Adds the samples taken to *samples; 0 if the hit buffer cannot grow. */
+ * Step k spans t_k .. t_(k+1) (t_k = k step): the transfer function is
+ * pre-integrated between the values at its two ends (preint.h), or, with
+ * point sampling, taken at its front. Adds the steps taken to *samples;
+ * 0 if the hit buffer cannot grow. */
 static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf *hb,
                  float out[4], uint64_t *samples_out)
 {
     const vdi_volume *v = c->vol;
     const vdi_brick *br = c->brick;
     const uint32_t nx = c->gdim[0], ny = c->gdim[1], nz = c->gdim[2];
-    const size_t sy = v->dim[0], sz = (size_t)v->dim[0] * v->dim[1];
     double o[3], d[3], cth, ov[3], dv[3], lo[3] = { 0, 0, 0 }, hi[3], t0, t1;
-    double dnear, sc;
+    double dnear, sc, offv[3];
     float C0 = 0.0f, C1 = 0.0f, C2 = 0.0f, A = 0.0f;
     int64_t k, kend;
     uint64_t samples = 0;
     size_t nh = 0;
     hit *hits = NULL;
-    int i;
+    vdi__tfpt pts[2], *pf = &pts[0], *pb = &pts[1];
+    int i, have_front = 0, forced = 0;
+    float vf = 0.0f, cache_v = NAN, cache_e[4] = { 0, 0, 0, 0 };
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
     if (sg)
@@ -257,6 +287,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         ov[i] = (o[i] - c->bmin[i]) / v->spacing[i];
         dv[i] = d[i] / v->spacing[i];
         hi[i] = (double)(c->gdim[i] - 1);
+        offv[i] = (double)c->off[i];
     }
     if (!slab(ov, dv, lo, hi, &t0, &t1) || t1 < 0.0)
         return 1;
@@ -293,9 +324,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
         int ix = (int)px, iy = (int)py, iz = (int)pz;
-        float fx, fy, fz, val, a;
-        int li;
-        const float *p, *e;
+        float e[4], a;
         if (ix > (int)nx - 2) ix = (int)nx - 2;
         if (iy > (int)ny - 2) iy = (int)ny - 2;
         if (iz > (int)nz - 2) iz = (int)nz - 2;
@@ -303,25 +332,26 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         if (iy < 0) iy = 0;
         if (iz < 0) iz = 0;
         if (br) {
-            /* The sample is the brick's when lo <= p < hi on every axis, a
-             * face of the volume standing for -inf or +inf: disjoint bricks
-             * that cover the volume take each sample exactly once. */
+            /* The step is the brick's when its front p has lo <= p < hi on
+             * every axis, a face of the volume standing for -inf or +inf:
+             * disjoint bricks that cover the volume take each step exactly
+             * once. */
             if ((br->lo[0] > 0 && !(px >= br->lo[0])) || (br->hi[0] < nx && !(px < br->hi[0])) ||
                 (br->lo[1] > 0 && !(py >= br->lo[1])) || (br->hi[1] < ny && !(py < br->hi[1])) ||
-                (br->lo[2] > 0 && !(pz >= br->lo[2])) || (br->hi[2] < nz && !(pz < br->hi[2])))
+                (br->lo[2] > 0 && !(pz >= br->lo[2])) || (br->hi[2] < nz && !(pz < br->hi[2]))) {
+                have_front = 0;
                 continue;
+            }
             ix -= (int)c->off[0];
             iy -= (int)c->off[1];
             iz -= (int)c->off[2];
-            px -= c->off[0];
-            py -= c->off[1];
-            pz -= c->off[2];
         }
-        if (c->skip &&
+        if (c->skip && !forced &&
             c->empty[(((size_t)(iz >> c->bshift) * c->nb[1]) + (size_t)(iy >> c->bshift)) *
                          c->nb[0] + (size_t)(ix >> c->bshift)]) {
-            /* Jump to the first sample past the block; every sample skipped
-             * has zero opacity, exactly as if it had been taken. */
+            /* Jump to the last step that starts in the block: every step
+             * skipped lies in the block and has zero opacity, exactly as if
+             * it had been taken; that last one leaves it and is taken. */
             double blo[3], bhi[3], u0, u1;
             int64_t kn;
             int b3[3] = { ix >> c->bshift, iy >> c->bshift, iz >> c->bshift };
@@ -334,30 +364,48 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 bhi[i] += c->off[i];
             }
             if (slab(ov, dv, blo, bhi, &u0, &u1)) {
-                kn = (int64_t)ceil(u1 / c->step) - 1;  /* the loop adds 1 */
-                if (kn > k)
+                kn = (int64_t)floor(u1 / c->step) - 1;  /* the loop adds 1 */
+                if (kn > k) {
                     k = kn;
+                    have_front = 0;
+                    forced = 1;
+                    continue;
+                }
             }
-            continue;
         }
+        forced = 0;
         samples++;
-        fx = (float)(px - ix);
-        fy = (float)(py - iy);
-        fz = (float)(pz - iz);
-        fx = fx < 0.0f ? 0.0f : fx > 1.0f ? 1.0f : fx;
-        fy = fy < 0.0f ? 0.0f : fy > 1.0f ? 1.0f : fy;
-        fz = fz < 0.0f ? 0.0f : fz > 1.0f ? 1.0f : fz;
-        p = v->data + (size_t)iz * sz + (size_t)iy * sy + (size_t)ix;
-        {
-            float c00 = p[0] + fx * (p[1] - p[0]);
-            float c10 = p[sy] + fx * (p[sy + 1] - p[sy]);
-            float c01 = p[sz] + fx * (p[sz + 1] - p[sz]);
-            float c11 = p[sz + sy] + fx * (p[sz + sy + 1] - p[sz + sy]);
-            float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
-            val = c0 + fz * (c1 - c0);
+        if (!have_front) {
+            vf = trilinear(v, px - offv[0], py - offv[1], pz - offv[2]);
+            vdi__preint_point(&c->pre, vf, pf);
         }
-        li = lut_index(c, val);
-        e = c->lut[li];
+        if (c->point_sampling) {
+            vdi__preint_pointseg(&c->pre, pf, e);
+            have_front = 0;
+        } else {
+            double tb = t + c->step;
+            float vb = trilinear(v, ov[0] + tb * dv[0] - offv[0], ov[1] + tb * dv[1] - offv[1],
+                                 ov[2] + tb * dv[2] - offv[2]);
+            vdi__tfpt *sw;
+            if (vb == vf && vf == cache_v) {
+                /* A uniform stretch: the same step as the last uniform one. */
+                memcpy(e, cache_e, sizeof e);
+            } else {
+                vdi__preint_point(&c->pre, vb, pb);
+                vdi__preint_segment(&c->pre, pf, pb, c->pre.step_vox, e);
+                if (e[3] > 0.0f && fabs(pb->x - pf->x) > c->pre.refine_dx)
+                    refine(c, ov, dv, offv, t, pf, pb, e);
+                if (vb == vf) {
+                    cache_v = vb;
+                    memcpy(cache_e, e, sizeof e);
+                }
+            }
+            sw = pf;
+            pf = pb;
+            pb = sw;
+            vf = vb;
+            have_front = 1;
+        }
         a = e[3];
         if (a == 0.0f)
             continue;
@@ -370,7 +418,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         }
         if (hits) {
             hits[nh].k = k;
-            hits[nh].li = li;
+            memcpy(hits[nh].c, e, sizeof e);
             nh++;
         }
         if (A >= c->ert)
@@ -382,8 +430,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     out[3] = A;
     *samples_out += samples;
     if (sg && nh)
-        vdi__segmenter_feed_hits(sg, hits, nh, (const float (*)[4])c->lut,
-                                 (const double (*)[3])c->bounds, dnear, sc, c->step);
+        vdi__segmenter_feed_hits(sg, hits, nh, dnear, sc, c->step);
     return 1;
 }
 
@@ -548,12 +595,6 @@ static vdi_enc_result run_pass(rc *c, int threads)
 {
     pthread_t *th = NULL;
     int i, started = 0;
-    if (c->want_vdi) {
-        int i;
-        for (i = 0; i < LUT_N; i++)
-            if (c->lut[i][3] > 0.0f)
-                vdi__segmenter_bounds(c->seg.gamma, c->lut[i][3], c->bounds[i]);
-    }
     c->nbands = (c->H + BAND - 1) / BAND;
     c->next_band = c->done_bands = c->next_place = 0;
     c->status = VDI_ENC_OK;
@@ -769,8 +810,9 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
         o.block = 8;
     if (!(o.step > 0.0) || !isfinite(o.step) || !(o.ert > 0.0 && o.ert <= 1.0) ||
         !(o.budget >= 0.0) || !isfinite(o.budget) ||
+        (o.sampling != VDI_SAMPLING_PREINTEGRATED && o.sampling != VDI_SAMPLING_POINT) ||
         (o.budget_mode != VDI_BUDGET_GLOBAL && o.budget_mode != VDI_BUDGET_PER_RAY))
-        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: bad option (step, ert or budget)");
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: bad option (step, ert, budget or sampling)");
     if (cam->width == 0 || cam->height == 0)
         return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: image size is 0");
     for (i = 0; i < 3; i++)
@@ -840,15 +882,10 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
         double b = floor(o.budget + 0.5);
         c.seg.per_ray_budget = b < 1.0 ? 1u : b > 65535.0 ? 65535u : (uint32_t)b;
     }
-    c.lut = (float (*)[4])malloc(LUT_N * sizeof *c.lut);
-    c.bounds = (double (*)[3])calloc(LUT_N, sizeof *c.bounds);
-    if (!c.lut || !c.bounds) {
-        free(c.lut);
-        free(c.bounds);
+    c.point_sampling = o.sampling == VDI_SAMPLING_POINT;
+    if (!vdi__preint_init(&c.pre, tf, vol->vmin, vol->vmax, step_vox))
         return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "raycast: out of memory");
-    }
-    build_lut(&c, tf, step_vox);
-    r = build_blocks(&c, o.block);
+    r = build_blocks(&c, tf, o.block);
     if (r != VDI_ENC_OK)
         goto done;
     if (pthread_mutex_init(&c.lock, NULL) != 0) {
@@ -899,8 +936,7 @@ done:
     free_pass(&c);
     free(c.counts);
     free(c.rgba);
-    free(c.lut);
-    free(c.bounds);
+    vdi__preint_free(&c.pre);
     free(c.empty);
     if (r != VDI_ENC_OK)
         return vdi__enc_fail(err, r, "raycast: %s", vdi_enc_result_string(r));

@@ -108,8 +108,8 @@ static double alpha_hat(double tau, double len, double lref)
  * -log(1 - (alpha_hat - gamma)) < tau_S lref / L_S < -log(1 - (alpha_hat + gamma)),
  * since -log(1 - x) is strictly increasing. Comparing optical depths this
  * way costs no transcendental function per sample: the bounds depend only
- * on the sample's opacity, and a raycaster's opacities come from a table,
- * so they are cached by the opacity's bits. */
+ * on the sample's opacity, and a raycaster's opacities repeat (uniform
+ * regions give identical steps), so they are cached by the opacity's bits. */
 /* The bounds for a sample whose length-corrected opacity is ah. */
 static void bounds_of(double gamma, double ah, double *lo, double *hi)
 {
@@ -117,14 +117,6 @@ static void bounds_of(double gamma, double ah, double *lo, double *hi)
     *lo = x < 0.0 ? -INFINITY : -log1p(-x);
     x = ah + gamma;
     *hi = x >= 1.0 ? INFINITY : -log1p(-x);
-}
-
-void vdi__segmenter_bounds(double gamma, float alpha, double out[3])
-{
-    if (alpha > 1.0f)
-        alpha = 1.0f;
-    out[0] = -log1p(-(double)alpha);
-    bounds_of(gamma, alpha, &out[1], &out[2]);
 }
 
 static void sample_bounds(vdi_segmenter *s, double gamma, double len, float alpha,
@@ -273,7 +265,6 @@ static int buffer_sample(vdi_segmenter *s, double front, double back, double len
 #define RUN_MIN 4
 
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
-                              const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step)
 {
     size_t j = 0, m, i;
@@ -281,12 +272,13 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
     if (s->lref == 0.0)
         s->lref = step;
     while (j < n) {
-        const int li = hits[j].li;
         const int64_t k = hits[j].k;
-        const float *e = lut[li];
-        const double *bd = bounds[li];
-        /* A run of touching samples from one table entry: identical. */
-        for (m = 1; j + m < n && hits[j + m].li == li && hits[j + m].k == k + (int64_t)m; m++)
+        const float *e = hits[j].c;
+        double tau, lo, hi;
+        /* A run of touching, identical steps (a uniform region). */
+        for (m = 1; j + m < n && hits[j + m].k == k + (int64_t)m &&
+                    memcmp(hits[j + m].c, e, sizeof hits[j].c) == 0;
+             m++)
             ;
         if (j > 0 && k != hits[j - 1].k + 1)
             close_open(s);   /* empty space between the two */
@@ -296,8 +288,9 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                                    dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1],
                                    e[2], e[3]))
                     return;
+        sample_bounds(s, gamma, step, e[3], &tau, &lo, &hi);
         feed_known(s, gamma, dnear + (double)k * sc, dnear + (double)(k + 1) * sc, step, e[0],
-                   e[1], e[2], e[3], bd[0], bd[1], bd[2]);
+                   e[1], e[2], e[3], tau, lo, hi);
         if (m - 1 >= RUN_MIN && gamma > 0.0) {
             /* The first sample of the run is now in the open supersegment,
              * so the rest all join it (Eq. 5): adding a sample moves the
@@ -306,19 +299,19 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
              * of that sample alone is at distance 0 < gamma. Composite the
              * m - 1 samples at once: 1 - (1 - alpha)^(m-1) = -expm1(-(m-1) tau). */
             ss *c = &s->cur;
-            double q = (double)(m - 1), w = (1.0 - c->a) * -expm1(-q * bd[0]);
+            double q = (double)(m - 1), w = (1.0 - c->a) * -expm1(-q * tau);
             c->cr += w * e[0];
             c->cg += w * e[1];
             c->cb += w * e[2];
             c->a += w;
-            c->tau += q * bd[0];
+            c->tau += q * tau;
             c->len += q * step;
             c->back = dnear + (double)(k + (int64_t)m) * sc;
         } else {
             for (i = 1; i < m; i++)
                 feed_known(s, gamma, dnear + (double)(k + (int64_t)i) * sc,
                            dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1], e[2],
-                           e[3], bd[0], bd[1], bd[2]);
+                           e[3], tau, lo, hi);
         }
         j += m;
     }

@@ -280,9 +280,15 @@ typedef enum vdi_budget_strategy {
 
 typedef void (*vdi_progress_fn)(void *user, double fraction);
 
+typedef enum vdi_sampling {
+    VDI_SAMPLING_PREINTEGRATED = 0, /* default: the TF integrated over each step */
+    VDI_SAMPLING_POINT              /* the TF at each step's front (reference) */
+} vdi_sampling;
+
 typedef struct vdi_raycast_options {
     double step;            /* sample distance in voxels of the smallest
                                spacing; default 0.5 */
+    vdi_sampling sampling;  /* default VDI_SAMPLING_PREINTEGRATED */
     double ert;             /* early ray termination at A >= ert; default 0.999 */
     int threads;            /* default 0: all online cores */
     int want_vdi;           /* 0: plain raycast (the overhead baseline) */
@@ -353,9 +359,10 @@ typedef struct vdi_brick {
  * header only; phantoms, NIfTI and gzip NRRD are loaded whole. */
 vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
                                 uint32_t dim[3], double spacing[3], vdi_enc_error *err);
-/* Loads the voxels [lo - 1, hi + 1) of INPUT (clipped to the volume): the
- * brick and the ghost layer that trilinear interpolation and the skipping
- * blocks' apron need. Raw and uncompressed NRRD read only those bytes, row
+/* Loads the voxels [lo - 1, hi + 2) of INPUT (clipped to the volume): the
+ * brick and the ghost layer that trilinear interpolation, the skipping
+ * blocks' apron and the back end of a step starting in the brick need (so
+ * bricks reproduce the single-process raycast for steps up to one voxel). Raw and uncompressed NRRD read only those bytes, row
  * by row; the other inputs are read whole and cropped. vmin/vmax are the
  * brick's own; set them to the whole volume's (vdi_volume_range) before
  * raycasting. */

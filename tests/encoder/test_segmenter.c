@@ -254,14 +254,14 @@ static void test_alpha_hat(void)
     vdi_segmenter_destroy(s);
 }
 
-/* The raycaster's path (table entries, runs merged in closed form) gives
- * the lists that pushing the same samples one by one gives. */
+/* The raycaster's path (steps with their colour and opacity, runs of
+ * identical steps merged in closed form) gives the lists that pushing the
+ * same samples one by one gives. */
 static void test_table_path(void)
 {
     static float lut[6][4] = { { 0.9f, 0.2f, 0.1f, 0.05f }, { 0.85f, 0.25f, 0.1f, 0.06f },
                                { 0.1f, 0.2f, 0.9f, 0.3f },  { 0.5f, 0.5f, 0.5f, 0.002f },
                                { 0.2f, 0.9f, 0.2f, 1.0f },  { 0.3f, 0.3f, 0.3f, 0.5f } };
-    double bounds[6][3];
     vdi__hit hits[400];
     const double dnear = 3.0, sc = 0.37, step = 0.4;
     double gammas[3] = { 0.0, 0.02, 0.3 };
@@ -277,29 +277,26 @@ static void test_table_path(void)
         len = 1 + (int)((r >> 8) % 30);
         for (j = 0; j < len && n < 390; j++, k++) {
             hits[n].k = k;
-            hits[n].li = li;
+            memcpy(hits[n].c, lut[li], sizeof hits[n].c);
             n++;
         }
         if ((r >> 24) % 3 == 0)
             k += 2;   /* a gap */
     }
     hits[n].k = k;
-    hits[n].li = 4;
+    memcpy(hits[n].c, lut[4], sizeof hits[n].c);
     n++;
     for (g = 0; g < 3; g++) {
         vdi_segmenter *a = make(gammas[g], 0, VDI_CAP_MERGE, 0);
         vdi_segmenter *b = make(gammas[g], 0, VDI_CAP_MERGE, 0);
         const vdi_segment *sa, *sb;
         uint32_t na = 0, nb = 0, j;
-        for (i = 0; i < 6; i++)
-            vdi__segmenter_bounds(gammas[g], lut[i][3], bounds[i]);
         vdi_segmenter_begin(a);
-        vdi__segmenter_feed_hits(a, hits, n, (const float (*)[4])lut,
-                                 (const double (*)[3])bounds, dnear, sc, step);
+        vdi__segmenter_feed_hits(a, hits, n, dnear, sc, step);
         CHECK(vdi_segmenter_end(a, &sa, &na) == VDI_ENC_OK, "end a");
         vdi_segmenter_begin(b);
         for (i = 0; i < n; i++) {
-            const float *e = lut[hits[i].li];
+            const float *e = hits[i].c;
             if (i > 0 && hits[i].k != hits[i - 1].k + 1)
                 vdi_segmenter_push(b, 0, 0, 0, 0, 0, 0, 0);
             vdi_segmenter_push(b, dnear + (double)hits[i].k * sc,

@@ -1,0 +1,188 @@
+/* preint.c — the pieces of a transfer function for its exact evaluation and
+ * pre-integration (preint.h), and the segments that reach infinite
+ * extinction. */
+#include "preint.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define GRID_MAX 4096u   /* cells of the piece index: one lookup and a short walk */
+
+/* K_p and E_p over a whole piece (v = its width). */
+static void piece_total(const vdi__piece *p, double w, double *kw, double ew[3])
+{
+    double eps = p->beta * w, l = 0.0, psi = 0.0, chi = 0.0, kp, jp;
+    int j;
+    if (p->opaque || w == 0.0) {
+        *kw = 0.0;
+        ew[0] = ew[1] = ew[2] = 0.0;
+        return;
+    }
+    if (eps < -1.0)
+        eps = -1.0;
+    if (eps != 0.0)
+        l = log1p(eps);
+    if (p->beta != 0.0)
+        vdi__preint_psichi(eps, l, &psi, &chi);
+    kp = w * (p->ka - psi);
+    jp = w * w * (0.5 * p->ka - chi);
+    *kw = kp;
+    for (j = 0; j < 3; j++)
+        ew[j] = p->ca[j] * kp + p->n[j] * jp;
+}
+
+/* A constant piece beyond an end point, anchored at it. */
+static void end_piece(vdi__piece *p, const vdi_tf_point *q, double x0, double x1, double sgn)
+{
+    memset(p, 0, sizeof *p);
+    p->x0 = x0;
+    p->x1 = x1;
+    p->xa = q->value;
+    p->sgn = sgn;
+    p->aa = q->opacity;
+    p->ca[0] = q->r;
+    p->ca[1] = q->g;
+    p->ca[2] = q->b;
+    p->opaque = q->opacity >= 1.0f;
+    p->xone = NAN;
+    p->ka = p->opaque ? INFINITY : -log1p(-(double)q->opacity);
+}
+
+int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax,
+                     double step_vox)
+{
+    const vdi_tf_point *q = tf->points;
+    uint32_t n = tf->count, i, j;
+    double kcur = 0.0, ecur[3] = { 0.0, 0.0, 0.0 }, range, xv0, xv1;
+    memset(pi, 0, sizeof *pi);
+    pi->step_vox = step_vox;
+    if (tf->data_units) {
+        pi->norm_lo = 0.0;
+        pi->norm_scale = 1.0;
+    } else {
+        pi->norm_lo = vmin;
+        pi->norm_scale = vmax > vmin ? 1.0 / (vmax - vmin) : 0.0;
+    }
+    if (n == 0) {
+        /* vdi_tf_eval's convention: no points, no colour, no opacity. */
+        static const vdi_tf_point none = { 0.0, 0.0f, 0.0f, 0.0f, 0.0f };
+        q = &none;
+        n = 1;
+    }
+    pi->np = n + 1;
+    pi->p = (vdi__piece *)calloc(pi->np, sizeof *pi->p);
+    pi->opq_before = (uint32_t *)calloc(pi->np + 1, sizeof *pi->opq_before);
+    range = q[n - 1].value - q[0].value;
+    pi->ngrid = n > 1 ? GRID_MAX : 1;
+    pi->grid = (uint32_t *)calloc(pi->ngrid, sizeof *pi->grid);
+    if (!pi->p || !pi->opq_before || !pi->grid) {
+        vdi__preint_free(pi);
+        return 0;
+    }
+    end_piece(&pi->p[0], &q[0], -INFINITY, q[0].value, -1.0);
+    for (i = 1; i < n; i++) {
+        vdi__piece *p = &pi->p[i];
+        const vdi_tf_point *a = &q[i - 1], *b = &q[i];
+        double w = b->value - a->value, kw, ew[3];
+        int lo_first = a->opacity <= b->opacity;
+        const vdi_tf_point *an = lo_first ? a : b, *far = lo_first ? b : a;
+        p->x0 = a->value;
+        p->x1 = b->value;
+        p->xa = an->value;
+        p->sgn = lo_first ? 1.0 : -1.0;
+        p->opaque = a->opacity >= 1.0f && b->opacity >= 1.0f;
+        p->xone = far->opacity >= 1.0f ? far->value : NAN;
+        p->aa = an->opacity;
+        p->m = ((double)far->opacity - an->opacity) / w;
+        p->ka = p->opaque ? INFINITY : -log1p(-p->aa);
+        p->beta = p->opaque ? 0.0 : -p->m / (1.0 - p->aa);
+        p->ca[0] = an->r;
+        p->ca[1] = an->g;
+        p->ca[2] = an->b;
+        p->n[0] = ((double)far->r - an->r) / w;
+        p->n[1] = ((double)far->g - an->g) / w;
+        p->n[2] = ((double)far->b - an->b) / w;
+        piece_total(p, w, &kw, ew);
+        p->k0 = kcur;
+        p->kw = kw;
+        for (j = 0; j < 3; j++) {
+            p->e0[j] = ecur[j];
+            p->ew[j] = ew[j];
+        }
+        kcur += kw;
+        for (j = 0; j < 3; j++)
+            ecur[j] += ew[j];
+    }
+    end_piece(&pi->p[n], &q[n - 1], q[n - 1].value, INFINITY, 1.0);
+    pi->p[n].k0 = kcur;
+    memcpy(pi->p[n].e0, ecur, sizeof ecur);
+    for (i = 0; i < pi->np; i++)
+        pi->opq_before[i + 1] = pi->opq_before[i] + (uint32_t)pi->p[i].opaque;
+    /* The piece index: cell c starts at g0 + c / gscale; its entry is the
+     * first piece that ends at or after half a cell before that, so rounding
+     * of the cell never starts the walk past the right piece. */
+    pi->g0 = q[0].value;
+    pi->gscale = range > 0.0 ? (double)pi->ngrid / range : 0.0;
+    for (i = 0, j = 0; i < pi->ngrid; i++) {
+        double start = range > 0.0 ? pi->g0 + ((double)i - 0.5) / pi->gscale : pi->g0;
+        while (pi->p[j].x1 < start)
+            j++;
+        pi->grid[i] = j;
+    }
+    /* Values outside the volume's range come only from non-finite data. */
+    xv0 = (vmin - pi->norm_lo) * pi->norm_scale;
+    xv1 = (vmax - pi->norm_lo) * pi->norm_scale;
+    pi->xlo = isfinite(xv0) && xv0 < q[0].value ? xv0 : q[0].value;
+    pi->xhi = isfinite(xv1) && xv1 > q[n - 1].value ? xv1 : q[n - 1].value;
+    /* 1/32 of the TF's range in one step: a sharp boundary of the data
+     * (measured in spec/rationale.md, "Sampling"). */
+    pi->refine_dx = (range > 0.0 ? range : 1.0) / 32.0;
+    return 1;
+}
+
+void vdi__preint_free(vdi__preint *pi)
+{
+    free(pi->p);
+    free(pi->opq_before);
+    free(pi->grid);
+    memset(pi, 0, sizeof *pi);
+}
+
+/* A segment that reaches infinite extinction: opaque, with the colour of
+ * the point where it enters the opaque part, over what the segment emits
+ * (pre-integrated, as in vdi__preint_segment) before it. */
+void vdi__preint_opaque(const vdi__preint *pi, const vdi__tfpt *f, const vdi__tfpt *b,
+                        double len, float out[4])
+{
+    double dx = b->x - f->x, xe = b->x, dk, apre, c, de[3];
+    vdi__tfpt e;
+    uint32_t i;
+    int j;
+    out[3] = 1.0f;
+    if (f->opq) {
+        memcpy(out, f->c, sizeof f->c);
+        return;
+    }
+    if (dx > 0.0) {
+        for (i = f->piece + 1; i <= b->piece; i++)
+            if (pi->p[i].opaque) {
+                xe = pi->p[i].x0;
+                break;
+            }
+    } else {
+        for (i = f->piece; i-- > b->piece;)
+            if (pi->p[i].opaque) {
+                xe = pi->p[i].x1;
+                break;
+            }
+    }
+    vdi__preint_at(pi, xe, &e);
+    dk = e.x != f->x ? vdi__preint_between(pi, f, &e, de) : 0.0;
+    apre = dk > 0.0 ? -expm1(-len * dk / fabs(dx)) : 0.0;
+    for (j = 0; j < 3; j++) {
+        c = apre > 0.0 ? de[j] / dk : 0.0;
+        c = c < 0.0 ? 0.0 : c > 1.0 ? 1.0 : c;   /* rounding */
+        c = apre * c + (1.0 - apre) * e.c[j];
+        out[j] = (float)(c < 0.0 ? 0.0 : c > 1.0 ? 1.0 : c);
+    }
+}
