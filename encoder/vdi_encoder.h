@@ -29,9 +29,25 @@
  *     not stored, the runtimes recompute it.
  *   - Opacity unit: a transfer function's opacity is the opacity of a slab
  *     ONE VOXEL thick, the voxel being the smallest spacing of the volume
- *     (so presets behave alike on volumes of any physical size). A sample of
- *     length s (world units) has alpha_i = 1 - (1 - a)^(s / voxel) (Eq. 2),
- *     computed as -expm1(s / voxel * log1p(-a)).
+ *     (so presets behave alike on volumes of any physical size): extinction
+ *     kappa(x) = -log(1 - a(x)) per voxel length. A slab of length s (world
+ *     units) at one value has alpha = 1 - (1 - a)^(s / voxel) (Eq. 2).
+ *   - Sampling (opt.sampling; measured in spec/rationale.md, "Sampling").
+ *     The TF is evaluated exactly, piecewise linear between its points (no
+ *     table: a feature of any width keeps its integral). Step k, from t_k
+ *     to t_(k+1), is one sample of length step: by default
+ *     (VDI_SAMPLING_PREINTEGRATED) the TF is pre-integrated (Engel, Kraus,
+ *     Ertl 2001) along the scalar taken linear between the trilinear values
+ *     at t_k and t_(k+1): alpha = 1 - exp(-(step/voxel) int kappa dx / dx),
+ *     colour the kappa-weighted mean of c over the step (the attenuation
+ *     inside one step left out). A step whose value changes by more than
+ *     1/32 of the TF's range is split into 4 sub-steps of the same ray,
+ *     pre-integrated each and composited into the step's one colour and
+ *     opacity. A step reaching a piece of constant opacity 1 is opaque.
+ *     VDI_SAMPLING_POINT: the exact TF at t_k, alpha from Eq. 2 (the
+ *     comparison of the study). Either way the segmenter and the image see
+ *     the same (colour, alpha) over the same length, so Eq. 5 and the
+ *     runtimes' opacity correction 1 - (1 - alpha)^(l / mu) stay exact.
  *   - Compositing is front to back, premultiplied, in float:
  *     C += (1 - A) alpha_i c_i, A += (1 - A) alpha_i; early ray termination
  *     at A >= opt.ert (default 0.999) ends the image ray and the VDI list
@@ -86,9 +102,10 @@
  *
  * Empty-space skipping: the volume is cut into blocks of opt.block^3 cells
  *   (default 8, rounded up to a power of two); a block whose voxel range
- *   (with a one-voxel apron, one table entry of slack) maps to zero opacity
- *   everywhere is jumped over to its exit, to the next sample of the same
- *   k * step grid, so results equal those without skipping bit for bit.
+ *   (with a one-voxel apron and 2^-20 of slack) maps to zero opacity
+ *   everywhere (vdi_tf_visible) is jumped over to the last step that starts
+ *   in it, on the same k * step grid, so results equal those without
+ *   skipping bit for bit.
  *
  * Threads: the image is cut into bands of 4 rows handed out to the threads
  *   in order; every ray is computed by the same code whatever thread runs
@@ -206,7 +223,8 @@ typedef struct vdi_tf_point {
 #define VDI_TF_MAX_POINTS 256
 
 /* Piecewise linear between points (sorted by value), constant beyond the
- * first and the last point. */
+ * first and the last point; the raycaster evaluates it exactly (see
+ * Conventions, "Sampling"). */
 typedef struct vdi_tf {
     char name[64];
     int data_units;          /* 0: values normalised to [0, 1] over vmin..vmax
