@@ -72,10 +72,11 @@ int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax
     pi->np = n + 1;
     pi->p = (vdi__piece *)calloc(pi->np, sizeof *pi->p);
     pi->opq_before = (uint32_t *)calloc(pi->np + 1, sizeof *pi->opq_before);
+    pi->zrun = (int32_t *)calloc(pi->np, sizeof *pi->zrun);
     range = q[n - 1].value - q[0].value;
     pi->ngrid = n > 1 ? GRID_MAX : 1;
     pi->grid = (uint32_t *)calloc(pi->ngrid, sizeof *pi->grid);
-    if (!pi->p || !pi->opq_before || !pi->grid) {
+    if (!pi->p || !pi->opq_before || !pi->zrun || !pi->grid) {
         vdi__preint_free(pi);
         return 0;
     }
@@ -116,8 +117,12 @@ int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax
     end_piece(&pi->p[n], &q[n - 1], q[n - 1].value, INFINITY, 1.0);
     pi->p[n].k0 = kcur;
     memcpy(pi->p[n].e0, ecur, sizeof ecur);
-    for (i = 0; i < pi->np; i++)
-        pi->opq_before[i + 1] = pi->opq_before[i] + (uint32_t)pi->p[i].opaque;
+    for (i = 0; i < pi->np; i++) {
+        const vdi__piece *p = &pi->p[i];
+        int zero = !p->opaque && p->aa == 0.0 && p->m == 0.0;
+        pi->opq_before[i + 1] = pi->opq_before[i] + (uint32_t)p->opaque;
+        pi->zrun[i] = !zero ? -1 : i > 0 && pi->zrun[i - 1] >= 0 ? pi->zrun[i - 1] : (int32_t)i;
+    }
     /* The piece index: cell c starts at g0 + c / gscale; its entry is the
      * first piece that ends at or after half a cell before that, so rounding
      * of the cell never starts the walk past the right piece. */
@@ -144,8 +149,21 @@ void vdi__preint_free(vdi__preint *pi)
 {
     free(pi->p);
     free(pi->opq_before);
+    free(pi->zrun);
     free(pi->grid);
     memset(pi, 0, sizeof *pi);
+}
+
+int32_t vdi__preint_zone(const vdi__preint *pi, double lo, double hi)
+{
+    vdi__tfpt a, b;
+    int32_t z;
+    if (!(lo <= hi))
+        return -1;
+    vdi__preint_at(pi, (lo - pi->norm_lo) * pi->norm_scale, &a);
+    vdi__preint_at(pi, (hi - pi->norm_lo) * pi->norm_scale, &b);
+    z = pi->zrun[a.piece];
+    return z >= 0 && pi->zrun[b.piece] == z ? z : -1;
 }
 
 /* A segment that reaches infinite extinction: opaque, with the colour of

@@ -51,6 +51,8 @@ typedef struct vdi__preint {
     vdi__piece *p;
     uint32_t np;
     uint32_t *opq_before;   /* opaque pieces before piece i (np + 1 entries) */
+    int32_t *zrun;          /* piece i's run of pieces of opacity 0: its first
+                               piece; -1 when piece i has opacity somewhere */
     uint32_t *grid;         /* first piece of each grid cell over [x_first, x_last] */
     uint32_t ngrid;
     double g0, gscale;
@@ -75,6 +77,12 @@ typedef struct vdi__tfpt {
 int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax,
                      double step_vox);
 void vdi__preint_free(vdi__preint *pi);
+
+/* The run of pieces of opacity 0 that holds every value in [lo, hi] (data
+ * units): its id, or -1 when there is none (some value in [lo, hi] has
+ * opacity). Two ranges with the same id lie in one interval of zero
+ * opacity, and so does every value between them. */
+int32_t vdi__preint_zone(const vdi__preint *pi, double lo, double hi);
 
 /* psi(e) and chi(e) of the header comment, for e in [-1, 0], with l = log1p(e)
  * (unused on the series branch). */

@@ -53,7 +53,7 @@ typedef struct rc {
     vdi__preint pre;
     int point_sampling;     /* VDI_SAMPLING_POINT */
     /* empty-space skipping */
-    unsigned char *empty;
+    int32_t *zone;          /* per block: vdi__preint_zone of its values, -1: visible */
     uint32_t nb[3];
     int bshift;
     int skip;
@@ -98,13 +98,14 @@ static int pixel_ray(const vdi_header *cam, const double inv[16], uint32_t x,
     return 1;
 }
 
-/* Min/max blocks: a block of 2^bshift cells is empty when the transfer
- * function has zero opacity over the whole range of the values of its
- * voxels, with a one-voxel apron (so that rounding of a sample position
- * never leaves the block's data) and 2^-20 of the range's magnitude each
- * side (float rounding of the interpolation). A step whose two ends lie in
- * the block then has zero opacity: its values lie between theirs. */
-static vdi_enc_result build_blocks(rc *c, const vdi_tf *tf, uint32_t block)
+/* Min/max blocks: a block of 2^bshift cells is empty when the range of the
+ * values of its voxels, with a one-voxel apron (so that rounding of a
+ * sample position never leaves the block's data) and 2^-20 of the range's
+ * magnitude each side (float rounding of the interpolation), lies in one
+ * interval of zero opacity of the transfer function: its zone
+ * (vdi__preint_zone). A step whose two ends lie in blocks of one zone has
+ * zero opacity: the values between theirs lie in that interval too. */
+static vdi_enc_result build_blocks(rc *c, uint32_t block)
 {
     const vdi_volume *v = c->vol;
     uint32_t B, bx, by, bz, cells[3];
@@ -119,8 +120,8 @@ static vdi_enc_result build_blocks(rc *c, const vdi_tf *tf, uint32_t block)
         c->nb[i] = (cells[i] + B - 1) / B;
     }
     nblocks = (size_t)c->nb[0] * c->nb[1] * c->nb[2];
-    c->empty = (unsigned char *)malloc(nblocks);
-    if (!c->empty)
+    c->zone = (int32_t *)malloc(nblocks * sizeof *c->zone);
+    if (!c->zone)
         return VDI_ENC_ERR_NOMEM;
     for (bz = 0; bz < c->nb[2]; bz++)
         for (by = 0; by < c->nb[1]; by++)
@@ -143,9 +144,8 @@ static vdi_enc_result build_blocks(rc *c, const vdi_tf *tf, uint32_t block)
                         }
                     }
                 margin = (fabs((double)mn) + fabs((double)mx)) * 0x1p-20;
-                c->empty[((size_t)bz * c->nb[1] + by) * c->nb[0] + bx] =
-                    mn <= mx &&
-                    !vdi_tf_visible(tf, mn - margin, mx + margin, v->vmin, v->vmax);
+                c->zone[((size_t)bz * c->nb[1] + by) * c->nb[0] + bx] =
+                    vdi__preint_zone(&c->pre, mn - margin, mx + margin);
             }
     return VDI_ENC_OK;
 }
@@ -215,6 +215,20 @@ static inline float trilinear(const vdi_volume *v, double px, double py, double 
     }
 }
 
+/* The block of voxel index (x, y, z) of vol's own grid, clamped to it. */
+static inline size_t block_of(const rc *c, int x, int y, int z)
+{
+    const uint32_t *dim = c->vol->dim;
+    if (x > (int)dim[0] - 2) x = (int)dim[0] - 2;
+    if (y > (int)dim[1] - 2) y = (int)dim[1] - 2;
+    if (z > (int)dim[2] - 2) z = (int)dim[2] - 2;
+    if (x < 0) x = 0;
+    if (y < 0) y = 0;
+    if (z < 0) z = 0;
+    return (((size_t)(z >> c->bshift) * c->nb[1]) + (size_t)(y >> c->bshift)) * c->nb[0] +
+           (size_t)(x >> c->bshift);
+}
+
 /* A step whose value changes by more than the refinement threshold
  * (preint.h) is split into REFINE sub-steps of the same ray, each
  * pre-integrated between values interpolated from the volume, and
@@ -273,6 +287,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     hit *hits = NULL;
     vdi__tfpt pts[2], *pf = &pts[0], *pb = &pts[1];
     int i, have_front = 0, forced = 0;
+    int32_t zone;
     float vf = 0.0f, cache_v = NAN, cache_e[4] = { 0, 0, 0, 0 };
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
@@ -347,13 +362,13 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             iz -= (int)c->off[2];
         }
         if (c->skip && !forced &&
-            c->empty[(((size_t)(iz >> c->bshift) * c->nb[1]) + (size_t)(iy >> c->bshift)) *
-                         c->nb[0] + (size_t)(ix >> c->bshift)]) {
-            /* Jump to the last step that starts in the block: every step
-             * skipped lies in the block and has zero opacity, exactly as if
-             * it had been taken; that last one leaves it and is taken. */
+            (zone = c->zone[block_of(c, ix, iy, iz)]) >= 0) {
+            /* In an empty block: the steps that end in it have zero
+             * opacity, exactly as if they had been taken; so has the last
+             * step that starts in it when it ends in a block of the same
+             * zone. Jump past them; a last step that leaves the zone is
+             * taken. */
             double blo[3], bhi[3], u0, u1;
-            int64_t kn;
             int b3[3] = { ix >> c->bshift, iy >> c->bshift, iz >> c->bshift };
             for (i = 0; i < 3; i++) {
                 blo[i] = (double)((uint32_t)b3[i] << c->bshift);
@@ -364,9 +379,18 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 bhi[i] += c->off[i];
             }
             if (slab(ov, dv, blo, bhi, &u0, &u1)) {
-                kn = (int64_t)floor(u1 / c->step) - 1;  /* the loop adds 1 */
-                if (kn > k) {
-                    k = kn;
+                int64_t kl = (int64_t)floor(u1 / c->step);   /* the last to start in it */
+                double tb = (double)(kl + 1) * c->step;
+                int jx = (int)(ov[0] + tb * dv[0]) - (int)c->off[0];
+                int jy = (int)(ov[1] + tb * dv[1]) - (int)c->off[1];
+                int jz = (int)(ov[2] + tb * dv[2]) - (int)c->off[2];
+                if (kl >= k && c->zone[block_of(c, jx, jy, jz)] == zone) {
+                    k = kl;   /* the loop adds 1 */
+                    have_front = 0;
+                    continue;
+                }
+                if (kl - 1 > k) {
+                    k = kl - 1;
                     have_front = 0;
                     forced = 1;
                     continue;
@@ -885,7 +909,7 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
     c.point_sampling = o.sampling == VDI_SAMPLING_POINT;
     if (!vdi__preint_init(&c.pre, tf, vol->vmin, vol->vmax, step_vox))
         return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "raycast: out of memory");
-    r = build_blocks(&c, tf, o.block);
+    r = build_blocks(&c, o.block);
     if (r != VDI_ENC_OK)
         goto done;
     if (pthread_mutex_init(&c.lock, NULL) != 0) {
@@ -937,7 +961,7 @@ done:
     free(c.counts);
     free(c.rgba);
     vdi__preint_free(&c.pre);
-    free(c.empty);
+    free(c.zone);
     if (r != VDI_ENC_OK)
         return vdi__enc_fail(err, r, "raycast: %s", vdi_enc_result_string(r));
     return VDI_ENC_OK;
