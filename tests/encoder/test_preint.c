@@ -311,6 +311,57 @@ static void test_raycast_linear(void)
     vdi_volume_destroy(v);
 }
 
+/* Point sampling (the study's comparison) takes the exact TF at each
+ * step's front: a uniform field on the shell's outer ramp has exactly the
+ * TF's opacity there (a 4,096-entry table's nearest entry had 0); an
+ * unknown sampling is refused. */
+static void test_point_sampling(void)
+{
+    uint32_t dim[3] = { 8, 8, 8 };
+    double sp[3] = { 1.0, 1.0, 1.0 }, bmin[3], bmax[3];
+    vdi_volume *v;
+    vdi_tf tf;
+    vdi_orbit orb;
+    vdi_header cam;
+    vdi_raycast_options o;
+    vdi_raycast_output out;
+    vdi_enc_error err;
+    size_t i;
+    if (vdi_volume_create(dim, sp, NULL, &v, NULL) != VDI_ENC_OK)
+        exit(1);
+    for (i = 0; i < 512; i++)
+        v->data[i] = 0.50025f;
+    vdi_volume_update_range(v);
+    v->vmin = 0.0f;   /* normalise over 0..1, so the value is itself */
+    v->vmax = 1.0f;
+    vdi_tf_parse(tfs[0], "shell", &tf, NULL);
+    vdi_volume_bounds(v, bmin, bmax);
+    vdi_orbit_defaults(&orb);
+    orb.azimuth_deg = 0.0;
+    orb.elevation_deg = 0.0;
+    orb.ortho = 1;
+    memset(&cam, 0, sizeof cam);
+    vdi_camera_orbit(&orb, bmin, bmax, 5, 5, &cam);
+    cam.width = cam.height = 5;
+    memset(&o, 0, sizeof o);
+    o.step = 0.5;
+    o.ert = 1.0;
+    o.sampling = VDI_SAMPLING_POINT;
+    if (vdi_raycast(v, &tf, &cam, &o, &out, &err) != VDI_ENC_OK)
+        exit(1);
+    {
+        /* 7 voxels along x, +- one step: tau = L -log(1 - a) */
+        double a = 0.9 * (0.5003 - (double)0.50025f) / 0.0001;
+        double L = -log1p(-(double)out.rgba[(2 * 5 + 2) * 4 + 3]) / -log1p(-a);
+        CHECK(fabs(L - 7.0) <= 0.5 + 1e-3, "point: path %g voxels, want 7", L);
+    }
+    vdi_raycast_output_free(&out);
+    o.sampling = (vdi_sampling)7;
+    CHECK(vdi_raycast(v, &tf, &cam, &o, &out, &err) == VDI_ENC_ERR_ARG,
+          "an unknown sampling accepted");
+    vdi_volume_destroy(v);
+}
+
 /* Eq. 4: the lists of what pre-integration composites reproduce the image,
  * on a tilted view of the shell and of the opaque pieces. */
 static void test_divisibility(void)
@@ -355,6 +406,7 @@ int main(void)
     test_segments();
     test_raycast_linear();
     test_divisibility();
+    test_point_sampling();
     if (!failures)
         printf("preint: all checks passed\n");
     return failures != 0;
