@@ -102,10 +102,11 @@
  *
  * Empty-space skipping: the volume is cut into blocks of opt.block^3 cells
  *   (default 8, rounded up to a power of two); a block whose voxel range
- *   (with a one-voxel apron and 2^-20 of slack) maps to zero opacity
- *   everywhere (vdi_tf_visible) is jumped over to the last step that starts
- *   in it, on the same k * step grid, so results equal those without
- *   skipping bit for bit.
+ *   (with a one-voxel apron and 2^-20 of slack) lies in one interval of
+ *   zero opacity of the TF is jumped over on the same k * step grid, and
+ *   the step leaving it too when that step ends in a block of the same
+ *   interval (every value between its two ends then has zero opacity), so
+ *   results equal those without skipping bit for bit.
  *
  * Threads: the image is cut into bands of 4 rows handed out to the threads
  *   in order; every ray is computed by the same code whatever thread runs
