@@ -24,19 +24,16 @@ static inline int vdi__enc_mul(uint64_t a, uint64_t b, uint64_t *out)
     return 1;
 }
 
-/* The raycaster's path into the segmenter: a ray's non-empty samples as
- * (step index, table entry), the table of colour and opacity per step, and
- * per entry {optical depth, Eq. 5 lower and upper bound} from
- * vdi__segmenter_bounds() at the segmenter's gamma. Equivalent to pushing
- * each sample (with an empty one wherever k jumps), without the per-sample
- * cache lookups. Sample k spans depths dnear + k sc .. dnear + (k + 1) sc. */
+/* The raycaster's path into the segmenter: a ray's non-empty steps as
+ * (step index, non-premultiplied colour and opacity in (0, 1]).
+ * Equivalent to pushing each step (with an empty one wherever k jumps),
+ * without the per-sample call overhead. Step k spans depths
+ * dnear + k sc .. dnear + (k + 1) sc and has length `step`. */
 typedef struct vdi__hit {
     int64_t k;
-    int li;
+    float c[4];
 } vdi__hit;
-void vdi__segmenter_bounds(double gamma, float alpha, double out[3]);
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
-                              const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step);
 
 /* Gradient shading (shade.c): a shader made once per raycast from the
@@ -55,10 +52,6 @@ vdi_enc_result vdi__shader_init(vdi__shader *sh, const vdi_volume *vol,
                                 const vdi_header *cam, const vdi_shade_options *o);
 void vdi__shade(const vdi__shader *sh, const double p[3], const double dir[3],
                 const float in[3], float out[3]);
-/* The segmenter fed a ray's shaded samples (colour col[j], opacity that of
- * table entry hits[j].li) at the depths vdi__segmenter_feed_hits() uses. */
-void vdi__shade_feed(vdi_segmenter *s, const vdi__hit *hits, const float (*col)[3], size_t n,
-                     const float (*lut)[4], double dnear, double sc, double step);
 /* The value of the meta key `shade`; 0 if it does not fit. */
 int vdi__shade_meta(const vdi_shade_options *o, char *buf, size_t cap);
 

@@ -142,19 +142,6 @@ void vdi__shade(const vdi__shader *sh, const double p[3], const double dir[3],
     }
 }
 
-void vdi__shade_feed(vdi_segmenter *s, const vdi__hit *hits, const float (*col)[3], size_t n,
-                     const float (*lut)[4], double dnear, double sc, double step)
-{
-    size_t j;
-    /* Depths exactly as vdi__segmenter_feed_hits computes them, so touching
-     * samples share bit-identical depths and a gap in k is a gap. */
-    for (j = 0; j < n; j++)
-        if (vdi_segmenter_push(s, dnear + (double)hits[j].k * sc,
-                               dnear + (double)(hits[j].k + 1) * sc, step, col[j][0], col[j][1],
-                               col[j][2], lut[hits[j].li][3]) != VDI_ENC_OK)
-            return;   /* vdi_segmenter_end() reports it */
-}
-
 int vdi__shade_meta(const vdi_shade_options *o, char *buf, size_t cap)
 {
     const char *model = o->model == VDI_SHADE_BLINN_PHONG ? "blinn-phong" : "lambert";

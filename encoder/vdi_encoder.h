@@ -33,9 +33,25 @@
  *     not stored, the runtimes recompute it.
  *   - Opacity unit: a transfer function's opacity is the opacity of a slab
  *     ONE VOXEL thick, the voxel being the smallest spacing of the volume
- *     (so presets behave alike on volumes of any physical size). A sample of
- *     length s (world units) has alpha_i = 1 - (1 - a)^(s / voxel) (Eq. 2),
- *     computed as -expm1(s / voxel * log1p(-a)).
+ *     (so presets behave alike on volumes of any physical size): extinction
+ *     kappa(x) = -log(1 - a(x)) per voxel length. A slab of length s (world
+ *     units) at one value has alpha = 1 - (1 - a)^(s / voxel) (Eq. 2).
+ *   - Sampling (opt.sampling; measured in spec/rationale.md, "Sampling").
+ *     The TF is evaluated exactly, piecewise linear between its points (no
+ *     table: a feature of any width keeps its integral). Step k, from t_k
+ *     to t_(k+1), is one sample of length step: by default
+ *     (VDI_SAMPLING_PREINTEGRATED) the TF is pre-integrated (Engel, Kraus,
+ *     Ertl 2001) along the scalar taken linear between the trilinear values
+ *     at t_k and t_(k+1): alpha = 1 - exp(-(step/voxel) int kappa dx / dx),
+ *     colour the kappa-weighted mean of c over the step (the attenuation
+ *     inside one step left out). A step whose value changes by more than
+ *     1/32 of the TF's range is split into 4 sub-steps of the same ray,
+ *     pre-integrated each and composited into the step's one colour and
+ *     opacity. A step reaching a piece of constant opacity 1 is opaque.
+ *     VDI_SAMPLING_POINT: the exact TF at t_k, alpha from Eq. 2 (the
+ *     comparison of the study). Either way the segmenter and the image see
+ *     the same (colour, alpha) over the same length, so Eq. 5 and the
+ *     runtimes' opacity correction 1 - (1 - alpha)^(l / mu) stay exact.
  *   - Compositing is front to back, premultiplied, in float:
  *     C += (1 - A) alpha_i c_i, A += (1 - A) alpha_i; early ray termination
  *     at A >= opt.ert (default 0.999) ends the image ray and the VDI list
@@ -90,9 +106,11 @@
  *
  * Empty-space skipping: the volume is cut into blocks of opt.block^3 cells
  *   (default 8, rounded up to a power of two); a block whose voxel range
- *   (with a one-voxel apron, one table entry of slack) maps to zero opacity
- *   everywhere is jumped over to its exit, to the next sample of the same
- *   k * step grid, so results equal those without skipping bit for bit.
+ *   (with a one-voxel apron and 2^-20 of slack) lies in one interval of
+ *   zero opacity of the TF is jumped over on the same k * step grid, and
+ *   the step leaving it too when that step ends in a block of the same
+ *   interval (every value between its two ends then has zero opacity), so
+ *   results equal those without skipping bit for bit.
  *
  * Threads: the image is cut into bands of 4 rows handed out to the threads
  *   in order; every ray is computed by the same code whatever thread runs
@@ -219,7 +237,8 @@ typedef struct vdi_tf_point {
 #define VDI_TF_MAX_POINTS 256
 
 /* Piecewise linear between points (sorted by value), constant beyond the
- * first and the last point. */
+ * first and the last point; the raycaster evaluates it exactly (see
+ * Conventions, "Sampling"). */
 typedef struct vdi_tf {
     char name[64];
     int data_units;          /* 0: values normalised to [0, 1] over vmin..vmax
@@ -333,9 +352,15 @@ void vdi_shade_headlight(const vdi_header *cam, double light[3]);
 
 typedef void (*vdi_progress_fn)(void *user, double fraction);
 
+typedef enum vdi_sampling {
+    VDI_SAMPLING_PREINTEGRATED = 0, /* default: the TF integrated over each step */
+    VDI_SAMPLING_POINT              /* the TF at each step's front (reference) */
+} vdi_sampling;
+
 typedef struct vdi_raycast_options {
     double step;            /* sample distance in voxels of the smallest
                                spacing; default 0.5 */
+    vdi_sampling sampling;  /* default VDI_SAMPLING_PREINTEGRATED */
     double ert;             /* early ray termination at A >= ert; default 0.999 */
     int threads;            /* default 0: all online cores */
     int want_vdi;           /* 0: plain raycast (the overhead baseline) */
@@ -412,12 +437,13 @@ typedef struct vdi_brick {
 vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
                                 uint32_t dim[3], double spacing[3], int *hu,
                                 vdi_enc_error *err);
-/* Loads the voxels [lo - 1, hi + 1) of INPUT (clipped to the volume): the
- * brick and the ghost layer that trilinear interpolation and the skipping
- * blocks' apron need. Raw and uncompressed NRRD read only those bytes, row
- * by row; the other inputs are read whole and cropped. vmin/vmax are the
- * brick's own; set them to the whole volume's (vdi_volume_range) before
- * raycasting. */
+/* Loads the voxels [lo - 1, hi + 2) of INPUT (clipped to the volume): the
+ * brick and the ghost layer that trilinear interpolation, the skipping
+ * blocks' apron and the back end of a step starting in the brick need (so
+ * bricks reproduce the single-process raycast for steps up to one voxel).
+ * Raw and uncompressed NRRD read only those bytes, row by row; the other
+ * inputs are read whole and cropped. vmin/vmax are the brick's own; set
+ * them to the whole volume's (vdi_volume_range) before raycasting. */
 vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits *lim,
                                      const uint32_t lo[3], const uint32_t hi[3],
                                      vdi_volume **out, vdi_brick *brick,

@@ -3,7 +3,7 @@
 # their oracle, Teem and nifti_clib: test_volume_oracle), the HU presets,
 # and `vdi encode` / `vdi raycast` end to end.
 ENCODER_TESTS := test_segmenter test_raycast test_readers test_work_limits test_shade test_volume_files \
-                 test_volume_oracle
+                 test_volume_oracle test_preint
 
 $(foreach t,$(ENCODER_TESTS),$(eval $(TBIN)/$(t): $(OBJ)/tests/encoder/$(t).o \
     $(ENCODER_LIB) $(FORMAT_LIB)))
