@@ -56,8 +56,13 @@ coding-study: $(CODING_STUDY) $(BIN)/vdi
 BENCH_OUT ?= bench/results
 BENCH_FLAGS ?=
 
+# Then each study below that adds itself to BENCH_STUDIES (issue 19 item 8:
+# the sampling, shading, generation-overhead and level rows), each writing its
+# own BENCH_OUT/NAME.md and .csv; the recipe expands BENCH_STUDIES when it
+# runs, after this whole file has been read.
 bench: $(BIN)/vdi
 	$(BIN)/vdi bench --out $(BENCH_OUT) $(BENCH_FLAGS)
+	$(MAKE) --no-print-directory $(BENCH_STUDIES)
 
 # ---- make bench-mpi (issue 15): vdi-mpi against the number of ranks ---------
 # bench/mpi.py: lidc2 tiled 2x2x2 as raw, np 1..8 (oversubscribed beyond the
