@@ -190,6 +190,38 @@ vdi_result vdi_image_drop_transparent(vdi_image *img, uint64_t *dropped);
 /* Deep copy (both forms, metadata). */
 vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out);
 
+/* ---- the coarse level (format/level.c) --------------------------------- */
+
+/* A VDI of half the resolution whose lists merge each 2 x 2 block of
+ * lists by depth: over every depth interval between the four lists'
+ * breakpoints, the opacity and colour for which compositing the coarse
+ * list at the generating view gives the average of the four fine pixels
+ * (each part of a supersegment by Eq. 6), then the merge of Eq. 5 again
+ * (level.c's top comment has the derivation). The runtimes draw it as any
+ * VDI: during interaction in place of the full one. */
+typedef struct vdi_level_options {
+    double gamma;   /* Eq. 5 threshold on colour and length-corrected
+                       opacity; 0: no merging. Default 0.05 */
+    double lref;    /* Eq. 5's reference depth length; default 0: the coarse
+                       pixel's height at the depth of the box centre */
+} vdi_level_options;
+void vdi_level_defaults(vdi_level_options *o);
+
+/* The coarse camera: ceil(W/2) x ceil(H/2) pixels whose NDC rectangles
+ * are the unions of 2 x 2 fine ones (odd sizes: proj gains an offset and
+ * scale so the last coarse column or row covers one fine one and the
+ * outside); everything else is copied, layout cleared. */
+vdi_result vdi_level_header(const vdi_header *fine, vdi_header *coarse);
+
+/* Builds the coarse level from the codes of `fine` (qseg; VDI_ERR_ARG
+ * without), with fine's allocator; opt NULL: the defaults. The result
+ * holds only codes, its layout flags set from them. VDI_ERR_LIMIT when a
+ * coarse list would exceed 65535. Time: one pass with a sort of each
+ * block's breakpoints; memory: the output and scratch for the longest
+ * block (72 bytes per supersegment of it). */
+vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
+                           vdi_image **coarse);
+
 /* The encodings, one value at a time (spec §6 depth, §7 colour/opacity). */
 uint16_t vdi_depth_encode(const vdi_header *h, double depth);
 double   vdi_depth_decode(const vdi_header *h, uint16_t code);

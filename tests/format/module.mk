@@ -50,3 +50,10 @@ $(TBIN)/spec_tables: $(OBJ)/tests/format/spec_tables.o $(FORMAT_LIB)
 
 test-programs: $(TBIN)/spec_tables
 UNIT_TESTS += tests/format/spec_tables.sh
+
+# The coarse level (format/level.c) against the CPU reference renderer.
+$(TBIN)/test_level: $(OBJ)/tests/format/test_level.o $(CPU_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(FORMAT_LDLIBS)
+
+UNIT_TESTS += $(TBIN)/test_level
