@@ -127,7 +127,7 @@ typedef struct level {
     run *rn;                 /* its runs */
     vdi_qsegment *out;
     uint64_t nout, outcap;
-    const vdi_allocator *a;
+    vdi_allocator a;
 } level;
 
 static int cmp_u16(const void *x, const void *y)
@@ -160,12 +160,12 @@ static vdi_result emit(level *L, const run *s)
         return VDI_OK;
     if (L->nout == L->outcap) {
         uint64_t nc = L->outcap ? 2 * L->outcap : 4096;
-        vdi_qsegment *n = (vdi_qsegment *)vdi__calloc(L->a, nc, sizeof *n);
+        vdi_qsegment *n = (vdi_qsegment *)vdi__calloc(&L->a, nc, sizeof *n);
         if (!n)
             return VDI_ERR_NOMEM;
         if (L->nout)
             memcpy(n, L->out, (size_t)L->nout * sizeof *n);
-        vdi__free(L->a, L->out);
+        vdi__free(&L->a, L->out);
         L->out = n;
         L->outcap = nc;
     }
@@ -290,6 +290,7 @@ vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
                            vdi_image **out)
 {
     vdi_level_options o;
+    vdi_allocator a;
     vdi_header ch;
     vdi_image *img = NULL;
     level *L;
@@ -329,15 +330,16 @@ vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
         }
     if (most > 4u * (uint64_t)LEVEL_MAX_LIST)
         return VDI_ERR_LIMIT;
-    L = (level *)vdi__calloc(&fine->alloc, 1, sizeof *L);
+    vdi__alloc_resolve(&a, &fine->alloc);
+    L = (level *)vdi__calloc(&a, 1, sizeof *L);
     if (!L)
         return VDI_ERR_NOMEM;
-    L->a = &fine->alloc;
+    L->a = a;
     L->gamma = o.gamma;
     L->lref = o.lref > 0.0 ? o.lref : default_lref(&fine->h);
     /* 2 breakpoints per supersegment, 2 intervals per breakpoint */
-    L->bp = (uint16_t *)vdi__calloc(L->a, 2 * most + 2, sizeof *L->bp);
-    L->rn = (run *)vdi__calloc(L->a, 4 * most + 2, sizeof *L->rn);
+    L->bp = (uint16_t *)vdi__calloc(&L->a, 2 * most + 2, sizeof *L->bp);
+    L->rn = (run *)vdi__calloc(&L->a, 4 * most + 2, sizeof *L->rn);
     r = VDI_ERR_NOMEM;
     if (!L->bp || !L->rn)
         goto done;
@@ -345,7 +347,7 @@ vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
         L->depth[pix] = vdi_depth_decode(&fine->h, (uint16_t)pix);
     for (c = 0; c < 256; c++)
         L->logt[c] = log1p(-(double)vdi_alpha_decode((uint8_t)c));
-    if ((r = vdi_image_create(&ch, &fine->alloc, &img)) != VDI_OK)
+    if ((r = vdi_image_create(&ch, &a, &img)) != VDI_OK)
         goto done;
     for (Y = 0; Y < ch.height; Y++)
         for (X = 0; X < ch.width; X++) {
@@ -384,9 +386,9 @@ vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
     r = VDI_OK;
 done:
     vdi_image_destroy(img);
-    vdi__free(L->a, L->out);
-    vdi__free(L->a, L->bp);
-    vdi__free(L->a, L->rn);
-    vdi__free(&fine->alloc, L);
+    vdi__free(&L->a, L->out);
+    vdi__free(&L->a, L->bp);
+    vdi__free(&L->a, L->rn);
+    vdi__free(&a, L);
     return r;
 }

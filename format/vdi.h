@@ -214,7 +214,7 @@ void vdi_level_defaults(vdi_level_options *o);
 vdi_result vdi_level_header(const vdi_header *fine, vdi_header *coarse);
 
 /* Builds the coarse level from the codes of `fine` (qseg; VDI_ERR_ARG
- * without), with fine's allocator; opt NULL: the defaults. The result
+ * without), with fine's allocator (zero: malloc); opt NULL: the defaults. The result
  * holds only codes, its layout flags set from them. VDI_ERR_LIMIT when a
  * coarse list would exceed 65535. Time: one pass with a sort of each
  * block's breakpoints; memory: the output and scratch for the longest

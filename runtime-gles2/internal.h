@@ -51,6 +51,13 @@ struct vdi_gles2 {
     int path_opt;
     uint32_t tile_opt;
 
+    /* The coarse level (format/level.c) as a renderer of its own, drawn
+     * in place of this one while level is 1; stale: this one's view is
+     * to be applied when level returns to 0. */
+    vdi_gles2 *coarse;
+    uint32_t level;
+    int stale;
+
     /* The walk path's depth index (built once, when first needed). */
     vdi__slabs slabs;
     int have_slabs;

@@ -222,6 +222,32 @@ static vdi_gles2_result size_view(vdi_gles2 *r)
     return VDI_GLES2_OK;
 }
 
+/* The coarse level from the CPU-side codes (format/level.c), as a renderer
+ * of its own on the same context and options. */
+static vdi_gles2_result build_coarse(vdi_gles2 *r, const vdi_gles2_options *opt)
+{
+    vdi_image fine;
+    vdi_image *c = NULL;
+    vdi_gles2_options o = *opt;
+    vdi_gles2_result res;
+    vdi_result vr;
+    double t0 = vdi__now_ms();
+    memset(&fine, 0, sizeof fine);
+    fine.h = r->h;
+    fine.offsets = r->offsets;
+    fine.count = r->total;
+    fine.qseg = r->qs;
+    vr = vdi_level_build(&fine, NULL, &c);
+    if (vr != VDI_OK)
+        return vr == VDI_ERR_NOMEM ? VDI_GLES2_ERR_NOMEM
+                                   : vr == VDI_ERR_LIMIT ? VDI_GLES2_ERR_LIMIT : VDI_GLES2_ERR_ARG;
+    o.coarse_level = 0;
+    res = vdi_gles2_create(c, &o, &r->coarse);
+    vdi_image_destroy(c);
+    r->st.coarse_ms = vdi__now_ms() - t0;
+    return res;
+}
+
 static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt)
 {
     double qeye[16], qworld[16];
@@ -281,9 +307,9 @@ static vdi_gles2_result finish_create(vdi_gles2 *r, const vdi_gles2_options *opt
     if (r->width > 32768u || r->height > 32768u ||
         r->total > (UINT64_C(1) << 29))
         return VDI_GLES2_ERR_LIMIT;
-    if ((res = build_gl(r)) != VDI_GLES2_OK)
+    if ((res = build_gl(r)) != VDI_GLES2_OK || (res = size_view(r)) != VDI_GLES2_OK)
         return res;
-    return size_view(r);
+    return opt && opt->coarse_level ? build_coarse(r, opt) : VDI_GLES2_OK;
 }
 
 static vdi_gles2 *alloc_renderer(const vdi_header *h, uint64_t total)
@@ -494,6 +520,20 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
             return VDI_GLES2_ERR_ARG;
     if (width > (uint32_t)r->max_viewport[0] || height > (uint32_t)r->max_viewport[1])
         return VDI_GLES2_ERR_LIMIT;
+    if (r->level) {
+        /* the coarse level draws; this one catches up in set_level(0) */
+        if ((res = vdi_gles2_set_view(r->coarse, view, proj, x, y, width, height)) != VDI_GLES2_OK)
+            return res;
+        memcpy(r->view, view, sizeof r->view);
+        memcpy(r->proj, proj, sizeof r->proj);
+        r->vx = x;
+        r->vy = y;
+        r->vw = width;
+        r->vh = height;
+        r->stale = 1;
+        return VDI_GLES2_OK;
+    }
+    r->stale = 0;
     ortho = proj[3] == 0.0 && proj[7] == 0.0 && proj[11] == 0.0 && proj[15] == 1.0;
     memcpy(r->view, view, sizeof r->view);
     memcpy(r->proj, proj, sizeof r->proj);
@@ -634,6 +674,8 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r)
         return VDI_GLES2_ERR_ARG;
     if (r->released)
         return VDI_GLES2_ERR_RELEASED;
+    if (r->level)
+        return vdi_gles2_draw(r->coarse);
     if (!r->have_view)
         return VDI_GLES2_ERR_ARG;
     r->gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &prev);
@@ -679,6 +721,8 @@ vdi_gles2_result vdi_gles2_count_fragments(vdi_gles2 *r, uint64_t *fragments,
         return VDI_GLES2_ERR_ARG;
     if (r->released)
         return VDI_GLES2_ERR_RELEASED;
+    if (r->level)
+        return vdi_gles2_count_fragments(r->coarse, fragments, covered_pixels);
     if (!r->have_view)
         return VDI_GLES2_ERR_ARG;
     if (!r->acc_fbo || !r->target_half)
@@ -736,8 +780,30 @@ vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor)
         return VDI_GLES2_ERR_ARG;
     if (r->released)
         return VDI_GLES2_ERR_RELEASED;
+    if (r->coarse) {
+        vdi_gles2_result res = vdi_gles2_set_scale(r->coarse, divisor);
+        if (res != VDI_GLES2_OK)
+            return res;
+    }
     r->scale = divisor;
     return r->have_view ? vdi__ensure_target(r, r->vw, r->vh) : VDI_GLES2_OK;
+}
+
+vdi_gles2_result vdi_gles2_set_level(vdi_gles2 *r, uint32_t level)
+{
+    if (!r || level > 1 || (level && !r->coarse))
+        return VDI_GLES2_ERR_ARG;
+    if (r->released)
+        return VDI_GLES2_ERR_RELEASED;
+    if (level == r->level)
+        return VDI_GLES2_OK;
+    r->level = level;
+    if (!r->have_view && !r->stale)
+        return VDI_GLES2_OK;
+    if (level)
+        return vdi_gles2_set_view(r->coarse, r->view, r->proj, r->vx, r->vy, r->vw, r->vh);
+    return r->stale ? vdi_gles2_set_view(r, r->view, r->proj, r->vx, r->vy, r->vw, r->vh)
+                    : VDI_GLES2_OK;
 }
 
 vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
@@ -764,6 +830,21 @@ vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
     st->scale = r->scale;
     st->highp_fragment = r->highp;
     st->desktop_gl = r->desktop;
+    st->level = r->level;
+    if (r->coarse) {
+        vdi_gles2_stats c;
+        vdi_gles2_get_stats(r->coarse, &c);
+        st->coarse_supersegments = c.supersegments;
+        st->coarse_bytes = c.gpu_bytes;
+        st->gpu_bytes += c.gpu_bytes;
+        if (r->level) {
+            st->draw_calls = c.draw_calls;
+            st->reordered = c.reordered;
+            st->order_ms = c.order_ms;
+            st->upload_ms = c.upload_ms;
+            st->draw_ms = c.draw_ms;
+        }
+    }
     return VDI_GLES2_OK;
 }
 
@@ -771,6 +852,7 @@ void vdi_gles2_release(vdi_gles2 *r, int context_lost)
 {
     if (!r || r->released)
         return;
+    vdi_gles2_release(r->coarse, context_lost);
     if (!context_lost)
         delete_gl(r);
     forget_gl(r);
@@ -784,6 +866,8 @@ vdi_gles2_result vdi_gles2_restore(vdi_gles2 *r)
         return VDI_GLES2_ERR_ARG;
     if (!r->released)
         return VDI_GLES2_OK;
+    if (r->coarse && (res = vdi_gles2_restore(r->coarse)) != VDI_GLES2_OK)
+        return res;
     r->released = 0;
     if ((res = build_gl(r)) != VDI_GLES2_OK || (res = size_view(r)) != VDI_GLES2_OK) {
         delete_gl(r);
@@ -801,6 +885,7 @@ void vdi_gles2_destroy(vdi_gles2 *r)
 {
     if (!r)
         return;
+    vdi_gles2_destroy(r->coarse);
     if (!r->released)
         delete_gl(r);
     free_cpu(r);

@@ -117,6 +117,10 @@ typedef struct vdi_gles2_options {
      * GL_SUBPIXEL_BITS as that (needs highp fragment floats). Default 0:
      * the context's own rasterizer. */
     uint32_t snap_bits;
+    /* 1: also build the coarse level at create (vdi_level_build of
+     * vdi.h: half the resolution, each 2 x 2 block of lists merged by
+     * depth) and upload it, for vdi_gles2_set_level. Default 0: none. */
+    int coarse_level;
 } vdi_gles2_options;
 
 enum {
@@ -176,6 +180,17 @@ vdi_gles2_result vdi_gles2_draw(vdi_gles2 *r);
 #define VDI_GLES2_MAX_SCALE 8u
 vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor);
 
+/* Which level vdi_gles2_draw draws: 0 (the default) the VDI, 1 its
+ * coarse level (needs options.coarse_level, else VDI_GLES2_ERR_ARG): a
+ * VDI of half the resolution whose lists merge each 2 x 2 block of lists
+ * (format/level.c), drawn at the viewport's size with the same exact
+ * intersection and correction; fewer columns per ray and fewer lists, for
+ * interaction in place of, or with, vdi_gles2_set_scale (the error and
+ * time of each: docs/runtime-gles2.md). While level 1 is drawn, set_view
+ * updates only the coarse level; returning to 0 applies the last view to
+ * the VDI. set_scale applies to both levels. */
+vdi_gles2_result vdi_gles2_set_level(vdi_gles2 *r, uint32_t level);
+
 /* Draws the current view with a counting shader into an internal target
  * and reads it back: fragments produced and pixels (of the drawn size, see
  * vdi_gles2_set_scale) with at least one fragment. On the walk path a
@@ -206,6 +221,12 @@ typedef struct vdi_gles2_stats {
     double order_ms;            /* last set_view: order + index writing */
     double upload_ms;           /* last set_view: index buffer upload */
     double draw_ms;             /* last draw: CPU time to submit (no glFinish) */
+    uint32_t level;             /* vdi_gles2_set_level's level in effect; the
+                                   per-view and per-draw fields above are
+                                   that level's */
+    uint64_t coarse_supersegments; /* of the coarse level, 0 without */
+    uint64_t coarse_bytes;      /* its GPU bytes (in gpu_bytes too) */
+    double coarse_ms;           /* create: building and uploading it (in load_ms) */
 } vdi_gles2_stats;
 
 vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st);

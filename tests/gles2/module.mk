@@ -67,3 +67,12 @@ $(TBIN)/test_gles2_walk: $(OBJ)/tests/gles2/test_gles2_walk.o $(GLES2_LIB) $(CPU
 	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(FORMAT_LDLIBS) -lm
 
 UNIT_TESTS += $(TBIN)/test_gles2_walk
+
+# The coarse level (options.coarse_level, vdi_gles2_set_level) on EGL
+# against the CPU reference of the coarse VDI.
+$(TBIN)/test_gles2_level: $(OBJ)/tests/gles2/test_gles2_level.o $(GLES2_LIB) $(CPU_LIB) \
+                          $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS) -lEGL $(CPU_LDLIBS) $(FORMAT_LDLIBS) -lm
+
+UNIT_TESTS += $(TBIN)/test_gles2_level
