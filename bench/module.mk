@@ -82,3 +82,15 @@ bench-web-peer: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
 # ---- make bench-web: both browser benchmarks, one after the other ----------
 .PHONY: bench-web
 bench-web: bench-web-native bench-web-peer
+
+# ---- make bench-level (issue 19 items 5 and 8): the coarse level -------------
+# bench/level_study.py: the coarse level (format/level.c, vdi_gles2_set_level)
+# against vdi_gles2_set_scale(2) and the full VDI, error (vs `vdi raycast`) against
+# frame time at 5, 10 and 45 degrees on lidc2 and an MRI NIfTI (ch2bet of
+# Debian's mricron-data); writes BENCH_OUT/level.{md,csv}. LEVEL_ROUNDS rounds
+# (default 3), about 10 minutes on 2 shared cores.
+LEVEL_ROUNDS ?= 3
+.PHONY: bench-level
+bench-level: $(BIN)/vdi
+	python3 bench/level_study.py --build $(BUILD) --out $(BENCH_OUT) --rounds $(LEVEL_ROUNDS)
+BENCH_STUDIES += bench-level

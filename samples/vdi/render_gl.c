@@ -14,9 +14,10 @@
  * VDI_GLES2_IGNORE in the environment is passed as the runtime's
  * ignore_extensions (e.g. "GL_OES_element_index_uint" for the 16-bit
  * index path); VDI_GLES2_PATH ("boxes" or "walk") and VDI_GLES2_TILE (lists
- * per tile side) set options.path and options.tile, and VDI_GLES2_SCALE
- * calls vdi_gles2_set_scale, for measurements of one path or level against
- * the other. The first frame also counts fragments (a second, counting
+ * per tile side) set options.path and options.tile, VDI_GLES2_SCALE
+ * calls vdi_gles2_set_scale, and VDI_GLES2_LEVEL=1 builds the coarse level
+ * (options.coarse_level) and draws it (vdi_gles2_set_level), for
+ * measurements of one path or level against the other. The first frame also counts fragments (a second, counting
  * draw after the timed one) for the fragments/covered_pixels report. */
 #include "render_backend.h"
 #include "cli.h"
@@ -198,6 +199,7 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
     const char *env;
     vdi_gles2_stats st;
     vdi_gles2_result gr;
+    uint32_t level;
     vdi_error e;
     double t0 = cli_now_ms();
     *ctx = NULL;
@@ -247,6 +249,8 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
         opt.tile = (uint32_t)strtoul(env, NULL, 10);
     if ((env = getenv("VDI_GLES2_SNAP")) != NULL)
         opt.snap_bits = (uint32_t)strtoul(env, NULL, 10);
+    level = (env = getenv("VDI_GLES2_LEVEL")) != NULL ? (uint32_t)strtoul(env, NULL, 10) : 0;
+    opt.coarse_level = level > 0;
     memset(&e, 0, sizeof e);
     gr = vdi_gles2_create_from_memory(data, size, NULL, &opt, &c->r, &e);
     if (gr != VDI_GLES2_OK) {
@@ -261,6 +265,11 @@ static int gl_open_common(int osmesa, void **ctx, const unsigned char *data, siz
     if ((env = getenv("VDI_GLES2_SCALE")) != NULL &&
         (gr = vdi_gles2_set_scale(c->r, (uint32_t)strtoul(env, NULL, 10))) != VDI_GLES2_OK) {
         snprintf(err, errlen, "VDI_GLES2_SCALE: %s", vdi_gles2_result_string(gr));
+        gl_close(c);
+        return -1;
+    }
+    if (level && (gr = vdi_gles2_set_level(c->r, level)) != VDI_GLES2_OK) {
+        snprintf(err, errlen, "VDI_GLES2_LEVEL: %s", vdi_gles2_result_string(gr));
         gl_close(c);
         return -1;
     }
