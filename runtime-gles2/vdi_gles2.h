@@ -119,7 +119,8 @@ typedef struct vdi_gles2_options {
     uint32_t snap_bits;
     /* 1: also build the coarse level at create (vdi_level_build of
      * vdi.h: half the resolution, each 2 x 2 block of lists merged by
-     * depth) and upload it, for vdi_gles2_set_level. Default 0: none. */
+     * depth) and upload it, for vdi_gles2_set_level (lidc2 at 512^2:
+     * +43 % GPU bytes, +0.5 s load). Default 0: none. */
     int coarse_level;
 } vdi_gles2_options;
 
@@ -184,9 +185,11 @@ vdi_gles2_result vdi_gles2_set_scale(vdi_gles2 *r, uint32_t divisor);
  * coarse level (needs options.coarse_level, else VDI_GLES2_ERR_ARG): a
  * VDI of half the resolution whose lists merge each 2 x 2 block of lists
  * (format/level.c), drawn at the viewport's size with the same exact
- * intersection and correction; fewer columns per ray and fewer lists, for
- * interaction in place of, or with, vdi_gles2_set_scale (the error and
- * time of each: docs/runtime-gles2.md). While level 1 is drawn, set_view
+ * intersection and correction; fewer columns per ray and fewer lists.
+ * Measured (docs/runtime-gles2.md): in place of set_scale(2) it is slower
+ * and 0.7-2.8 dB worse at 5-10 degrees; with set_scale(2) it lies on
+ * set_scale's own curve (within -0.8..+0.5 dB of set_scale(3) at about
+ * its speed). While level 1 is drawn, set_view
  * updates only the coarse level; returning to 0 applies the last view to
  * the VDI. set_scale applies to both levels. */
 vdi_gles2_result vdi_gles2_set_level(vdi_gles2 *r, uint32_t level);

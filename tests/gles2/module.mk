@@ -76,3 +76,5 @@ $(TBIN)/test_gles2_level: $(OBJ)/tests/gles2/test_gles2_level.o $(GLES2_LIB) $(C
 	$(CC) $(LDFLAGS) -o $@ $^ $(GLES2_LDLIBS) -lEGL $(CPU_LDLIBS) $(FORMAT_LDLIBS) -lm
 
 UNIT_TESTS += $(TBIN)/test_gles2_level
+# VDI_GLES2_LEVEL in `vdi render` (what bench/level_study.py measures with).
+UNIT_TESTS += tests/gles2/test_gles2_level_cli.sh
