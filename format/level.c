@@ -44,7 +44,7 @@
  *
  * Cost: per coarse pixel, sorting its at most 2 n breakpoints (n the four
  * lists' supersegments) and one pass over them; memory: the output codes
- * (grown by doubling), 512 KiB of depth table and 16 n bytes of scratch
+ * (grown by doubling), 512 KiB of depth table and 228 n bytes of scratch
  * for the longest block. */
 #include "internal.h"
 
@@ -53,13 +53,7 @@
 
 #define LEVEL_MAX_LIST 65535u   /* the format's bound on one list (spec §12) */
 
-void vdi_level_defaults(vdi_level_options *o)
-{
-    if (!o)
-        return;
-    o->gamma = 0.05;     /* `vdi encode`'s default (samples/vdi/cmd_encode.c) */
-    o->lref = 0.0;
-}
+#define LEVEL_DEFAULT_GAMMA 0.05   /* `vdi encode`'s (samples/vdi/cmd_encode.c) */
 
 vdi_result vdi_level_header(const vdi_header *fine, vdi_header *coarse)
 {
@@ -301,11 +295,12 @@ vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
     if (!fine || !out || !fine->offsets || (fine->count && !fine->qseg))
         return VDI_ERR_ARG;
     *out = NULL;
-    vdi_level_defaults(&o);
+    memset(&o, 0, sizeof o);
     if (opt)
         o = *opt;
-    if (!(o.gamma >= 0.0) || !isfinite(o.gamma) || !(o.lref >= 0.0) || !isfinite(o.lref))
+    if (!isfinite(o.gamma) || !(o.lref >= 0.0) || !isfinite(o.lref))
         return VDI_ERR_ARG;
+    o.gamma = o.gamma == 0.0 ? LEVEL_DEFAULT_GAMMA : o.gamma < 0.0 ? 0.0 : o.gamma;
     if ((r = vdi_level_header(&fine->h, &ch)) != VDI_OK)
         return r;
     W = fine->h.width;

@@ -201,11 +201,13 @@ vdi_result vdi_image_clone(const vdi_image *src, vdi_image **out);
  * VDI: during interaction in place of the full one. */
 typedef struct vdi_level_options {
     double gamma;   /* Eq. 5 threshold on colour and length-corrected
-                       opacity; 0: no merging. Default 0.05 */
+                       opacity; default (0 here) means 0.05, `vdi encode`'s.
+                       VDI_LEVEL_NO_MERGE (any negative value): keep every
+                       interval */
     double lref;    /* Eq. 5's reference depth length; default 0: the coarse
                        pixel's height at the depth of the box centre */
 } vdi_level_options;
-void vdi_level_defaults(vdi_level_options *o);
+#define VDI_LEVEL_NO_MERGE (-1.0)
 
 /* The coarse camera: ceil(W/2) x ceil(H/2) pixels whose NDC rectangles
  * are the unions of 2 x 2 fine ones (odd sizes: proj gains an offset and
@@ -214,11 +216,11 @@ void vdi_level_defaults(vdi_level_options *o);
 vdi_result vdi_level_header(const vdi_header *fine, vdi_header *coarse);
 
 /* Builds the coarse level from the codes of `fine` (qseg; VDI_ERR_ARG
- * without), with fine's allocator (zero: malloc); opt NULL: the defaults. The result
- * holds only codes, its layout flags set from them. VDI_ERR_LIMIT when a
+ * without), with fine's allocator (zero: malloc); opt NULL or zero: the defaults.
+ * The result holds only codes, its layout flags set from them. VDI_ERR_LIMIT when a
  * coarse list would exceed 65535. Time: one pass with a sort of each
  * block's breakpoints; memory: the output and scratch for the longest
- * block (72 bytes per supersegment of it). */
+ * block (228 bytes per supersegment of it). */
 vdi_result vdi_level_build(const vdi_image *fine, const vdi_level_options *opt,
                            vdi_image **coarse);
 

@@ -172,12 +172,13 @@ static vdi_image *smooth_vdi(const vdi_header *cam)
     return img;
 }
 
+/* gamma 0 here: no merging (VDI_LEVEL_NO_MERGE) */
 static vdi_image *level(const vdi_image *fine, double gamma)
 {
     vdi_level_options o;
     vdi_image *c = NULL;
-    vdi_level_defaults(&o);
-    o.gamma = gamma;
+    memset(&o, 0, sizeof o);
+    o.gamma = gamma == 0.0 ? VDI_LEVEL_NO_MERGE : gamma;
     CHECK(vdi_level_build(fine, &o, &c) == VDI_OK, "build");
     if (!c)
         exit(1);
@@ -330,7 +331,8 @@ static void test_blocks(void)
      * [2000, 3000], [3000, 5000], each the transmittance-weighted mean of
      * Eq. 6 on the parts (depth is linear in codes, spec §6). */
     {
-        static const uint16_t a[][4] = { { 1000, 3000, 255, 200 } }, b[][4] = { { 2000, 5000, 0, 180 } };
+        static const uint16_t a[][4] = { { 1000, 3000, 255, 200 } },
+                              b[][4] = { { 2000, 5000, 0, 180 } };
         const uint16_t (*const s[4])[4] = { a, b, NULL, NULL };
         const uint32_t n[4] = { 1, 1, 0, 0 };
         vdi_image *f = block_image(s, n), *c = level(f, 0.0);
@@ -403,7 +405,8 @@ static void test_blocks(void)
      * and a thin surface at the same depth on a third: the coarse list is
      * [200, 400], [400, 400], [400, 800]. */
     {
-        static const uint16_t a[][4] = { { 200, 800, 100, 150 } }, b[][4] = { { 400, 400, 255, 200 } },
+        static const uint16_t a[][4] = { { 200, 800, 100, 150 } },
+                              b[][4] = { { 400, 400, 255, 200 } },
                               d[][4] = { { 400, 400, 0, 100 } };
         const uint16_t (*const s[4])[4] = { a, b, d, NULL };
         const uint32_t n[4] = { 1, 1, 1, 0 };
@@ -454,6 +457,13 @@ static void test_blocks(void)
             CHECK(abs((int)c1->qseg[0].a - (int)vdi_alpha_encode(-expm1(-sigma * 2000.0))) <= 1,
                   "uniform: alpha code %u want %u", c1->qseg[0].a,
                   vdi_alpha_encode(-expm1(-sigma * 2000.0)));
+        {
+            vdi_image *cd = NULL;
+            CHECK(vdi_level_build(f, NULL, &cd) == VDI_OK && cd && cd->count == c1->count &&
+                      memcmp(cd->qseg, c1->qseg, sizeof *cd->qseg * (size_t)cd->count) == 0,
+                  "the defaults are not gamma 0.05");
+            vdi_image_destroy(cd);
+        }
         check_mean("uniform gamma 0", f, c0, 0.01);
         check_mean("uniform gamma 0.05", f, c1, 0.01);
         vdi_image_destroy(c0);
@@ -473,7 +483,7 @@ static void test_args(void)
     CHECK(vdi_image_create(&cam, NULL, &img) == VDI_OK, "create");
     CHECK(vdi_level_build(NULL, NULL, &c) == VDI_ERR_ARG, "NULL image");
     CHECK(vdi_level_build(img, NULL, NULL) == VDI_ERR_ARG, "NULL out");
-    vdi_level_defaults(&o);
+    memset(&o, 0, sizeof o);
     o.gamma = NAN;
     CHECK(vdi_level_build(img, &o, &c) == VDI_ERR_ARG && c == NULL, "NaN gamma");
     o.gamma = 0.05;
