@@ -89,7 +89,9 @@ vdi_result vdi_level_header(const vdi_header *fine, vdi_header *coarse)
 
 /* The default l_ref: the coarse pixel's height, 2 / (proj[5] H / 2), at the
  * planar depth of the box centre (perspective; orthographic: any depth). A
- * centre at or in front of the near plane uses the near plane. */
+ * centre at or in front of the near plane uses the near plane; a
+ * projection without a finite proj[5] (a rotated one) the depth range over
+ * the coarse height. */
 static double default_lref(const vdi_header *h)
 {
     double c[4], e[4], d, k = fabs(h->proj[5]) * (double)h->height;
@@ -103,7 +105,8 @@ static double default_lref(const vdi_header *h)
         d = h->depth_near;
     if (h->projection == VDI_ORTHOGRAPHIC)
         d = 1.0;
-    return k > 0.0 && isfinite(k) ? 4.0 * d / k : 0.0;
+    return k > 0.0 && isfinite(k) ? 4.0 * d / k
+                                  : 2.0 * (h->depth_far - h->depth_near) / (double)h->height;
 }
 
 /* A supersegment of the coarse list while it is built: codes of its ends,
