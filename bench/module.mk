@@ -82,3 +82,23 @@ bench-web-peer: $(BIN)/vdi $(VTK_CAMERA) $(BENCH_WEB_DIR)/vtk_bench.js web
 # ---- make bench-web: both browser benchmarks, one after the other ----------
 .PHONY: bench-web
 bench-web: bench-web-native bench-web-peer
+
+# ---- make bench-gencost (issue 19 item 4): the generation overhead ---------
+# bench/gencost.c: the plain raycast and the encode of the same view, run
+# alternately in one process on lidc2 and the Shepp-Logan phantom at the CLI's
+# defaults; median wall and process CPU ms and the overhead of each, with the
+# load average (the table of spec/rationale.md, "Generation overhead").
+# GENCOST_FLAGS: e.g. --reps 31, --threads 1.
+GENCOST := $(BUILD)/bench/gencost
+GENCOST_FLAGS ?=
+
+$(GENCOST): $(OBJ)/bench/gencost.o $(ENCODER_LIB) $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(ENCODER_LIB) $(FORMAT_LIB) $(ENCODER_LDLIBS) $(FORMAT_LDLIBS)
+
+ALL_TARGETS += $(GENCOST)
+BENCH_STUDIES += bench-gencost
+
+.PHONY: bench-gencost
+bench-gencost: $(GENCOST)
+	$(GENCOST) $(GENCOST_FLAGS)
