@@ -272,14 +272,65 @@ static int buffer_sample(vdi_segmenter *s, double front, double back, double len
  * in closed form (one expm1 instead of one test and update each). */
 #define RUN_MIN 4
 
+/* Closes the open supersegment held in `cur` (the fast path's local copy). */
+static void close_local(vdi_segmenter *s, const ss *cur)
+{
+    s->cur = *cur;
+    s->open = 1;
+    close_open(s);
+}
+
+/* The same steps as feed_known() for sample k of the ray (depths dnear +
+ * k sc .. dnear + (k + 1) sc, step length `step`), with the open
+ * supersegment in the caller's locals (cur, *open) instead of the
+ * segmenter, so that the compiler keeps it in registers across the ray:
+ * s->cur is written only when a supersegment closes. The arithmetic is
+ * feed_known()'s, expression for expression, so the output is the same to
+ * the bit. */
+static inline void feed_local(vdi_segmenter *s, ss *cur, int *open, double gamma,
+                              double lref, double dnear, double sc, double step,
+                              int64_t k, const float *e, const double *bd)
+{
+    const float r = e[0], g = e[1], b = e[2], alpha = e[3];
+    if (*open) {
+        double a = cur->a, ga = gamma * a, ts = cur->tau * lref;
+        if (fabs(r * a - cur->cr) < ga && fabs(g * a - cur->cg) < ga &&
+            fabs(b * a - cur->cb) < ga && ts > bd[1] * cur->len && ts < bd[2] * cur->len) {
+            double w = (1.0 - a) * alpha;
+            cur->cr += w * r;
+            cur->cg += w * g;
+            cur->cb += w * b;
+            cur->a += w;
+            cur->tau += bd[0];
+            cur->back = dnear + (double)(k + 1) * sc;
+            cur->len += step;
+            return;
+        }
+        close_local(s, cur);
+    }
+    *open = 1;
+    cur->front = dnear + (double)k * sc;
+    cur->back = dnear + (double)(k + 1) * sc;
+    cur->len = step;
+    cur->cr = (double)alpha * r;
+    cur->cg = (double)alpha * g;
+    cur->cb = (double)alpha * b;
+    cur->a = alpha;
+    cur->tau = bd[0];
+}
+
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step)
 {
     size_t j = 0, m, i;
     const double gamma = s->opt.gamma;
+    double lref;
+    ss cur = s->cur;
+    int open = s->open;
     if (s->lref == 0.0)
         s->lref = step;
+    lref = s->lref;
     while (j < n) {
         const int li = hits[j].li;
         const int64_t k = hits[j].k;
@@ -288,16 +339,19 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
         /* A run of touching samples from one table entry: identical. */
         for (m = 1; j + m < n && hits[j + m].li == li && hits[j + m].k == k + (int64_t)m; m++)
             ;
-        if (j > 0 && k != hits[j - 1].k + 1)
-            close_open(s);   /* empty space between the two */
+        if (j > 0 && k != hits[j - 1].k + 1 && open) {
+            close_local(s, &cur);   /* empty space between the two */
+            open = 0;
+        }
         if (s->buffered)
             for (i = 0; i < m; i++)
                 if (!buffer_sample(s, dnear + (double)(k + (int64_t)i) * sc,
                                    dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1],
                                    e[2], e[3]))
-                    return;
-        feed_known(s, gamma, dnear + (double)k * sc, dnear + (double)(k + 1) * sc, step, e[0],
-                   e[1], e[2], e[3], bd[0], bd[1], bd[2]);
+                    break;
+        if (s->err != VDI_ENC_OK)
+            break;
+        feed_local(s, &cur, &open, gamma, lref, dnear, sc, step, k, e, bd);
         if (m - 1 >= RUN_MIN && gamma > 0.0) {
             /* The first sample of the run is now in the open supersegment,
              * so the rest all join it (Eq. 5): adding a sample moves the
@@ -305,23 +359,22 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
              * sample's own, so its distance only shrinks, and a supersegment
              * of that sample alone is at distance 0 < gamma. Composite the
              * m - 1 samples at once: 1 - (1 - alpha)^(m-1) = -expm1(-(m-1) tau). */
-            ss *c = &s->cur;
-            double q = (double)(m - 1), w = (1.0 - c->a) * -expm1(-q * bd[0]);
-            c->cr += w * e[0];
-            c->cg += w * e[1];
-            c->cb += w * e[2];
-            c->a += w;
-            c->tau += q * bd[0];
-            c->len += q * step;
-            c->back = dnear + (double)(k + (int64_t)m) * sc;
+            double q = (double)(m - 1), w = (1.0 - cur.a) * -expm1(-q * bd[0]);
+            cur.cr += w * e[0];
+            cur.cg += w * e[1];
+            cur.cb += w * e[2];
+            cur.a += w;
+            cur.tau += q * bd[0];
+            cur.len += q * step;
+            cur.back = dnear + (double)(k + (int64_t)m) * sc;
         } else {
             for (i = 1; i < m; i++)
-                feed_known(s, gamma, dnear + (double)(k + (int64_t)i) * sc,
-                           dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1], e[2],
-                           e[3], bd[0], bd[1], bd[2]);
+                feed_local(s, &cur, &open, gamma, lref, dnear, sc, step, k + (int64_t)i, e, bd);
         }
         j += m;
     }
+    s->cur = cur;
+    s->open = open;
 }
 
 vdi_enc_result vdi_segmenter_push(vdi_segmenter *s, double front, double back,
