@@ -39,6 +39,34 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step);
 
+/* The rays fed to a segmenter, kept for replay (record.c): the global
+ * budget's bisection raycasts its subset once and re-segments it at every
+ * gamma from here. */
+typedef struct vdi__rec_ray {
+    size_t first, n;                /* its hits in the recording */
+    double dnear, sc, step;         /* vdi__segmenter_feed_hits' arguments */
+} vdi__rec_ray;
+typedef struct vdi__recording {
+    vdi__hit *hits;
+    size_t nh, hcap;
+    vdi__rec_ray *rays;
+    size_t nr, rcap;
+    int failed;                     /* out of memory while recording */
+} vdi__recording;
+/* While rec is set (NULL: no longer), every vdi__segmenter_feed_hits call
+ * is also appended to it; an allocation failure sets rec->failed. */
+void vdi__segmenter_record(vdi_segmenter *s, vdi__recording *rec);
+/* Appends one ray; 0 when out of memory. */
+int vdi__record_ray(vdi__recording *r, const vdi__hit *hits, size_t n, double dnear,
+                    double sc, double step);
+/* Feeds each recorded ray to s (begin, feed_hits, end) with lut and bounds
+ * at s's gamma, adding the list lengths to *segs and the non-empty lists to
+ * *nonempty: what a raycast pass of those rays would count. */
+vdi_enc_result vdi__recording_replay(const vdi__recording *r, vdi_segmenter *s,
+                                     const float (*lut)[4], const double (*bounds)[3],
+                                     uint64_t *segs, uint64_t *nonempty);
+void vdi__recording_free(vdi__recording *r);
+
 /* Where the voxels of an uncompressed input lie, so that brick.c can read a
  * box of them without the rest (raw inputs and raw-encoded NRRD). */
 typedef struct vdi__stored {

@@ -62,6 +62,8 @@ typedef struct rc {
     int want_vdi, want_image;
     vdi_segmenter_options seg;
     uint32_t stride;        /* 1: every pixel; 4: the budget-search subset */
+    vdi__recording *recs;   /* the budget search's rays, per band (record.c) */
+    int replay;             /* 1: segment recs instead of raycasting */
     float *rgba;
     uint32_t *counts;       /* W*H list lengths */
     band_out *bands;
@@ -478,7 +480,17 @@ static void *worker(void *arg)
             break;
         b = &c->bands[bi];
         y1 = (bi + 1) * BAND < c->H ? (bi + 1) * BAND : c->H;
-        for (y = bi * BAND; y < y1 && st == VDI_ENC_OK; y++)
+        if (c->recs && sg) {
+            /* The budget's bisection (choose_gamma): the first pass records
+             * the band's rays, the later ones replay them. */
+            if (c->replay)
+                st = vdi__recording_replay(&c->recs[bi], sg, (const float (*)[4])c->lut,
+                                           (const double (*)[3])c->bounds, &b->nseg,
+                                           &b->nonempty);
+            else
+                vdi__segmenter_record(sg, &c->recs[bi]);
+        }
+        for (y = bi * BAND; y < y1 && st == VDI_ENC_OK && !c->replay; y++)
             for (x = 0; x < c->W; x++) {
                 float px[4];
                 if (c->stride > 1 && (x % c->stride != c->stride / 2 ||
@@ -504,6 +516,11 @@ static void *worker(void *arg)
                     b->nonempty += n > 0;
                 }
             }
+        if (c->recs && sg) {
+            vdi__segmenter_record(sg, NULL);
+            if (c->recs[bi].failed && st == VDI_ENC_OK)
+                st = VDI_ENC_ERR_NOMEM;
+        }
         pthread_mutex_lock(&c->lock);
         b->done = st == VDI_ENC_OK;
         if (st != VDI_ENC_OK && c->status == VDI_ENC_OK)
@@ -590,14 +607,21 @@ static double pass_mean(const rc *c)
 }
 
 /* Budget, global: the smallest gamma (to 2^-12) whose mean list length on
- * the 1/16 subset of rays is at most the budget. */
+ * the 1/16 subset of rays is at most the budget. The subset is raycast once
+ * (at gamma 0), and each bisection step re-segments its recorded samples
+ * (record.c): the same lists as raycasting it again, for a 16th of the
+ * segmenter's work of a full pass instead of 13 16ths of a whole pass. */
 static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *gamma)
 {
     double lo = 0.0, hi = 1.0 + 1e-6, m;
     vdi_enc_result r;
     int it;
+    uint32_t i, nbands = (c->H + BAND - 1) / BAND;
     float *rgba = c->rgba;
     vdi_progress_fn pf = c->progress;
+    c->recs = (vdi__recording *)calloc(nbands, sizeof *c->recs);
+    if (!c->recs)
+        return VDI_ENC_ERR_NOMEM;
     c->rgba = NULL;
     c->progress = NULL;
     c->stride = 4;
@@ -605,6 +629,7 @@ static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *ga
     r = run_pass(c, threads);
     m = pass_mean(c);
     free_pass(c);
+    c->replay = 1;
     if (r == VDI_ENC_OK && m > budget) {
         for (it = 0; it < 12 && r == VDI_ENC_OK; it++) {
             double mid = 0.5 * (lo + hi);
@@ -621,6 +646,11 @@ static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *ga
     } else {
         *gamma = 0.0;
     }
+    for (i = 0; i < nbands; i++)
+        vdi__recording_free(&c->recs[i]);
+    free(c->recs);
+    c->recs = NULL;
+    c->replay = 0;
     c->stride = 1;
     c->rgba = rgba;
     c->progress = pf;

@@ -40,6 +40,7 @@ struct vdi_segmenter {
     size_t ns, scap;
     vdi_segment *out;
     uint32_t out_cap;
+    vdi__recording *rec;    /* feed_hits calls also go here (record.c) */
     vdi_enc_result err;
 };
 
@@ -319,6 +320,11 @@ static inline void feed_local(vdi_segmenter *s, ss *cur, int *open, double gamma
     cur->tau = bd[0];
 }
 
+void vdi__segmenter_record(vdi_segmenter *s, vdi__recording *rec)
+{
+    s->rec = rec;
+}
+
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step)
@@ -328,6 +334,8 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
     double lref;
     ss cur = s->cur;
     int open = s->open;
+    if (s->rec && !s->rec->failed && !vdi__record_ray(s->rec, hits, n, dnear, sc, step))
+        s->rec->failed = 1;
     if (s->lref == 0.0)
         s->lref = step;
     lref = s->lref;

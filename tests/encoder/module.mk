@@ -1,7 +1,7 @@
 # tests/encoder/ — the encoder's tests: segmenter on synthetic rays, the
 # raycaster (divisibility, threads, skipping, caps, budgets), the readers,
 # and `vdi encode` / `vdi raycast` end to end.
-ENCODER_TESTS := test_segmenter test_raycast test_readers test_work_limits
+ENCODER_TESTS := test_segmenter test_raycast test_readers test_work_limits test_record
 
 $(foreach t,$(ENCODER_TESTS),$(eval $(TBIN)/$(t): $(OBJ)/tests/encoder/$(t).o \
     $(ENCODER_LIB) $(FORMAT_LIB)))
