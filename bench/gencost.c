@@ -9,18 +9,21 @@
  * load. "fresh": each run in a child process of its own, whose heap has
  * never held the buffers of a raycast, as each `vdi` command is (the fresh
  * rows run before any warm run in this process); "warm": the runs one after
- * the other in this process, reusing freed memory. Each run is timed by the wall clock and by the process CPU clock
- * (every thread: the work done, which other load on a shared machine
- * disturbs far less). The table gives medians and the overhead
- * encode / raycast - 1 of each, with the load average before and after.
+ * the other in this process, reusing freed memory. Each run is timed by the
+ * wall clock and by the process CPU clock (every thread: the work done,
+ * which other load on a shared machine disturbs far less). The table gives
+ * medians and the overhead encode / raycast - 1 of each, with the load
+ * average before and after.
  *
  * Usage: gencost [--reps N] [--size N] [--threads N] [--only raycast|encode]
- *                [--scene lidc2|shepp-logan] [--data DIR]
+ *                [--scene lidc2|shepp-logan] [--budget B] [--data DIR]
  *   --reps N    pairs of runs per scene (default 15)
  *   --size N    N x N images (default 512)
  *   --threads N worker threads (default 0: all online cores)
  *   --only M    run only one of the two, N times (for `perf record`)
  *   --scene S   only that scene
+ *   --budget B  encode with a global budget of B supersegments per list
+ *               (`vdi encode --budget B`) instead of gamma 0.05
  *   --data DIR  folder of lidc2.nrrd (default ../shared/data, relative to
  *               the repository root); absent, lidc2 is skipped with a line
  * The markdown table goes to stdout. Exit 0, or 1 on a usage or library
@@ -84,6 +87,7 @@ typedef struct plan {
     int reps, size, threads;
     int only;   /* 0 both, 1 raycast, 2 encode */
     int fresh;  /* each run in a child process of its own */
+    double budget;  /* > 0: the encode with a global budget (--budget) */
 } plan;
 
 /* One run: the encode's call when want_vdi, else the plain raycast's. */
@@ -101,6 +105,7 @@ static int run_here(const vdi_volume *vol, const vdi_tf *tf, const vdi_header *c
     ro.want_vdi = want_vdi;
     ro.no_image = want_vdi;
     ro.seg.gamma = 0.05;   /* `vdi encode`'s default */
+    ro.budget = want_vdi ? p->budget : 0.0;
     t0 = wall_ms();
     c0 = proc_ms();
     er = vdi_raycast(vol, tf, cam, &ro, &out, &ee);
@@ -164,7 +169,7 @@ static int scene(const char *name, const char *input, const char *tfname, const 
     double rw[MAX_REPS], rc[MAX_REPS], ew[MAX_REPS], ec[MAX_REPS];
     double mrw = 0, mrc = 0, mew = 0, mec = 0;
     uint64_t nseg = 0, n0;
-    char la0[64], la1[64];
+    char la0[64], la1[64], enc[32];
     int r, ret = -1;
     if (vdi_volume_load(input, NULL, &vol, &ee) != VDI_ENC_OK ||
         vdi_tf_resolve(tfname, &tf, &ee) != VDI_ENC_OK) {
@@ -206,8 +211,14 @@ static int scene(const char *name, const char *input, const char *tfname, const 
         mew = median(ew, p->reps);
         mec = median(ec, p->reps);
     }
-    printf("| %s | %s | %dx%d | %d | %llu | %.1f | %.1f | %.1f | %.1f | %+.1f %% | %+.1f %% | %s | %s |\n",
-           name, p->fresh ? "fresh" : "warm", p->size, p->size, p->reps, (unsigned long long)nseg, mrw, mew, mrc, mec,
+    if (p->budget > 0.0)
+        snprintf(enc, sizeof enc, "budget %g", p->budget);
+    else
+        snprintf(enc, sizeof enc, "gamma 0.05");
+    printf("| %s | %s | %s | %dx%d | %d | %llu | %.1f | %.1f | %.1f | %.1f | %+.1f %% | "
+           "%+.1f %% | %s | %s |\n",
+           name, enc, p->fresh ? "fresh" : "warm", p->size, p->size, p->reps,
+           (unsigned long long)nseg, mrw, mew, mrc, mec,
            p->only ? 0.0 : 100.0 * (mew / mrw - 1.0), p->only ? 0.0 : 100.0 * (mec / mrc - 1.0),
            la0, la1);
     fflush(stdout);
@@ -219,7 +230,7 @@ done:
 
 int main(int argc, char **argv)
 {
-    plan p = { 15, 512, 0, 0, 0 };
+    plan p = { 15, 512, 0, 0, 0, 0.0 };
     const char *data = "../shared/data", *only_scene = NULL;
     char path[4096];
     FILE *f;
@@ -234,27 +245,32 @@ int main(int argc, char **argv)
             p.threads = atoi(v);
         } else if (strcmp(a, "--data") == 0 && v) {
             data = v;
+        } else if (strcmp(a, "--budget") == 0 && v) {
+            p.budget = atof(v);
         } else if (strcmp(a, "--scene") == 0 && v) {
             only_scene = v;
         } else if (strcmp(a, "--only") == 0 && v) {
             p.only = strcmp(v, "raycast") == 0 ? 1 : strcmp(v, "encode") == 0 ? 2 : -1;
         } else {
             fprintf(stderr, "usage: gencost [--reps N] [--size N] [--threads N] "
-                            "[--only raycast|encode] [--scene lidc2|shepp-logan] [--data DIR]\n");
+                            "[--only raycast|encode] [--scene lidc2|shepp-logan] "
+                            "[--budget B] [--data DIR]\n");
             return 1;
         }
         i++;
     }
     if (p.reps < 1 || p.reps > MAX_REPS - 1 || p.size < 1 || p.size > 8192 || p.threads < 0 ||
-        p.threads > 256 || p.only < 0) {
+        p.threads > 256 || p.only < 0 || !(p.budget >= 0.0 && p.budget <= 65535.0)) {
         fprintf(stderr, "gencost: --reps 1..%d, --size 1..8192, --threads 0..256, "
-                        "--only raycast or encode\n", MAX_REPS - 1);
+                        "--only raycast or encode, --budget 0..65535\n", MAX_REPS - 1);
         return 1;
     }
-    printf("| scene | process | size | pairs | supersegments | raycast wall ms | encode wall ms | "
+    printf("| scene | encode | process | size | pairs | supersegments | raycast wall ms | "
+           "encode wall ms | "
            "raycast CPU ms | encode CPU ms | overhead wall | overhead CPU | load before | "
            "load after |\n");
-    printf("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- | --- |\n");
+    printf("| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- "
+           "| --- |\n");
     snprintf(path, sizeof path, "%s/lidc2.nrrd", data);
     if (only_scene && strcmp(only_scene, "lidc2") != 0) {
         /* not asked for */
