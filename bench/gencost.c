@@ -12,8 +12,10 @@
  * the other in this process, reusing freed memory. Each run is timed by the
  * wall clock and by the process CPU clock (every thread: the work done,
  * which other load on a shared machine disturbs far less). The table gives
- * medians and the overhead encode / raycast - 1 of each, with the load
- * average before and after.
+ * the medians of the times and, for the overhead, the median (and the
+ * quartiles) of encode / raycast - 1 over the pairs of runs taken one after
+ * the other (a pair shares the machine's load, which drifts over a run),
+ * with the load average before and after.
  *
  * Usage: gencost [--reps N] [--size N] [--threads N] [--only raycast|encode]
  *                [--scene lidc2|shepp-logan] [--budget B] [--data DIR]
@@ -81,6 +83,17 @@ static void loadavg(char *buf, size_t n)
     }
     if (!buf[0])
         snprintf(buf, n, "n/a");
+}
+
+/* The overhead of the pairs (encode / raycast - 1 of the two runs taken one
+ * after the other, which share the machine's load): median and quartiles. */
+static void print_overhead(double *ratio, int n)
+{
+    double med;
+    qsort(ratio, (size_t)n, sizeof *ratio, cmp_double);
+    med = n % 2 ? ratio[n / 2] : 0.5 * (ratio[n / 2 - 1] + ratio[n / 2]);
+    printf("%+.1f %% (%+.1f..%+.1f) | ", 100.0 * (med - 1.0), 100.0 * (ratio[n / 4] - 1.0),
+           100.0 * (ratio[(3 * n) / 4] - 1.0));
 }
 
 typedef struct plan {
@@ -166,7 +179,7 @@ static int scene(const char *name, const char *input, const char *tfname, const 
     vdi_header cam;
     vdi_orbit orb;
     double bmin[3], bmax[3];
-    double rw[MAX_REPS], rc[MAX_REPS], ew[MAX_REPS], ec[MAX_REPS];
+    double rw[MAX_REPS], rc[MAX_REPS], ew[MAX_REPS], ec[MAX_REPS], ow[MAX_REPS], oc[MAX_REPS];
     double mrw = 0, mrc = 0, mew = 0, mec = 0;
     uint64_t nseg = 0, n0;
     char la0[64], la1[64], enc[32];
@@ -203,6 +216,11 @@ static int scene(const char *name, const char *input, const char *tfname, const 
         }
     }
     loadavg(la1, sizeof la1);
+    if (p->only == 0)
+        for (r = 0; r < p->reps; r++) {
+            ow[r] = ew[r] / rw[r];
+            oc[r] = ec[r] / rc[r];
+        }
     if (p->only != 2) {
         mrw = median(rw, p->reps);
         mrc = median(rc, p->reps);
@@ -215,12 +233,16 @@ static int scene(const char *name, const char *input, const char *tfname, const 
         snprintf(enc, sizeof enc, "budget %g", p->budget);
     else
         snprintf(enc, sizeof enc, "gamma 0.05");
-    printf("| %s | %s | %s | %dx%d | %d | %llu | %.1f | %.1f | %.1f | %.1f | %+.1f %% | "
-           "%+.1f %% | %s | %s |\n",
+    printf("| %s | %s | %s | %dx%d | %d | %llu | %.1f | %.1f | %.1f | %.1f | ",
            name, enc, p->fresh ? "fresh" : "warm", p->size, p->size, p->reps,
-           (unsigned long long)nseg, mrw, mew, mrc, mec,
-           p->only ? 0.0 : 100.0 * (mew / mrw - 1.0), p->only ? 0.0 : 100.0 * (mec / mrc - 1.0),
-           la0, la1);
+           (unsigned long long)nseg, mrw, mew, mrc, mec);
+    if (p->only == 0) {
+        print_overhead(ow, p->reps);
+        print_overhead(oc, p->reps);
+    } else {
+        printf("| | ");
+    }
+    printf("%s | %s |\n", la0, la1);
     fflush(stdout);
     ret = 0;
 done:
@@ -267,7 +289,8 @@ int main(int argc, char **argv)
     }
     printf("| scene | encode | process | size | pairs | supersegments | raycast wall ms | "
            "encode wall ms | "
-           "raycast CPU ms | encode CPU ms | overhead wall | overhead CPU | load before | "
+           "raycast CPU ms | encode CPU ms | overhead wall (quartiles) | "
+           "overhead CPU (quartiles) | load before | "
            "load after |\n");
     printf("| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- "
            "| --- |\n");
