@@ -39,6 +39,13 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               const float (*lut)[4], const double (*bounds)[3],
                               double dnear, double sc, double step);
 
+/* vdi_segmenter_end in two steps, for the raycaster to write each list
+ * straight into its band's buffer: finish closes the list and applies the
+ * cap (*count: its length, 0 on error); emit writes those *count
+ * supersegments to dst. */
+vdi_enc_result vdi__segmenter_finish(vdi_segmenter *s, uint32_t *count);
+void vdi__segmenter_emit(const vdi_segmenter *s, vdi_segment *dst);
+
 /* The rays fed to a segmenter, kept for replay (record.c): the global
  * budget's bisection raycasts its subset once and re-segments it at every
  * gamma from here. */
@@ -66,6 +73,10 @@ vdi_enc_result vdi__recording_replay(const vdi__recording *r, vdi_segmenter *s,
                                      const float (*lut)[4], const double (*bounds)[3],
                                      uint64_t *segs, uint64_t *nonempty);
 void vdi__recording_free(vdi__recording *r);
+
+/* realloc of the raycaster's output array from `used` bytes to `size`
+ * (memory.c: huge pages where there are); NULL leaves p as it was. */
+void *vdi__out_grow(void *p, size_t used, size_t size);
 
 /* Where the voxels of an uncompressed input lie, so that brick.c can read a
  * box of them without the rest (raw inputs and raw-encoded NRRD). */

@@ -389,7 +389,8 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     return 1;
 }
 
-static int band_push(band_out *b, const vdi_segment *s, uint32_t n)
+/* Room for n more supersegments at the end of the band's buffer. */
+static int band_reserve(band_out *b, uint32_t n)
 {
     if (b->nseg + n > b->cap) {
         size_t ncap = b->cap ? 2 * b->cap : 4096;
@@ -404,8 +405,6 @@ static int band_push(band_out *b, const vdi_segment *s, uint32_t n)
         b->buf = nb;
         b->cap = ncap;
     }
-    memcpy(b->buf + b->nseg, s, (size_t)n * sizeof *s);
-    b->nseg += n;
     return 1;
 }
 
@@ -422,7 +421,8 @@ static void place_bands(rc *c)
                 while (ncap < c->nout + p->nseg)
                     ncap *= 2;
                 no = ncap <= SIZE_MAX / sizeof *no
-                         ? (vdi_segment *)realloc(c->out, (size_t)ncap * sizeof *no)
+                         ? (vdi_segment *)vdi__out_grow(c->out, (size_t)c->nout * sizeof *no,
+                                                        (size_t)ncap * sizeof *no)
                          : NULL;
                 if (!no) {
                     c->status = VDI_ENC_ERR_NOMEM;
@@ -503,14 +503,17 @@ static void *worker(void *arg)
                 if (c->rgba)
                     memcpy(c->rgba + ((size_t)y * c->W + x) * 4, px, sizeof px);
                 if (sg) {
-                    const vdi_segment *segs;
                     uint32_t n;
-                    st = vdi_segmenter_end(sg, &segs, &n);
+                    st = vdi__segmenter_finish(sg, &n);
                     if (st != VDI_ENC_OK)
                         break;
-                    if (n && !band_push(b, segs, n)) {
-                        st = VDI_ENC_ERR_NOMEM;
-                        break;
+                    if (n) {
+                        if (!band_reserve(b, n)) {
+                            st = VDI_ENC_ERR_NOMEM;
+                            break;
+                        }
+                        vdi__segmenter_emit(sg, b->buf + b->nseg);
+                        b->nseg += n;
                     }
                     c->counts[(size_t)y * c->W + x] = n;
                     b->nonempty += n > 0;

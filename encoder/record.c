@@ -74,13 +74,12 @@ vdi_enc_result vdi__recording_replay(const vdi__recording *r, vdi_segmenter *s,
     size_t i;
     for (i = 0; i < r->nr; i++) {
         const vdi__rec_ray *ray = &r->rays[i];
-        const vdi_segment *out;
         uint32_t n;
         vdi_enc_result st;
         vdi_segmenter_begin(s);
         vdi__segmenter_feed_hits(s, r->hits + ray->first, ray->n, lut, bounds, ray->dnear,
                                  ray->sc, ray->step);
-        st = vdi_segmenter_end(s, &out, &n);
+        st = vdi__segmenter_finish(s, &n);
         if (st != VDI_ENC_OK)
             return st;
         *segs += n;

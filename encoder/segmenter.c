@@ -492,10 +492,9 @@ static void bisect_gamma(vdi_segmenter *s, double lo, uint32_t k)
     resegment(s, hi);
 }
 
-vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
-                                 uint32_t *count)
+vdi_enc_result vdi__segmenter_finish(vdi_segmenter *s, uint32_t *count)
 {
-    uint32_t i, k = s->opt.max_per_list;
+    uint32_t k = s->opt.max_per_list;
     close_open(s);
     if (s->err == VDI_ENC_OK) {
         if (s->opt.per_ray_budget > 0) {
@@ -514,24 +513,16 @@ vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
                 cap_merge(s, k);
         }
     }
-    if (s->err != VDI_ENC_OK) {
-        *segs = NULL;
-        *count = 0;
-        return s->err;
-    }
-    if (s->n > s->out_cap) {
-        vdi_segment *no = (vdi_segment *)realloc(s->out, (size_t)s->n * sizeof *no);
-        if (!no) {
-            *segs = NULL;
-            *count = 0;
-            return VDI_ENC_ERR_NOMEM;
-        }
-        s->out = no;
-        s->out_cap = s->n;
-    }
+    *count = s->err == VDI_ENC_OK ? s->n : 0;
+    return s->err;
+}
+
+void vdi__segmenter_emit(const vdi_segmenter *s, vdi_segment *dst)
+{
+    uint32_t i;
     for (i = 0; i < s->n; i++) {
         const ss *p = &s->list[i];
-        vdi_segment *o = &s->out[i];
+        vdi_segment *o = &dst[i];
         double inv = p->a > 0.0 ? 1.0 / p->a : 0.0;
         /* Alg. 1 line 9: stored colour is non-premultiplied; the clamps
          * only catch rounding of the division. */
@@ -542,7 +533,26 @@ vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
         o->b = (float)(p->cb * inv < 1.0 ? p->cb * inv : 1.0);
         o->a = (float)(p->a < 1.0 ? p->a : 1.0);
     }
+}
+
+vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
+                                 uint32_t *count)
+{
+    uint32_t n;
+    vdi_enc_result r = vdi__segmenter_finish(s, &n);
+    *segs = NULL;
+    *count = 0;
+    if (r != VDI_ENC_OK)
+        return r;
+    if (n > s->out_cap) {
+        vdi_segment *no = (vdi_segment *)realloc(s->out, (size_t)n * sizeof *no);
+        if (!no)
+            return VDI_ENC_ERR_NOMEM;
+        s->out = no;
+        s->out_cap = n;
+    }
+    vdi__segmenter_emit(s, s->out);
     *segs = s->out;
-    *count = s->n;
+    *count = n;
     return VDI_ENC_OK;
 }
