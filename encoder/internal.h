@@ -74,10 +74,6 @@ vdi_enc_result vdi__recording_replay(const vdi__recording *r, vdi_segmenter *s,
                                      uint64_t *segs, uint64_t *nonempty);
 void vdi__recording_free(vdi__recording *r);
 
-/* realloc of the raycaster's output array from `used` bytes to `size`
- * (memory.c: huge pages where there are); NULL leaves p as it was. */
-void *vdi__out_grow(void *p, size_t used, size_t size);
-
 /* Where the voxels of an uncompressed input lie, so that brick.c can read a
  * box of them without the rest (raw inputs and raw-encoded NRRD). */
 typedef struct vdi__stored {

@@ -9,8 +9,5 @@ $(ENCODER_LIB): $(ENCODER_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && $(AR) rcs $@ $^
 
-# madvise(MADV_HUGEPAGE) is a Linux extension: only memory.c asks for it.
-$(OBJ)/encoder/memory.o: CPPFLAGS += -D_DEFAULT_SOURCE
-
 ALL_TARGETS += $(ENCODER_LIB)
 INSTALL_LIBS += encoder

@@ -421,8 +421,7 @@ static void place_bands(rc *c)
                 while (ncap < c->nout + p->nseg)
                     ncap *= 2;
                 no = ncap <= SIZE_MAX / sizeof *no
-                         ? (vdi_segment *)vdi__out_grow(c->out, (size_t)c->nout * sizeof *no,
-                                                        (size_t)ncap * sizeof *no)
+                         ? (vdi_segment *)realloc(c->out, (size_t)ncap * sizeof *no)
                          : NULL;
                 if (!no) {
                     c->status = VDI_ENC_ERR_NOMEM;
