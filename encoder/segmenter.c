@@ -189,14 +189,26 @@ static void close_open(vdi_segmenter *s)
     s->list[s->n++] = s->cur;
 }
 
-/* Alg. 1 for one non-empty sample (alpha in (0, 1]) whose optical depth
- * and Eq. 5 bounds are known. */
-static inline void feed_known(vdi_segmenter *s, double gamma, double front, double back,
-                              double len, float r, float g, float b, float alpha,
-                              double tau, double lo, double hi)
+/* Closes the open supersegment *c, which is s->cur or the raycaster's
+ * path's local copy of it (feed_hits). */
+static void close_cur(vdi_segmenter *s, const ss *c)
 {
-    ss *c = &s->cur;
-    if (s->open) {
+    if (c != &s->cur)
+        s->cur = *c;
+    s->open = 1;
+    close_open(s);
+}
+
+/* Alg. 1 for one non-empty sample (alpha in (0, 1]) whose optical depth
+ * and Eq. 5 bounds are known. The open supersegment is *c, open or not as
+ * *open says: s->cur and s->open, or feed_hits' locals, which the compiler
+ * then keeps in registers across the ray (s->cur is written only when a
+ * supersegment closes). */
+static inline void feed_known(vdi_segmenter *s, ss *c, int *open, double gamma, double front,
+                              double back, double len, float r, float g, float b,
+                              float alpha, double tau, double lo, double hi)
+{
+    if (*open) {
         /* Eq. 5, strict so that gamma = 0 never merges. The colour test
          * |c - C_S / A_S| < gamma is written |c A_S - C_S| < gamma A_S, and
          * the opacity test lo < tau_S lref / L_S < hi as
@@ -214,9 +226,9 @@ static inline void feed_known(vdi_segmenter *s, double gamma, double front, doub
             c->len += len;
             return;
         }
-        close_open(s);
+        close_cur(s, c);
     }
-    s->open = 1;
+    *open = 1;
     c->front = front;
     c->back = back;
     c->len = len;
@@ -241,7 +253,7 @@ static void feed(vdi_segmenter *s, double gamma, double front, double back,
     if (s->lref == 0.0)
         s->lref = len;
     sample_bounds(s, gamma, len, alpha, &tau, &lo, &hi);
-    feed_known(s, gamma, front, back, len, r, g, b, alpha, tau, lo, hi);
+    feed_known(s, &s->cur, &s->open, gamma, front, back, len, r, g, b, alpha, tau, lo, hi);
 }
 
 static int buffer_sample(vdi_segmenter *s, double front, double back, double length,
@@ -273,53 +285,6 @@ static int buffer_sample(vdi_segmenter *s, double front, double back, double len
  * in closed form (one expm1 instead of one test and update each). */
 #define RUN_MIN 4
 
-/* Closes the open supersegment held in `cur` (the fast path's local copy). */
-static void close_local(vdi_segmenter *s, const ss *cur)
-{
-    s->cur = *cur;
-    s->open = 1;
-    close_open(s);
-}
-
-/* The same steps as feed_known() for sample k of the ray (depths dnear +
- * k sc .. dnear + (k + 1) sc, step length `step`), with the open
- * supersegment in the caller's locals (cur, *open) instead of the
- * segmenter, so that the compiler keeps it in registers across the ray:
- * s->cur is written only when a supersegment closes. The arithmetic is
- * feed_known()'s, expression for expression, so the output is the same to
- * the bit. */
-static inline void feed_local(vdi_segmenter *s, ss *cur, int *open, double gamma,
-                              double lref, double dnear, double sc, double step,
-                              int64_t k, const float *e, const double *bd)
-{
-    const float r = e[0], g = e[1], b = e[2], alpha = e[3];
-    if (*open) {
-        double a = cur->a, ga = gamma * a, ts = cur->tau * lref;
-        if (fabs(r * a - cur->cr) < ga && fabs(g * a - cur->cg) < ga &&
-            fabs(b * a - cur->cb) < ga && ts > bd[1] * cur->len && ts < bd[2] * cur->len) {
-            double w = (1.0 - a) * alpha;
-            cur->cr += w * r;
-            cur->cg += w * g;
-            cur->cb += w * b;
-            cur->a += w;
-            cur->tau += bd[0];
-            cur->back = dnear + (double)(k + 1) * sc;
-            cur->len += step;
-            return;
-        }
-        close_local(s, cur);
-    }
-    *open = 1;
-    cur->front = dnear + (double)k * sc;
-    cur->back = dnear + (double)(k + 1) * sc;
-    cur->len = step;
-    cur->cr = (double)alpha * r;
-    cur->cg = (double)alpha * g;
-    cur->cb = (double)alpha * b;
-    cur->a = alpha;
-    cur->tau = bd[0];
-}
-
 void vdi__segmenter_record(vdi_segmenter *s, vdi__recording *rec)
 {
     s->rec = rec;
@@ -331,14 +296,12 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
 {
     size_t j = 0, m, i;
     const double gamma = s->opt.gamma;
-    double lref;
     ss cur = s->cur;
     int open = s->open;
     if (s->rec && !s->rec->failed && !vdi__record_ray(s->rec, hits, n, dnear, sc, step))
         s->rec->failed = 1;
     if (s->lref == 0.0)
         s->lref = step;
-    lref = s->lref;
     while (j < n) {
         const int li = hits[j].li;
         const int64_t k = hits[j].k;
@@ -348,7 +311,7 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
         for (m = 1; j + m < n && hits[j + m].li == li && hits[j + m].k == k + (int64_t)m; m++)
             ;
         if (j > 0 && k != hits[j - 1].k + 1 && open) {
-            close_local(s, &cur);   /* empty space between the two */
+            close_cur(s, &cur);   /* empty space between the two */
             open = 0;
         }
         if (s->buffered)
@@ -359,7 +322,8 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                     break;
         if (s->err != VDI_ENC_OK)
             break;
-        feed_local(s, &cur, &open, gamma, lref, dnear, sc, step, k, e, bd);
+        feed_known(s, &cur, &open, gamma, dnear + (double)k * sc, dnear + (double)(k + 1) * sc,
+                   step, e[0], e[1], e[2], e[3], bd[0], bd[1], bd[2]);
         if (m - 1 >= RUN_MIN && gamma > 0.0) {
             /* The first sample of the run is now in the open supersegment,
              * so the rest all join it (Eq. 5): adding a sample moves the
@@ -377,7 +341,9 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
             cur.back = dnear + (double)(k + (int64_t)m) * sc;
         } else {
             for (i = 1; i < m; i++)
-                feed_local(s, &cur, &open, gamma, lref, dnear, sc, step, k + (int64_t)i, e, bd);
+                feed_known(s, &cur, &open, gamma, dnear + (double)(k + (int64_t)i) * sc,
+                           dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1], e[2],
+                           e[3], bd[0], bd[1], bd[2]);
         }
         j += m;
     }
