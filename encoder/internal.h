@@ -66,7 +66,7 @@ void vdi__segmenter_record(vdi_segmenter *s, vdi__recording *rec);
 /* Appends one ray; 0 when out of memory. */
 int vdi__record_ray(vdi__recording *r, const vdi__hit *hits, size_t n, double dnear,
                     double sc, double step);
-/* Feeds each recorded ray to s (begin, feed_hits, end) with lut and bounds
+/* Feeds each recorded ray to s (begin, feed_hits, finish) with lut and bounds
  * at s's gamma, adding the list lengths to *segs and the non-empty lists to
  * *nonempty: what a raycast pass of those rays would count. */
 vdi_enc_result vdi__recording_replay(const vdi__recording *r, vdi_segmenter *s,

@@ -31,7 +31,9 @@ int vdi__record_ray(vdi__recording *r, const vdi__hit *hits, size_t n, double dn
                     double sc, double step)
 {
     vdi__rec_ray *ray;
-    if (r->nh + n > r->hcap || r->nh + n < n) {
+    if (r->nh + n < n)
+        return 0;
+    if (r->nh + n > r->hcap) {
         size_t ncap = r->hcap ? r->hcap : 1024;
         vdi__hit *nh;
         while (ncap < r->nh + n) {
