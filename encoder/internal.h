@@ -55,6 +55,40 @@ void vdi__shade(const vdi__shader *sh, const double p[3], const double dir[3],
 /* The value of the meta key `shade`; 0 if it does not fit. */
 int vdi__shade_meta(const vdi_shade_options *o, char *buf, size_t cap);
 
+/* vdi_segmenter_end in two steps, for the raycaster to write each list
+ * straight into its band's buffer: finish closes the list and applies the
+ * cap (*count: its length, 0 on error); emit writes those *count
+ * supersegments to dst. */
+vdi_enc_result vdi__segmenter_finish(vdi_segmenter *s, uint32_t *count);
+void vdi__segmenter_emit(const vdi_segmenter *s, vdi_segment *dst);
+
+/* The rays fed to a segmenter, kept for replay (record.c): the global
+ * budget's bisection raycasts its subset once and re-segments it at every
+ * gamma from here. */
+typedef struct vdi__rec_ray {
+    size_t first, n;                /* its hits in the recording */
+    double dnear, sc, step;         /* vdi__segmenter_feed_hits' arguments */
+} vdi__rec_ray;
+typedef struct vdi__recording {
+    vdi__hit *hits;
+    size_t nh, hcap;
+    vdi__rec_ray *rays;
+    size_t nr, rcap;
+    int failed;                     /* out of memory while recording */
+} vdi__recording;
+/* While rec is set (NULL: no longer), every vdi__segmenter_feed_hits call
+ * is also appended to it; an allocation failure sets rec->failed. */
+void vdi__segmenter_record(vdi_segmenter *s, vdi__recording *rec);
+/* Appends one ray; 0 when out of memory. */
+int vdi__record_ray(vdi__recording *r, const vdi__hit *hits, size_t n, double dnear,
+                    double sc, double step);
+/* Feeds each recorded ray to s (begin, feed_hits, finish) at s's gamma,
+ * adding the list lengths to *segs and the non-empty lists to *nonempty:
+ * what a raycast pass of those rays would count. */
+vdi_enc_result vdi__recording_replay(const vdi__recording *r, vdi_segmenter *s,
+                                     uint64_t *segs, uint64_t *nonempty);
+void vdi__recording_free(vdi__recording *r);
+
 /* Where the voxels of an uncompressed input lie, so that brick.c can read a
  * box of them without the rest (raw inputs and raw-encoded NRRD). */
 typedef struct vdi__stored {

@@ -66,6 +66,8 @@ typedef struct rc {
     int want_vdi, want_image;
     vdi_segmenter_options seg;
     uint32_t stride;        /* 1: every pixel; 4: the budget-search subset */
+    vdi__recording *recs;   /* the budget search's rays, per band (record.c) */
+    int replay;             /* 1: segment recs instead of raycasting */
     float *rgba;
     uint32_t *counts;       /* W*H list lengths */
     band_out *bands;
@@ -470,7 +472,8 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     return 1;
 }
 
-static int band_push(band_out *b, const vdi_segment *s, uint32_t n)
+/* Room for n more supersegments at the end of the band's buffer. */
+static int band_reserve(band_out *b, uint32_t n)
 {
     if (b->nseg + n > b->cap) {
         size_t ncap = b->cap ? 2 * b->cap : 4096;
@@ -485,8 +488,6 @@ static int band_push(band_out *b, const vdi_segment *s, uint32_t n)
         b->buf = nb;
         b->cap = ncap;
     }
-    memcpy(b->buf + b->nseg, s, (size_t)n * sizeof *s);
-    b->nseg += n;
     return 1;
 }
 
@@ -561,7 +562,15 @@ static void *worker(void *arg)
             break;
         b = &c->bands[bi];
         y1 = (bi + 1) * BAND < c->H ? (bi + 1) * BAND : c->H;
-        for (y = bi * BAND; y < y1 && st == VDI_ENC_OK; y++)
+        if (c->recs && sg) {
+            /* The budget's bisection (choose_gamma): the first pass records
+             * the band's rays, the later ones replay them. */
+            if (c->replay)
+                st = vdi__recording_replay(&c->recs[bi], sg, &b->nseg, &b->nonempty);
+            else
+                vdi__segmenter_record(sg, &c->recs[bi]);
+        }
+        for (y = bi * BAND; y < y1 && st == VDI_ENC_OK && !c->replay; y++)
             for (x = 0; x < c->W; x++) {
                 float px[4];
                 if (c->stride > 1 && (x % c->stride != c->stride / 2 ||
@@ -574,19 +583,27 @@ static void *worker(void *arg)
                 if (c->rgba)
                     memcpy(c->rgba + ((size_t)y * c->W + x) * 4, px, sizeof px);
                 if (sg) {
-                    const vdi_segment *segs;
                     uint32_t n;
-                    st = vdi_segmenter_end(sg, &segs, &n);
+                    st = vdi__segmenter_finish(sg, &n);
                     if (st != VDI_ENC_OK)
                         break;
-                    if (n && !band_push(b, segs, n)) {
-                        st = VDI_ENC_ERR_NOMEM;
-                        break;
+                    if (n) {
+                        if (!band_reserve(b, n)) {
+                            st = VDI_ENC_ERR_NOMEM;
+                            break;
+                        }
+                        vdi__segmenter_emit(sg, b->buf + b->nseg);
+                        b->nseg += n;
                     }
                     c->counts[(size_t)y * c->W + x] = n;
                     b->nonempty += n > 0;
                 }
             }
+        if (c->recs && sg) {
+            vdi__segmenter_record(sg, NULL);
+            if (c->recs[bi].failed && st == VDI_ENC_OK)
+                st = VDI_ENC_ERR_NOMEM;
+        }
         pthread_mutex_lock(&c->lock);
         b->done = st == VDI_ENC_OK;
         if (st != VDI_ENC_OK && c->status == VDI_ENC_OK)
@@ -667,14 +684,21 @@ static double pass_mean(const rc *c)
 }
 
 /* Budget, global: the smallest gamma (to 2^-12) whose mean list length on
- * the 1/16 subset of rays is at most the budget. */
+ * the 1/16 subset of rays is at most the budget. The subset is raycast once
+ * (at gamma 0), and each bisection step re-segments its recorded samples
+ * (record.c): the same lists as raycasting it again, for a 16th of the
+ * segmenter's work of a full pass instead of 13 16ths of a whole pass. */
 static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *gamma)
 {
     double lo = 0.0, hi = 1.0 + 1e-6, m;
     vdi_enc_result r;
     int it;
+    uint32_t i, nbands = (c->H + BAND - 1) / BAND;
     float *rgba = c->rgba;
     vdi_progress_fn pf = c->progress;
+    c->recs = (vdi__recording *)calloc(nbands, sizeof *c->recs);
+    if (!c->recs)
+        return VDI_ENC_ERR_NOMEM;
     c->rgba = NULL;
     c->progress = NULL;
     c->stride = 4;
@@ -682,6 +706,7 @@ static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *ga
     r = run_pass(c, threads);
     m = pass_mean(c);
     free_pass(c);
+    c->replay = 1;
     if (r == VDI_ENC_OK && m > budget) {
         for (it = 0; it < 12 && r == VDI_ENC_OK; it++) {
             double mid = 0.5 * (lo + hi);
@@ -698,6 +723,11 @@ static vdi_enc_result choose_gamma(rc *c, int threads, double budget, double *ga
     } else {
         *gamma = 0.0;
     }
+    for (i = 0; i < nbands; i++)
+        vdi__recording_free(&c->recs[i]);
+    free(c->recs);
+    c->recs = NULL;
+    c->replay = 0;
     c->stride = 1;
     c->rgba = rgba;
     c->progress = pf;

@@ -40,6 +40,7 @@ struct vdi_segmenter {
     size_t ns, scap;
     vdi_segment *out;
     uint32_t out_cap;
+    vdi__recording *rec;    /* feed_hits calls also go here (record.c) */
     vdi_enc_result err;
 };
 
@@ -180,14 +181,26 @@ static void close_open(vdi_segmenter *s)
     s->list[s->n++] = s->cur;
 }
 
-/* Alg. 1 for one non-empty sample (alpha in (0, 1]) whose optical depth
- * and Eq. 5 bounds are known. */
-static inline void feed_known(vdi_segmenter *s, double gamma, double front, double back,
-                              double len, float r, float g, float b, float alpha,
-                              double tau, double lo, double hi)
+/* Closes the open supersegment *c, which is s->cur or the raycaster's
+ * path's local copy of it (feed_hits). */
+static void close_cur(vdi_segmenter *s, const ss *c)
 {
-    ss *c = &s->cur;
-    if (s->open) {
+    if (c != &s->cur)
+        s->cur = *c;
+    s->open = 1;
+    close_open(s);
+}
+
+/* Alg. 1 for one non-empty sample (alpha in (0, 1]) whose optical depth
+ * and Eq. 5 bounds are known. The open supersegment is *c, open or not as
+ * *open says: s->cur and s->open, or feed_hits' locals, which the compiler
+ * then keeps in registers across the ray (s->cur is written only when a
+ * supersegment closes). */
+static inline void feed_known(vdi_segmenter *s, ss *c, int *open, double gamma, double front,
+                              double back, double len, float r, float g, float b,
+                              float alpha, double tau, double lo, double hi)
+{
+    if (*open) {
         /* Eq. 5, strict so that gamma = 0 never merges. The colour test
          * |c - C_S / A_S| < gamma is written |c A_S - C_S| < gamma A_S, and
          * the opacity test lo < tau_S lref / L_S < hi as
@@ -205,9 +218,9 @@ static inline void feed_known(vdi_segmenter *s, double gamma, double front, doub
             c->len += len;
             return;
         }
-        close_open(s);
+        close_cur(s, c);
     }
-    s->open = 1;
+    *open = 1;
     c->front = front;
     c->back = back;
     c->len = len;
@@ -232,7 +245,7 @@ static void feed(vdi_segmenter *s, double gamma, double front, double back,
     if (s->lref == 0.0)
         s->lref = len;
     sample_bounds(s, gamma, len, alpha, &tau, &lo, &hi);
-    feed_known(s, gamma, front, back, len, r, g, b, alpha, tau, lo, hi);
+    feed_known(s, &s->cur, &s->open, gamma, front, back, len, r, g, b, alpha, tau, lo, hi);
 }
 
 static int buffer_sample(vdi_segmenter *s, double front, double back, double length,
@@ -264,11 +277,20 @@ static int buffer_sample(vdi_segmenter *s, double front, double back, double len
  * in closed form (one expm1 instead of one test and update each). */
 #define RUN_MIN 4
 
+void vdi__segmenter_record(vdi_segmenter *s, vdi__recording *rec)
+{
+    s->rec = rec;
+}
+
 void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               double dnear, double sc, double step)
 {
     size_t j = 0, m, i;
     const double gamma = s->opt.gamma;
+    ss cur = s->cur;
+    int open = s->open;
+    if (s->rec && !s->rec->failed && !vdi__record_ray(s->rec, hits, n, dnear, sc, step))
+        s->rec->failed = 1;
     if (s->lref == 0.0)
         s->lref = step;
     while (j < n) {
@@ -280,17 +302,21 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                     memcmp(hits[j + m].c, e, sizeof hits[j].c) == 0;
              m++)
             ;
-        if (j > 0 && k != hits[j - 1].k + 1)
-            close_open(s);   /* empty space between the two */
+        if (j > 0 && k != hits[j - 1].k + 1 && open) {
+            close_cur(s, &cur);   /* empty space between the two */
+            open = 0;
+        }
         if (s->buffered)
             for (i = 0; i < m; i++)
                 if (!buffer_sample(s, dnear + (double)(k + (int64_t)i) * sc,
                                    dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1],
                                    e[2], e[3]))
-                    return;
+                    break;
+        if (s->err != VDI_ENC_OK)
+            break;
         sample_bounds(s, gamma, step, e[3], &tau, &lo, &hi);
-        feed_known(s, gamma, dnear + (double)k * sc, dnear + (double)(k + 1) * sc, step, e[0],
-                   e[1], e[2], e[3], tau, lo, hi);
+        feed_known(s, &cur, &open, gamma, dnear + (double)k * sc, dnear + (double)(k + 1) * sc,
+                   step, e[0], e[1], e[2], e[3], tau, lo, hi);
         if (m - 1 >= RUN_MIN && gamma > 0.0) {
             /* The first sample of the run is now in the open supersegment,
              * so the rest all join it (Eq. 5): adding a sample moves the
@@ -298,23 +324,24 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
              * sample's own, so its distance only shrinks, and a supersegment
              * of that sample alone is at distance 0 < gamma. Composite the
              * m - 1 samples at once: 1 - (1 - alpha)^(m-1) = -expm1(-(m-1) tau). */
-            ss *c = &s->cur;
-            double q = (double)(m - 1), w = (1.0 - c->a) * -expm1(-q * tau);
-            c->cr += w * e[0];
-            c->cg += w * e[1];
-            c->cb += w * e[2];
-            c->a += w;
-            c->tau += q * tau;
-            c->len += q * step;
-            c->back = dnear + (double)(k + (int64_t)m) * sc;
+            double q = (double)(m - 1), w = (1.0 - cur.a) * -expm1(-q * tau);
+            cur.cr += w * e[0];
+            cur.cg += w * e[1];
+            cur.cb += w * e[2];
+            cur.a += w;
+            cur.tau += q * tau;
+            cur.len += q * step;
+            cur.back = dnear + (double)(k + (int64_t)m) * sc;
         } else {
             for (i = 1; i < m; i++)
-                feed_known(s, gamma, dnear + (double)(k + (int64_t)i) * sc,
+                feed_known(s, &cur, &open, gamma, dnear + (double)(k + (int64_t)i) * sc,
                            dnear + (double)(k + (int64_t)i + 1) * sc, step, e[0], e[1], e[2],
                            e[3], tau, lo, hi);
         }
         j += m;
     }
+    s->cur = cur;
+    s->open = open;
 }
 
 vdi_enc_result vdi_segmenter_push(vdi_segmenter *s, double front, double back,
@@ -424,10 +451,9 @@ static void bisect_gamma(vdi_segmenter *s, double lo, uint32_t k)
     resegment(s, hi);
 }
 
-vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
-                                 uint32_t *count)
+vdi_enc_result vdi__segmenter_finish(vdi_segmenter *s, uint32_t *count)
 {
-    uint32_t i, k = s->opt.max_per_list;
+    uint32_t k = s->opt.max_per_list;
     close_open(s);
     if (s->err == VDI_ENC_OK) {
         if (s->opt.per_ray_budget > 0) {
@@ -446,24 +472,16 @@ vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
                 cap_merge(s, k);
         }
     }
-    if (s->err != VDI_ENC_OK) {
-        *segs = NULL;
-        *count = 0;
-        return s->err;
-    }
-    if (s->n > s->out_cap) {
-        vdi_segment *no = (vdi_segment *)realloc(s->out, (size_t)s->n * sizeof *no);
-        if (!no) {
-            *segs = NULL;
-            *count = 0;
-            return VDI_ENC_ERR_NOMEM;
-        }
-        s->out = no;
-        s->out_cap = s->n;
-    }
+    *count = s->err == VDI_ENC_OK ? s->n : 0;
+    return s->err;
+}
+
+void vdi__segmenter_emit(const vdi_segmenter *s, vdi_segment *dst)
+{
+    uint32_t i;
     for (i = 0; i < s->n; i++) {
         const ss *p = &s->list[i];
-        vdi_segment *o = &s->out[i];
+        vdi_segment *o = &dst[i];
         double inv = p->a > 0.0 ? 1.0 / p->a : 0.0;
         /* Alg. 1 line 9: stored colour is non-premultiplied; the clamps
          * only catch rounding of the division. */
@@ -474,7 +492,26 @@ vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
         o->b = (float)(p->cb * inv < 1.0 ? p->cb * inv : 1.0);
         o->a = (float)(p->a < 1.0 ? p->a : 1.0);
     }
+}
+
+vdi_enc_result vdi_segmenter_end(vdi_segmenter *s, const vdi_segment **segs,
+                                 uint32_t *count)
+{
+    uint32_t n;
+    vdi_enc_result r = vdi__segmenter_finish(s, &n);
+    *segs = NULL;
+    *count = 0;
+    if (r != VDI_ENC_OK)
+        return r;
+    if (n > s->out_cap) {
+        vdi_segment *no = (vdi_segment *)realloc(s->out, (size_t)n * sizeof *no);
+        if (!no)
+            return VDI_ENC_ERR_NOMEM;
+        s->out = no;
+        s->out_cap = n;
+    }
+    vdi__segmenter_emit(s, s->out);
     *segs = s->out;
-    *count = s->n;
+    *count = n;
     return VDI_ENC_OK;
 }
