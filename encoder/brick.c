@@ -90,7 +90,7 @@ static vdi_enc_result read_box(const vdi__stored *st, const uint32_t a[3],
 }
 
 vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits *lim,
-                                     const uint32_t lo[3], const uint32_t hi[3],
+                                     const uint32_t lo[3], const uint32_t hi[3], int shade,
                                      vdi_volume **out, vdi_brick *brick,
                                      vdi_enc_error *err)
 {
@@ -119,10 +119,12 @@ vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits 
                                  dim[1], dim[2]);
         }
     /* Ghost layer: voxel hi for the interpolation of the cells before it,
-     * one more each side for the skipping blocks' one-voxel apron. */
+     * one more each side for the skipping blocks' one-voxel apron; with
+     * shade, voxels up to hi + 2 for the gradient (VDI__SHADE_GHOST_HI). */
     for (i = 0; i < 3; i++) {
+        uint64_t end = (uint64_t)hi[i] + (shade ? VDI__SHADE_GHOST_HI : 1u);
         a[i] = lo[i] > 0 ? lo[i] - 1 : 0;
-        b[i] = hi[i] + 1 < dim[i] ? hi[i] + 1 : dim[i];
+        b[i] = end < dim[i] ? (uint32_t)end : dim[i];
         if (b[i] - a[i] < 2) {   /* the raycaster needs two voxels per axis */
             if (b[i] < dim[i])
                 b[i]++;

@@ -40,19 +40,32 @@ void vdi__segmenter_feed_hits(vdi_segmenter *s, const vdi__hit *hits, size_t n,
                               double dnear, double sc, double step);
 
 /* Gradient shading (shade.c): a shader made once per raycast from the
- * volume and vdi_shade_options, then vdi__shade() per non-empty sample at
- * voxel coordinates p (of vol) on a ray of world direction dir. */
+ * volume (with brick non-NULL: one brick of it, vdi_volume_load_brick with
+ * shade) and vdi_shade_options, then vdi__shade() per non-empty sample at
+ * voxel coordinates p of the whole volume on a ray of world direction dir.
+ * A brick's gradient is the whole volume's bit for bit: the same
+ * arithmetic on the same coordinates, with the faces of the one-sided
+ * differences at the whole volume's faces. */
 typedef struct vdi__shader {
     const float *data;
-    uint32_t dim[3];
+    uint32_t dim[3];        /* the whole volume's size */
+    uint32_t off[3];        /* whole-volume index of data's voxel (0, 0, 0) */
+    size_t sy, sz;          /* data's strides in y and z */
     double inv_spacing[3];
     float light[3];         /* unit, world space, towards the light */
     double min_gradient;    /* |g| at or below it: no normal */
     int specular;           /* Blinn-Phong */
 } vdi__shader;
-/* ERR_ARG for an unknown model or a zero or non-finite light direction. */
+/* The ghost layer shading needs beyond a brick's hi (voxels [hi, hi + 3)):
+ * a sample owned by the brick has p < hi, its gradient's far sample p + 1
+ * rounds at worst to hi + 1, and the trilinear field there reads voxels
+ * hi + 1 and hi + 2. Below lo it needs one voxel, lo - 1. */
+#define VDI__SHADE_GHOST_HI 3u
+/* ERR_ARG (message in err) for an unknown model, a zero or non-finite
+ * light direction, or a brick volume without the ghost layer above. */
 vdi_enc_result vdi__shader_init(vdi__shader *sh, const vdi_volume *vol,
-                                const vdi_header *cam, const vdi_shade_options *o);
+                                const vdi_brick *brick, const vdi_header *cam,
+                                const vdi_shade_options *o, vdi_enc_error *err);
 void vdi__shade(const vdi__shader *sh, const double p[3], const double dir[3],
                 const float in[3], float out[3]);
 /* The segmenter fed a ray's shaded samples (colour col[j], opacity that of

@@ -522,6 +522,7 @@ static const struct {
     { "tf", "different transfer functions" }, { "gamma", "different encodings" },
     { "step", "different encodings" }, { "sample-length", "different encodings" },
     { "ert", "different encodings" }, { "max-per-list", "different encodings" },
+    { "shade", "different shading" },
 };
 
 static vdi_enc_result check_pair(const vdi_image *a, const vdi_image *b, const char *na,

@@ -372,11 +372,14 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         if (a == 0.0f)
             continue;
         if (c->shade) {
-            /* Shading changes the colour only: a is the table's. */
+            /* Shading changes the colour only: a is the table's. The
+             * shader works in whole-volume voxels: adding off back gives px
+             * of the single-process raycast exactly, since px - off was
+             * exact (an integer off <= px, both below 2^32). */
             double q[3];
-            q[0] = px;
-            q[1] = py;
-            q[2] = pz;
+            q[0] = px + c->off[0];
+            q[1] = py + c->off[1];
+            q[2] = pz + c->off[2];
             vdi__shade(&c->shader, q, d, e, lit);
             e = lit;
         }
@@ -876,13 +879,11 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
         return vdi__enc_fail(err, VDI_ENC_ERR_NOMEM, "raycast: out of memory");
     }
     if (o.shade.model != VDI_SHADE_NONE) {
-        if (o.brick || vdi__shader_init(&c.shader, vol, cam, &o.shade) != VDI_ENC_OK) {
+        r = vdi__shader_init(&c.shader, vol, o.brick, cam, &o.shade, err);
+        if (r != VDI_ENC_OK) {
             free(c.lut);
             free(c.bounds);
-            return vdi__enc_fail(err, VDI_ENC_ERR_ARG, o.brick
-                                 ? "raycast: shading is not available with a brick (its ghost "
-                                   "layer is one voxel; the gradient needs two)"
-                                 : "raycast: bad shading options (model or light direction)");
+            return r;
         }
         c.shade = 1;
         c.shade_opt = o.shade;

@@ -17,29 +17,47 @@
 #define SHININESS 32
 
 vdi_enc_result vdi__shader_init(vdi__shader *sh, const vdi_volume *vol,
-                                const vdi_header *cam, const vdi_shade_options *o)
+                                const vdi_brick *brick, const vdi_header *cam,
+                                const vdi_shade_options *o, vdi_enc_error *err)
 {
     double l[3], n, voxel;
     int i;
     memset(sh, 0, sizeof *sh);
     if (o->model != VDI_SHADE_LAMBERT && o->model != VDI_SHADE_BLINN_PHONG)
-        return VDI_ENC_ERR_ARG;
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG, "raycast: unknown shading model %d",
+                             (int)o->model);
     if (o->fixed_light)
         memcpy(l, o->light, sizeof l);
     else
         vdi_shade_headlight(cam, l);
     n = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
     if (!(n > 0.0) || !isfinite(n))
-        return VDI_ENC_ERR_ARG;
+        return vdi__enc_fail(err, VDI_ENC_ERR_ARG,
+                             "raycast: the light direction is zero or not finite");
     voxel = vol->spacing[0];
     for (i = 0; i < 3; i++) {
         sh->light[i] = (float)(l[i] / n);
         sh->inv_spacing[i] = 1.0 / vol->spacing[i];
         if (vol->spacing[i] < voxel)
             voxel = vol->spacing[i];
-        sh->dim[i] = vol->dim[i];
+        sh->dim[i] = brick ? brick->full[i] : vol->dim[i];
+        sh->off[i] = brick ? brick->origin[i] : 0;
+        /* The voxels field() reads for a sample the brick owns (the ghost
+         * layer of VDI__SHADE_GHOST_HI); the raycaster checked the rest of
+         * the brick's fit. */
+        if (brick && ((brick->lo[i] > 0 && brick->origin[i] >= brick->lo[i]) ||
+                      (uint64_t)brick->origin[i] + vol->dim[i] <
+                          ((uint64_t)brick->hi[i] + VDI__SHADE_GHOST_HI < brick->full[i]
+                               ? (uint64_t)brick->hi[i] + VDI__SHADE_GHOST_HI
+                               : brick->full[i])))
+            return vdi__enc_fail(err, VDI_ENC_ERR_ARG,
+                                 "raycast: shading the brick needs one voxel below it and "
+                                 "%u above (axis %d; vdi_volume_load_brick with shade)",
+                                 VDI__SHADE_GHOST_HI - 1, i);
     }
     sh->data = vol->data;
+    sh->sy = vol->dim[0];
+    sh->sz = (size_t)vol->dim[0] * vol->dim[1];
     /* No normal below a millionth of the value range per voxel: the
      * gradient there is rounding, not a surface. */
     sh->min_gradient = 1e-6 * ((double)vol->vmax - (double)vol->vmin) / voxel;
@@ -56,10 +74,11 @@ void vdi_shade_headlight(const vdi_header *cam, double light[3])
     light[2] = cam->view[10];
 }
 
-/* The trilinear field at voxel coordinates p, each clamped to the grid. */
+/* The trilinear field at whole-volume voxel coordinates p, each clamped to
+ * the whole volume's grid; the voxels are read from the brick's data. */
 static float field(const vdi__shader *sh, const double p[3])
 {
-    const size_t sy = sh->dim[0], sz = (size_t)sh->dim[0] * sh->dim[1];
+    const size_t sy = sh->sy, sz = sh->sz;
     int ix[3], i;
     float f[3];
     const float *q;
@@ -72,7 +91,8 @@ static float field(const vdi__shader *sh, const double p[3])
             ix[i] = (int)sh->dim[i] - 2;
         f[i] = (float)(v - ix[i]);
     }
-    q = sh->data + (size_t)ix[2] * sz + (size_t)ix[1] * sy + (size_t)ix[0];
+    q = sh->data + (size_t)(ix[2] - (int)sh->off[2]) * sz +
+        (size_t)(ix[1] - (int)sh->off[1]) * sy + (size_t)(ix[0] - (int)sh->off[0]);
     c00 = q[0] + f[0] * (q[1] - q[0]);
     c10 = q[sy] + f[0] * (q[sy + 1] - q[sy]);
     c01 = q[sz] + f[0] * (q[sz + 1] - q[sz]);
@@ -89,7 +109,8 @@ void vdi__shade(const vdi__shader *sh, const double p[3], const double dir[3],
     float k, s = 0.0f;
     int i;
     /* Central differences of the trilinear field one voxel each side,
-     * one-sided within a voxel of a face (h- + h+ is then the span). */
+     * one-sided within a voxel of a face of the whole volume (h- + h+ is
+     * then the span); a brick's own faces are not faces. */
     for (i = 0; i < 3; i++) {
         double a[3], b[3], hi = (double)(sh->dim[i] - 1);
         double hm = p[i] < 1.0 ? (p[i] > 0.0 ? p[i] : 0.0) : 1.0;

@@ -100,7 +100,8 @@
  *
  * Shading (opt.shade, see vdi_shade_options): colour only, so Eq. 4 holds
  *   for a shaded VDI exactly as for an unshaded one; the file records it in
- *   the meta key `shade`. Not with bricks.
+ *   the meta key `shade`. A brick (opt.brick, loaded with shade) is shaded
+ *   with the whole volume's gradient, bit for bit.
  *
  * What it does not do: segmentation, GPU raycasting, printing; shading
  * that follows a moving light (a VDI's light is its generating camera's). It
@@ -357,8 +358,8 @@ typedef struct vdi_raycast_options {
     uint64_t max_samples_per_ray;  /* default 1 << 21: an 8192^3 grid's
                                       diagonal at step 0.01 is 1.42 M */
     uint64_t max_samples;          /* default 1 << 40, all rays together */
-    vdi_shade_options shade;       /* default: none; not with brick (its ghost
-                                      layer is one voxel, the gradient needs two) */
+    vdi_shade_options shade;       /* default: none; with brick, load the brick
+                                      with vdi_volume_load_brick's shade */
 } vdi_raycast_options;
 
 typedef struct vdi_raycast_output {
@@ -388,7 +389,9 @@ void vdi_enc_composite(const vdi_image *img, float *rgba);
  * brick. A sample at voxel coordinates p belongs to the brick with
  * lo <= p < hi on every axis (lo = 0 and hi = the volume's size reach out to
  * the volume's faces), so disjoint bricks that cover the volume take every
- * sample of the single-process raycast exactly once, at the same depths.
+ * sample of the single-process raycast exactly once, at the same depths;
+ * with opt.shade, with the same colours bit for bit (the gradient is the
+ * whole volume's: the brick is loaded with its shading ghost layer).
  * vdi_merge_pixel() interleaves the bricks' lists of one pixel by depth,
  * merges pieces that touch at a brick face again by Eq. 5, applies early
  * ray termination and the cap; vdi_merge_images() does it for whole
@@ -414,12 +417,14 @@ vdi_enc_result vdi_volume_probe(const char *input, const vdi_volume_limits *lim,
                                 vdi_enc_error *err);
 /* Loads the voxels [lo - 1, hi + 1) of INPUT (clipped to the volume): the
  * brick and the ghost layer that trilinear interpolation and the skipping
- * blocks' apron need. Raw and uncompressed NRRD read only those bytes, row
+ * blocks' apron need; with shade non-zero (for a raycast with opt.shade)
+ * [lo - 1, hi + 3), the voxels the gradient of a sample near the brick's
+ * far faces reads. Raw and uncompressed NRRD read only those bytes, row
  * by row; the other inputs are read whole and cropped. vmin/vmax are the
  * brick's own; set them to the whole volume's (vdi_volume_range) before
  * raycasting. */
 vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits *lim,
-                                     const uint32_t lo[3], const uint32_t hi[3],
+                                     const uint32_t lo[3], const uint32_t hi[3], int shade,
                                      vdi_volume **out, vdi_brick *brick,
                                      vdi_enc_error *err);
 /* The whole volume's value range in one streamed pass that holds 64 Ki

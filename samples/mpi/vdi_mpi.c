@@ -45,7 +45,7 @@ typedef struct job {
     const char *input, *out, *tfname;
     cli_camera cam;
     vdi_raycast_options ro;
-    encode_brick eb;      /* --range only */
+    encode_brick eb;      /* --range and --shade only */
     int json;
 } job;
 
@@ -55,8 +55,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: mpirun -np N vdi-mpi encode INPUT -o OUT.vdi [camera] [--tf NAME|FILE]\n"
-            "                [--step S] [--gamma G] [--max-per-list K] [--cap merge|resegment|smear]\n"
-            "                [--range MIN,MAX] [--threads N] [--json]\n\n"
+            "                [--step S] [--shade] [--gamma G] [--max-per-list K]\n"
+            "                [--cap merge|resegment|smear] [--range MIN,MAX] [--threads N] [--json]\n\n"
             "The encoder of `vdi encode` across N MPI ranks: one brick per rank (a k-d\n"
             "split balanced by non-empty 8^3 blocks), the lists exchanged tile by tile\n"
             "(MPI_Alltoallv) and merged as `vdi merge` does, one file written by rank 0.\n"
@@ -110,6 +110,9 @@ static int parse(int argc, char **argv, job *j)
             return -1;
         } else if (strcmp(a, "--json") == 0) {
             j->json = 1;
+        } else if (strcmp(a, "--shade") == 0) {
+            j->ro.shade.model = VDI_SHADE_LAMBERT;
+            j->eb.shade = 1;
         } else if (strcmp(a, "-o") == 0) {
             if (!(j->out = cli_value(argc, argv, &i)))
                 return CLI_USAGE;
@@ -225,7 +228,7 @@ static int occupancy_local(const job *j, const uint32_t dim[3], occupancy *oc, c
     hi[1] = dim[1];
     lo[2] = oc->bz0 * BLOCK;
     hi[2] = oc->bz1 * BLOCK + 1 < dim[2] ? oc->bz1 * BLOCK + 1 : dim[2];
-    if (vdi_volume_load_brick(j->input, NULL, lo, hi, &slab, &br, &ee) != VDI_ENC_OK) {
+    if (vdi_volume_load_brick(j->input, NULL, lo, hi, 0, &slab, &br, &ee) != VDI_ENC_OK) {
         snprintf(msg, MSG, "%s", ee.message);
         return 0;
     }

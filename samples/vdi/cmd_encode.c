@@ -78,7 +78,9 @@ static void usage(FILE *f, int want_vdi)
                 "  --brick BOX      a partial VDI of the half-open voxel box [X0,X1)x[Y0,Y1)x\n"
                 "                   [Z0,Z1) with the whole volume's camera and normalisation,\n"
                 "                   for `vdi merge` (spec §15; raw and uncompressed NRRD read\n"
-                "                   only the box; not with --budget)\n"
+                "                   only the box and a one-voxel ghost layer, with --shade two\n"
+                "                   more voxels past X1, Y1, Z1 for the whole volume's\n"
+                "                   gradient; not with --budget)\n"
                 "  --range MIN,MAX  normalise the TF over MIN..MAX (default: the volume's range;\n"
                 "                   with --brick, found by a streamed pass over the input)\n"
                 "  --json           width, height, lists, nonempty_lists, supersegments,\n"
@@ -267,9 +269,6 @@ int encode_main(int argc, char **argv, int want_vdi)
         return usage_error(cmd, want_vdi, "--json and an output '-' both want stdout%s", "");
     if (light_given && ro.shade.model == VDI_SHADE_NONE)
         return usage_error(cmd, want_vdi, "--light needs --shade%s", "");
-    if (eb.given && ro.shade.model != VDI_SHADE_NONE)
-        return usage_error(cmd, want_vdi, "--shade is not available with --brick (the "
-                                          "gradient needs two ghost voxels)%s", "");
     if (gamma_given && ro.budget > 0.0 && !json)
         fprintf(stderr, "vdi %s: --budget chooses gamma; --gamma is ignored\n", cmd);
     if (!tfname)
@@ -293,6 +292,7 @@ int encode_main(int argc, char **argv, int want_vdi)
     if (eb.given && ro.budget > 0.0)
         return usage_error(cmd, want_vdi, "--brick needs one gamma for every brick: "
                                           "give --gamma, not --budget%s", "");
+    eb.shade = ro.shade.model != VDI_SHADE_NONE;
     if ((rc = encode_brick_load(&eb, cmd, input, &vol, &brick, bmin, bmax, NULL, 0)) != CLI_OK)
         return rc;
     rc = CLI_FAIL;

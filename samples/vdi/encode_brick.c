@@ -95,7 +95,7 @@ int encode_brick_load(const encode_brick *b, const char *cmd, const char *input,
     vdi_enc_result er;
     float mn, mx;
     if (b->given)
-        er = vdi_volume_load_brick(input, NULL, b->lo, b->hi, vol, br, &ee);
+        er = vdi_volume_load_brick(input, NULL, b->lo, b->hi, b->shade, vol, br, &ee);
     else
         er = vdi_volume_load(input, NULL, vol, &ee);
     if (er != VDI_ENC_OK)

@@ -13,6 +13,8 @@ typedef struct encode_brick {
     uint32_t lo[3], hi[3];
     int range_given;        /* --range: the normalisation, no streamed pass */
     double vmin, vmax;
+    int shade;              /* --shade: the brick with the gradient's ghost
+                               layer (vdi_volume_load_brick) */
 } encode_brick;
 
 /* The --tf default: phantom for shepp-logan, ml for marschner-lobb,

@@ -5,7 +5,8 @@
 # file validates, its supersegment count is within 5 % of the
 # single-process encode's and its runtime-cpu images are within 50 dB of
 # that encode's at the generating view and 45 dB at 10°; it has the bytes
-# of `vdi merge` over `vdi encode --brick` of the same bricks; a rank that
+# of `vdi merge` over `vdi encode --brick` of the same bricks; the same
+# with --shade on the phantom (the merged file says `shade`); a rank that
 # fails ends every rank non-zero with its message and no output.
 # Normal pass only (an MPI job under ASan is slow and Open MPI leaks by
 # design); about 60 s on 2 shared cores.
@@ -31,9 +32,9 @@ atleast() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a >= b) }'; }
 # The rank-count is the test's, not the machine's.
 RUN="mpirun --allow-run-as-root --oversubscribe"
 
-check() {   # INPUT TF: every rank count against the single-process encode
-    input=$1; tf=$2
-    F="--size 64x64 --tf $tf --threads 1"
+check() {   # INPUT TF [FLAG]: every rank count against the single-process encode
+    input=$1; tf=$2; extra=${3:-}
+    F="--size 64x64 --tf $tf --threads 1 $extra"
     "$VDI" encode "$input" -o single.vdi $F >/dev/null
     n0=$(field "$("$VDI" info single.vdi --json)" supersegments)
     for o in 0 10; do "$VDI" render single.vdi --backend cpu --orbit $o -o s$o.png >/dev/null; done
@@ -41,6 +42,9 @@ check() {   # INPUT TF: every rank count against the single-process encode
         json=$($RUN -np $np "$MPI" encode "$input" -o m.vdi $F --json 2>err) ||
             fail "np $np: $(cat err)"
         [ "$("$VDI" validate m.vdi)" = valid ] || fail "np $np: invalid"
+        if [ -n "$extra" ]; then
+            "$VDI" info m.vdi | grep -q "shade = lambert, headlight" || fail "np $np: no shade key"
+        fi
         n=$(field "$json" supersegments)
         awk -v a="$n0" -v b="$n" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 0.05 * a) }' ||
             fail "np $np: $n supersegments against $n0"
@@ -48,7 +52,7 @@ check() {   # INPUT TF: every rank count against the single-process encode
         p0=$(psnr s0.png m0.png); p10=$(psnr s10.png m10.png)
         atleast "$p0" 50 || fail "np $np: $p0 dB at the generating view"
         atleast "$p10" 45 || fail "np $np: $p10 dB at 10 degrees"
-        echo "$input np $np: $n supersegments (single $n0), $p0 dB, $p10 dB at 10 degrees"
+        echo "$input${extra:+ $extra} np $np: $n supersegments (single $n0), $p0 dB, $p10 dB at 10 degrees"
         if [ $np = 3 ]; then
             # The same bytes as vdi merge of vdi encode --brick of its bricks.
             list=""; i=0
@@ -64,6 +68,7 @@ check() {   # INPUT TF: every rank count against the single-process encode
 }
 
 check phantom:shepp-logan:48 phantom
+check phantom:shepp-logan:48 phantom --shade
 if [ -r "$CT" ]; then
     check "$CT" ct-bone
 else

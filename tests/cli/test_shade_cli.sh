@@ -4,8 +4,9 @@
 # (`vdi info`), a shaded raycast differs from the unshaded one, the shaded
 # VDI at its generating view is the shaded raycast within the tolerance of
 # tests/cpu/test_render_cli.sh (PSNR 45 dB), `--light generating` is the
-# light of the camera without --orbit, and the usage errors of --light and
-# of --shade with --brick. A 48^3 phantom at 64x64: a few seconds.
+# light of the camera without --orbit, and the usage errors of --light
+# (--shade with --brick: tests/bricks/test_brick_cli.sh). A 48^3 phantom at
+# 64x64: a few seconds.
 set -eu
 VDI="${BUILD:-build}/bin/vdi"
 [ -x "$VDI" ] || { echo "no $VDI (run make first)"; exit 1; }
@@ -51,8 +52,7 @@ d=$("$VDI" diff "$tmp/g30.png" "$tmp/c30.png" --json)
 # Usage errors: exit 1, no output written.
 for args in "raycast $IN -o $tmp/x.png --light generating" \
             "raycast $IN -o $tmp/x.png --shade --light sun" \
-            "encode $IN -o $tmp/x.vdi --shade --light camera" \
-            "encode $IN -o $tmp/x.vdi --shade --brick 0,0,0,24,48,48"; do
+            "encode $IN -o $tmp/x.vdi --shade --light camera"; do
     rc=0
     $VDI $args >/dev/null 2>"$tmp/err" || rc=$?
     [ $rc -eq 1 ] || { cat "$tmp/err"; fail "exit $rc, expected 1: vdi $args"; }

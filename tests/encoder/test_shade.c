@@ -8,6 +8,11 @@
  *     it (Eq. 4, the tolerance of test_raycast); threads and empty-space
  *     skipping change nothing, bit for bit;
  *   - Lambert on a linear ramp against the float64 formula;
+ *   - bricks (spec §15): looking down z, every ray stays in one brick of an
+ *     x/y split, and each brick's shaded lists and pixels are the
+ *     single-process ones bit for bit (the gradient reads the ghost layer
+ *     past the brick's faces, one-sided only at the volume's faces); a
+ *     brick loaded without the shading ghost layer is refused;
  *   - the meta key `shade`; bad options refused. */
 #include "vdi_encoder.h"
 
@@ -184,25 +189,12 @@ static void test_phantom(int ortho)
           s ? s : "(none)");
     vdi_raycast_output_free(&c);
 
-    /* Refused: a zero light, an unknown model, a brick. */
+    /* Refused: a zero light, an unknown model. */
     o.shade.light[0] = o.shade.light[1] = o.shade.light[2] = 0.0;
     CHECK(vdi_raycast(v, &tf, &cam, &o, &c, &e) == VDI_ENC_ERR_ARG, "zero light accepted");
     o.shade.fixed_light = 0;
     o.shade.model = (vdi_shade_model)7;
     CHECK(vdi_raycast(v, &tf, &cam, &o, &c, &e) == VDI_ENC_ERR_ARG, "model 7 accepted");
-    {
-        vdi_brick br;
-        memset(&br, 0, sizeof br);
-        for (i = 0; i < 3; i++) {
-            br.hi[i] = br.full[i] = v->dim[i];
-            br.spacing[i] = v->spacing[i];
-        }
-        o.shade.model = VDI_SHADE_LAMBERT;
-        o.brick = &br;
-        CHECK(vdi_raycast(v, &tf, &cam, &o, &c, &e) == VDI_ENC_ERR_ARG &&
-                  strstr(e.message, "brick"), "shading with a brick accepted");
-        o.brick = NULL;
-    }
     vdi_raycast_output_free(&a);
     vdi_raycast_output_free(&b);
     vdi_volume_destroy(v);
@@ -261,12 +253,128 @@ static void test_lambert_ramp(void)
     vdi_volume_destroy(v);
 }
 
+/* Four bricks cut in x and y; an orthographic camera looking down z, so
+ * each pixel's ray lies in one brick and its samples are that brick's. */
+static void test_bricks(void)
+{
+    static const uint32_t box[4][6] = { { 0, 0, 0, 13, 40, 40 }, { 13, 0, 0, 40, 24, 40 },
+                                        { 13, 24, 0, 27, 40, 40 }, { 27, 24, 0, 40, 40, 40 } };
+    const char *in = "phantom:shepp-logan:40";
+    const uint32_t W = 48, H = 48;
+    vdi_volume *v = NULL;
+    vdi_tf tf;
+    vdi_header cam;
+    vdi_orbit orb;
+    vdi_raycast_options o;
+    vdi_raycast_output a, b[4];
+    vdi_enc_error e;
+    double bmin[3], bmax[3];
+    size_t p, seen = 0, shaded = 0, bad_list = 0, bad_pixel = 0, k;
+    int i, ok = 1;
+
+    CHECK(vdi_volume_load(in, NULL, &v, &e) == VDI_ENC_OK, "load");
+    CHECK(vdi_tf_preset("phantom", &tf) == VDI_ENC_OK, "preset");
+    vdi_volume_bounds(v, bmin, bmax);
+    vdi_orbit_defaults(&orb);
+    orb.ortho = 1;
+    orb.elevation_deg = 90.0;
+    memset(&cam, 0, sizeof cam);
+    CHECK(vdi_camera_orbit(&orb, bmin, bmax, W, H, &cam) == VDI_OK, "camera");
+    cam.width = W;
+    cam.height = H;
+    memset(&o, 0, sizeof o);
+    o.want_vdi = 1;
+    o.threads = 1;
+    o.seg.gamma = 0.05;
+    o.shade.model = VDI_SHADE_LAMBERT;
+    cast(v, &tf, &cam, &o, &a);
+    for (k = 0; k < 4; k++) {
+        vdi_volume *bv = NULL;
+        vdi_brick br;
+        CHECK(vdi_volume_load_brick(in, NULL, box[k], box[k] + 3, 1, &bv, &br, &e) ==
+                  VDI_ENC_OK, "brick %zu: %s", k, e.message);
+        if (!bv) {
+            ok = 0;
+            memset(&b[k], 0, sizeof b[k]);
+            continue;
+        }
+        bv->vmin = v->vmin;   /* the whole volume's normalisation */
+        bv->vmax = v->vmax;
+        o.brick = &br;
+        cast(bv, &tf, &cam, &o, &b[k]);
+        if (k == 0) {
+            /* The one-voxel ghost of an unshaded load is too thin. */
+            vdi_volume *thin = NULL;
+            vdi_brick tb;
+            vdi_raycast_output t;
+            CHECK(vdi_volume_load_brick(in, NULL, box[k], box[k] + 3, 0, &thin, &tb, &e) ==
+                      VDI_ENC_OK, "thin brick: %s", e.message);
+            if (thin) {
+                thin->vmin = v->vmin;
+                thin->vmax = v->vmax;
+                o.brick = &tb;
+                CHECK(vdi_raycast(thin, &tf, &cam, &o, &t, &e) == VDI_ENC_ERR_ARG &&
+                          strstr(e.message, "vdi_volume_load_brick with shade"),
+                      "shading a brick without its ghost layer: %s", e.message);
+                CHECK(tb.origin[0] + thin->dim[0] == 14 && br.origin[0] + bv->dim[0] == 16,
+                      "ghost layers past x = 13: to %u unshaded, %u shaded",
+                      tb.origin[0] + thin->dim[0], br.origin[0] + bv->dim[0]);
+                vdi_volume_destroy(thin);
+            }
+        }
+        o.brick = NULL;
+        vdi_volume_destroy(bv);
+    }
+    for (p = 0; ok && p < (size_t)W * H; p++) {
+        uint64_t n = a.vdi->offsets[p + 1] - a.vdi->offsets[p];
+        size_t owners = 0;
+        float sum[4] = { 0, 0, 0, 0 };
+        for (k = 0; k < 4; k++) {
+            uint64_t m = b[k].vdi->offsets[p + 1] - b[k].vdi->offsets[p];
+            for (i = 0; i < 4; i++)
+                sum[i] += b[k].rgba[p * 4 + i];
+            if (!m)
+                continue;
+            owners++;
+            if (m != n || memcmp(b[k].vdi->seg + b[k].vdi->offsets[p],
+                                 a.vdi->seg + a.vdi->offsets[p], n * sizeof *a.vdi->seg) != 0)
+                bad_list++;
+        }
+        if (n) {
+            seen++;
+            if (owners != 1)
+                bad_list++;
+        }
+        /* One brick's pixel plus zeros: exactly the whole raycast's. */
+        if (memcmp(sum, a.rgba + p * 4, sizeof sum) != 0)
+            bad_pixel++;
+    }
+    CHECK(seen > (size_t)W * H / 8, "bricks: only %zu pixels see the volume", seen);
+    CHECK(bad_list == 0, "bricks: %zu lists differ from the single-process ones", bad_list);
+    CHECK(bad_pixel == 0, "bricks: %zu pixels differ from the single-process ones", bad_pixel);
+    /* And shading did something there: the unshaded colours differ. */
+    o.shade.model = VDI_SHADE_NONE;
+    {
+        vdi_raycast_output u;
+        cast(v, &tf, &cam, &o, &u);
+        for (p = 0; p < (size_t)W * H * 4; p++)
+            shaded += u.rgba[p] != a.rgba[p];
+        vdi_raycast_output_free(&u);
+    }
+    CHECK(shaded > (size_t)W * H / 8, "bricks: shading changed only %zu channels", shaded);
+    for (k = 0; k < 4; k++)
+        vdi_raycast_output_free(&b[k]);
+    vdi_raycast_output_free(&a);
+    vdi_volume_destroy(v);
+}
+
 int main(void)
 {
     test_flat();
     test_phantom(0);
     test_phantom(1);
     test_lambert_ramp();
+    test_bricks();
     if (failures)
         fprintf(stderr, "test_shade: %d failures\n", failures);
     else

@@ -468,7 +468,7 @@ static void bricks(void)
         write_bytes(path(names[k]), "wb", hdr, strlen(hdr));
         write_bytes(path(names[k]), "ab", data, sizeof data);
         whole = load(path(names[k]), VDI_ENC_OK, "");
-        CHECK(vdi_volume_load_brick(path(names[k]), NULL, lo, hi, &b, &br, &e) == VDI_ENC_OK,
+        CHECK(vdi_volume_load_brick(path(names[k]), NULL, lo, hi, 0, &b, &br, &e) == VDI_ENC_OK,
               "brick of %s: %s", names[k], e.message);
         if (!whole || !b) {
             vdi_volume_destroy(whole);
