@@ -90,7 +90,7 @@ static vdi_enc_result read_box(const vdi__stored *st, const uint32_t a[3],
 }
 
 vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits *lim,
-                                     const uint32_t lo[3], const uint32_t hi[3],
+                                     const uint32_t lo[3], const uint32_t hi[3], int shade,
                                      vdi_volume **out, vdi_brick *brick,
                                      vdi_enc_error *err)
 {
@@ -121,10 +121,13 @@ vdi_enc_result vdi_volume_load_brick(const char *input, const vdi_volume_limits 
     /* Ghost layer: voxel hi for the interpolation of the cells before it,
      * one more each side for the skipping blocks' one-voxel apron, and one
      * more above for the back end of a step (of up to one voxel) that starts
-     * in the brick: the raycaster pre-integrates between a step's two ends. */
+     * in the brick, since the raycaster pre-integrates between a step's two
+     * ends; with shade, voxels up to hi + 2 for the gradient at a step's
+     * front (VDI__SHADE_GHOST_HI). */
     for (i = 0; i < 3; i++) {
+        uint64_t end = (uint64_t)hi[i] + (shade ? VDI__SHADE_GHOST_HI : 2u);
         a[i] = lo[i] > 0 ? lo[i] - 1 : 0;
-        b[i] = hi[i] + 2 < dim[i] ? hi[i] + 2 : dim[i];
+        b[i] = end < dim[i] ? (uint32_t)end : dim[i];
         if (b[i] - a[i] < 2) {   /* the raycaster needs two voxels per axis */
             if (b[i] < dim[i])
                 b[i]++;

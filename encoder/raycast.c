@@ -440,11 +440,14 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             continue;
         if (c->shade) {
             /* Shading changes the colour only (a stays the step's), lit at
-             * the point the step stands for: its front with point sampling,
-             * its middle when pre-integrated. */
-            double tq = c->point_sampling ? t : t + 0.5 * c->step, q[3];
-            for (i = 0; i < 3; i++)
-                q[i] = ov[i] + tq * dv[i] - offv[i];
+             * the step's front, the point a brick owns (lo <= p < hi: the
+             * ghost layer of VDI__SHADE_GHOST_HI covers its gradient). The
+             * shader works in whole-volume voxels, where ov and dv are, so
+             * a brick computes the single-process point bit for bit. */
+            double q[3];
+            q[0] = px;
+            q[1] = py;
+            q[2] = pz;
             vdi__shade(&c->shader, q, d, e, e);
         }
         {
@@ -953,11 +956,9 @@ vdi_enc_result vdi_raycast(const vdi_volume *vol, const vdi_tf *tf,
     }
     c.point_sampling = o.sampling == VDI_SAMPLING_POINT;
     if (o.shade.model != VDI_SHADE_NONE) {
-        if (o.brick || vdi__shader_init(&c.shader, vol, cam, &o.shade) != VDI_ENC_OK)
-            return vdi__enc_fail(err, VDI_ENC_ERR_ARG, o.brick
-                                 ? "raycast: shading is not available with a brick (its ghost "
-                                   "layer is one voxel; the gradient needs two)"
-                                 : "raycast: bad shading options (model or light direction)");
+        r = vdi__shader_init(&c.shader, vol, o.brick, cam, &o.shade, err);
+        if (r != VDI_ENC_OK)
+            return r;
         c.shade = 1;
         c.shade_opt = o.shade;
     }
