@@ -32,6 +32,11 @@ char *vdi__strdup(const vdi_allocator *a, const char *s);
  * reader and the writer share it: the writer refuses what a reader with
  * the same limits would refuse. */
 void vdi__read_limits_resolve(vdi_limits *out, const vdi_limits *in);
+/* R-0707 (spec §12): the tiles' unpacked bytes at most ratio x their
+ * packed bytes or VDI__INFLATE_FLOOR, whichever is more (a product that
+ * overflows 64 bits allows anything). */
+#define VDI__INFLATE_FLOOR ((uint64_t)1 << 19)
+int vdi__inflate_ratio_ok(uint64_t unpacked, uint64_t packed, uint32_t ratio);
 
 /* ---- byte order (spec §2: little endian everywhere) -------------------- */
 
@@ -209,6 +214,7 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
 typedef struct vdi__tile_cur {
     const unsigned char *cnt, *dep, *col;
     uint64_t pixels, n, ndepth, nonempty; /* nonempty: lists with a count > 0 */
+    uint32_t longest;                     /* the longest list's count */
     uint64_t p, k, s;                     /* next list, depth, supersegment */
     uint32_t layout, e, left;             /* e: the list's next; left of it */
     int filter, channels;
@@ -219,6 +225,13 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
                           uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur);
 uint32_t vdi__tile_list(vdi__tile_cur *cur);
 void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *q);
+/* R-0301/R-0302 on every list of an opened tile at once, from the depth
+ * bytes alone (no decoding, no call per supersegment): the tile-local index
+ * of the first list that breaks one, or cur->pixels. vdi__tile_seek puts
+ * the cursor at the start of list `list` (O(list)), so that the broken
+ * list can be decoded to find its supersegment and rule. */
+uint64_t vdi__tile_first_bad_list(const vdi__tile_cur *cur);
+void vdi__tile_seek(vdi__tile_cur *cur, uint64_t list);
 
 /* ---- writer without the validity check (for the conformance generator,
  * which must be able to write files that break semantic rules) --------- */

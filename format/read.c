@@ -5,14 +5,13 @@
 
 #include <string.h>
 
-/* A TILE chunk as the index and its 24-byte header describe it. */
+/* A TILE chunk as the index describes it: 24 bytes a tile (spec §12's
+ * tables). Its 24-byte header is read from the file where needed. */
 typedef struct tile_ref {
-    uint32_t index;
-    uint64_t supersegments;
     uint64_t offset;          /* of the chunk's length field */
-    int64_t chunk;            /* chunk number in the file */
-    int compression, filter;
-    uint64_t unpacked, packed;
+    uint64_t supersegments;
+    uint32_t index;
+    uint32_t chunk;           /* chunk number in the file (< max_chunks) */
 } tile_ref;
 
 struct vdi_reader {
@@ -48,6 +47,8 @@ void vdi_limits_defaults(vdi_limits *lim)
     lim->max_unpacked_bytes = (uint64_t)1 << 30;
     lim->max_meta_bytes = 1u << 20;
     lim->max_pixels = (uint64_t)1 << 26;
+    lim->max_inflate_ratio = 128;
+    lim->max_chunks = 1u << 20;
 }
 
 void vdi_limits_max(vdi_limits *lim)
@@ -59,6 +60,8 @@ void vdi_limits_max(vdi_limits *lim)
     lim->max_unpacked_bytes = UINT64_MAX;
     lim->max_meta_bytes = UINT32_MAX;
     lim->max_pixels = UINT64_MAX;
+    lim->max_inflate_ratio = UINT32_MAX;
+    lim->max_chunks = UINT32_MAX;
 }
 
 void vdi__read_limits_resolve(vdi_limits *out, const vdi_limits *in)
@@ -78,6 +81,17 @@ void vdi__read_limits_resolve(vdi_limits *out, const vdi_limits *in)
                                                      : d.max_unpacked_bytes;
     out->max_meta_bytes = in->max_meta_bytes ? in->max_meta_bytes : d.max_meta_bytes;
     out->max_pixels = in->max_pixels ? in->max_pixels : d.max_pixels;
+    out->max_inflate_ratio = in->max_inflate_ratio ? in->max_inflate_ratio
+                                                   : d.max_inflate_ratio;
+    out->max_chunks = in->max_chunks ? in->max_chunks : d.max_chunks;
+}
+
+int vdi__inflate_ratio_ok(uint64_t unpacked, uint64_t packed, uint32_t ratio)
+{
+    uint64_t allowed;
+    if (packed < VDI__INFLATE_FLOOR)
+        packed = VDI__INFLATE_FLOOR;
+    return !vdi__mul_u64(packed, ratio, &allowed) || unpacked <= allowed;
 }
 
 /* Grows an array owned by the reader to hold `n` elements of `size`. */
@@ -213,7 +227,6 @@ static vdi_result parse_tidx(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
         t->index = vdi__rd32(e);
         t->supersegments = vdi__rd64(e + 8);
         t->offset = vdi__rd64(e + 16);
-        t->chunk = -1;
         if (t->index >= ntiles || (i > 0 && t->index <= rd->tiles[i - 1].index) ||
             vdi__rd32(e + 4) != 0)
             return vdi__fail(c, VDI_ERR_SIZE, "R-0402", chunk, -1,
@@ -241,38 +254,39 @@ static vdi_result parse_tile(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
 {
     tile_ref *t;
     uint32_t x0, y0, w, h;
-    uint64_t pixels, lo, hi, nmin;
+    uint64_t pixels, lo, hi, nmin, unpacked, packed;
+    int compression, filter;
     if (seen >= rd->tile_count || rd->tiles[seen].offset != at)
         return vdi__fail(c, VDI_ERR_CHUNK, "R-0403", chunk, -1,
                          "TILE chunk %u at offset %llu is not where the index "
                          "points", seen, (unsigned long long)at);
     t = &rd->tiles[seen];
-    t->chunk = chunk;
+    t->chunk = (uint32_t)chunk;
     if (len < VDI__TILE_HDR_LEN)
         return vdi__fail(c, VDI_ERR_CHUNK, "R-0109", chunk, -1,
                          "TILE: %u bytes, at least 24 needed", len);
     if (vdi__rd32(p) != t->index)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0404", chunk, -1,
                          "TILE: tile %u where the index says %u", vdi__rd32(p), t->index);
-    t->compression = p[4];
-    t->filter = p[5];
-    t->unpacked = vdi__rd64(p + 8);
-    t->packed = vdi__rd64(p + 16);
-    if (t->compression > 1 || t->filter > 1 || vdi__rd16(p + 6) != 0)
+    compression = p[4];
+    filter = p[5];
+    unpacked = vdi__rd64(p + 8);
+    packed = vdi__rd64(p + 16);
+    if (compression > 1 || filter > 1 || vdi__rd16(p + 6) != 0)
         return vdi__fail(c, VDI_ERR_COMPRESSION, "R-0501", chunk, -1,
                          "TILE %u: compression %d / filter %d / reserved field unknown",
-                         t->index, t->compression, t->filter);
-    if (t->packed != (uint64_t)len - VDI__TILE_HDR_LEN)
+                         t->index, compression, filter);
+    if (packed != (uint64_t)len - VDI__TILE_HDR_LEN)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0502", chunk, -1,
                          "TILE %u: packed length %llu, the chunk holds %u", t->index,
-                         (unsigned long long)t->packed, len - VDI__TILE_HDR_LEN);
-    if (t->compression == 0 && t->unpacked != t->packed)
+                         (unsigned long long)packed, len - VDI__TILE_HDR_LEN);
+    if (compression == 0 && unpacked != packed)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0503", chunk, -1,
                          "TILE %u: stored, but unpacked %llu != packed %llu", t->index,
-                         (unsigned long long)t->unpacked, (unsigned long long)t->packed);
+                         (unsigned long long)unpacked, (unsigned long long)packed);
     /* The limit comes first: a declared length past it is never
      * allocated or inflated (spec §12, compression bombs). */
-    if (!vdi__add_u64(*unpacked_sum, t->unpacked, unpacked_sum))
+    if (!vdi__add_u64(*unpacked_sum, unpacked, unpacked_sum))
         return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
                          "TILE %u: unpacked lengths overflow 64 bits", t->index);
     if (*unpacked_sum > rd->lim.max_unpacked_bytes)
@@ -290,32 +304,43 @@ static vdi_result parse_tile(vdi_reader *rd, const vdi__ctx *c, int64_t chunk,
         !vdi__tile_unpacked_len(rd->head.h.layout, pixels, t->supersegments, nmin, &hi))
         return vdi__fail(c, VDI_ERR_OVERFLOW, "R-0702", chunk, -1,
                          "TILE %u: size computation overflows", t->index);
-    if (t->unpacked < lo || t->unpacked > hi)
+    if (unpacked < lo || unpacked > hi)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
                          "TILE %u: unpacked length %llu, %llu supersegments in %llu "
                          "lists need %llu..%llu", t->index,
-                         (unsigned long long)t->unpacked,
+                         (unsigned long long)unpacked,
                          (unsigned long long)t->supersegments,
                          (unsigned long long)pixels, (unsigned long long)lo,
                          (unsigned long long)hi);
     return VDI_OK;
 }
 
+/* The chunks the walk will list: their framing only (lengths against the
+ * file's size), up to VEND, the first chunk that does not fit, or `max`
+ * (the walk refuses the next, R-0708). The chunk list is allocated once at
+ * this size, 32 bytes a chunk the file's bytes hold: it never grows, so
+ * it never holds an old and a new copy (spec §12). */
+static size_t count_chunks(const unsigned char *d, size_t size, uint32_t max)
+{
+    size_t pos = VDI__SIG_LEN, n = 0;
+    while (n < max && size - pos >= 8) {
+        uint32_t len = vdi__rd32(d + pos);
+        if ((uint64_t)len + VDI__CHUNK_OVERHEAD > size - pos)
+            break;
+        n++;
+        if (vdi__type_is(d + pos + 4, "VEND"))
+            break;
+        pos += (size_t)len + VDI__CHUNK_OVERHEAD;
+    }
+    return n;
+}
+
 static vdi_result add_chunk(vdi_reader *rd, const vdi__ctx *c, const unsigned char *type,
                             uint64_t at, uint64_t packed, uint64_t unpacked)
 {
     vdi_chunk_info *ci;
-    if (rd->chunk_count == rd->chunk_cap) {
-        size_t cap = rd->chunk_cap ? rd->chunk_cap * 2 : 16;
-        vdi_chunk_info *n = (vdi_chunk_info *)vdi__calloc(&c->a, cap, sizeof *n);
-        if (!n)
-            return vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "chunk list: out of memory");
-        if (rd->chunk_count)
-            memcpy(n, rd->chunks, rd->chunk_count * sizeof *n);
-        vdi__free(&c->a, rd->chunks);
-        rd->chunks = n;
-        rd->chunk_cap = cap;
-    }
+    if (rd->chunk_count == rd->chunk_cap) /* count_chunks counted every one */
+        return vdi__fail(c, VDI_ERR_ARG, "", -1, -1, "chunk list: more chunks than counted");
     ci = &rd->chunks[rd->chunk_count++];
     memcpy(ci->type, type, 4);
     ci->type[4] = '\0';
@@ -334,7 +359,7 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
     int64_t chunk = 0;
     int stage = 0, have_meta = 0;  /* 0: HEAD next, 1: before TIDX, 2: tiles */
     uint32_t tiles_seen = 0;
-    uint64_t unpacked_sum = 0;
+    uint64_t unpacked_sum = 0, packed_sum = 0;
     vdi_result r;
 
     if (size < VDI__SIG_LEN || memcmp(d, vdi__signature, VDI__SIG_LEN) != 0) {
@@ -345,6 +370,11 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
                          "bad signature: not a .vdi file, or damaged by a "
                          "text-mode transfer");
     }
+    rd->chunk_cap = count_chunks(d, size, rd->lim.max_chunks);
+    rd->chunks = (vdi_chunk_info *)vdi__calloc(&c->a, rd->chunk_cap ? rd->chunk_cap : 1,
+                                               sizeof *rd->chunks);
+    if (!rd->chunks)
+        return vdi__fail(c, VDI_ERR_NOMEM, "", -1, -1, "chunk list: out of memory");
     for (;; chunk++) {
         uint32_t len;
         const unsigned char *type, *payload;
@@ -359,6 +389,10 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
             return vdi__fail(c, VDI_ERR_TRUNCATED, "R-0102", chunk, -1,
                              "chunk at byte %zu (%u payload bytes) runs past the "
                              "end of the file", pos, len);
+        if ((uint64_t)chunk >= rd->lim.max_chunks)
+            return vdi__fail(c, VDI_ERR_LIMIT, "R-0708", chunk, -1,
+                             "chunk %lld at byte %zu: more than the reader limit of %u "
+                             "chunks", (long long)chunk, pos, rd->lim.max_chunks);
         if (!is_letter(type[0]) || !is_letter(type[1]) || !is_letter(type[2]) ||
             !is_letter(type[3]))
             return vdi__fail(c, VDI_ERR_CHUNK, "R-0103", chunk, -1,
@@ -405,6 +439,7 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
             r = parse_tile(rd, c, chunk, tiles_seen, pos, payload, len, &unpacked_sum);
             if (r != VDI_OK)
                 return r;
+            packed_sum += len - VDI__TILE_HDR_LEN; /* R-0502; < the file's size */
             tiles_seen++;
         } else if (vdi__type_is(type, "VEND")) {
             if (stage != 2)
@@ -417,6 +452,14 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
                 return vdi__fail(c, VDI_ERR_CHUNK, "R-0403", chunk, -1,
                                  "%u TILE chunks, the index lists %u", tiles_seen,
                                  rd->tile_count);
+            /* Every tile header is known before any tile inflates: the
+             * time a file costs is bounded by its bytes (spec §12). */
+            if (!vdi__inflate_ratio_ok(unpacked_sum, packed_sum, rd->lim.max_inflate_ratio))
+                return vdi__fail(c, VDI_ERR_LIMIT, "R-0707", chunk, -1,
+                                 "the tiles unpack to %llu bytes from %llu packed, more "
+                                 "than %u x max(packed, 512 KiB) (the reader limit)",
+                                 (unsigned long long)unpacked_sum,
+                                 (unsigned long long)packed_sum, rd->lim.max_inflate_ratio);
         } else if (critical) {
             return vdi__fail(c, VDI_ERR_CHUNK, "R-0105", chunk, -1,
                              "unknown critical chunk %.4s", type);
@@ -424,7 +467,7 @@ static vdi_result walk(vdi_reader *rd, const vdi__ctx *c)
         /* An unknown ancillary chunk is skipped (spec §3.3). */
         r = add_chunk(rd, c, type, pos, len,
                       vdi__type_is(type, "TILE")
-                          ? rd->tiles[tiles_seen - 1].unpacked + VDI__TILE_HDR_LEN
+                          ? vdi__rd64(payload + 8) + VDI__TILE_HDR_LEN
                           : len);
         if (r != VDI_OK)
             return r;
@@ -524,14 +567,10 @@ vdi_result vdi_reader_tile_info(const vdi_reader *rd, uint32_t i,
     return VDI_OK;
 }
 
-/* Tile i's CRC, then its bytes inflated into rd->raw (or in place when
- * stored), checked and opened for reading in place (vdi__tile_open). */
-static vdi_result tile_open(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi_error *err,
-                            vdi_tile_info *info, vdi__tile_cur *cur)
+/* The context of one call on an open reader: its allocator and callback,
+ * the caller's error struct (cleared). */
+static void call_ctx(const vdi_reader *rd, vdi_error *err, vdi__ctx *c)
 {
-    const tile_ref *t;
-    const unsigned char *chunk, *packed, *src;
-    vdi_result r;
     *c = rd->ctx;
     c->err = err;
     c->fn = rd->fn;
@@ -540,27 +579,41 @@ static vdi_result tile_open(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi_error *
         memset(err, 0, sizeof *err);
         err->chunk = err->pixel = -1;
     }
+}
+
+/* Tile i's CRC, then its bytes inflated into rd->raw (or in place when
+ * stored), checked and opened for reading in place (vdi__tile_open). */
+static vdi_result tile_open(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi_error *err,
+                            vdi_tile_info *info, vdi__tile_cur *cur)
+{
+    const tile_ref *t;
+    const unsigned char *chunk, *hdr, *packed, *src;
+    uint64_t unpacked;
+    vdi_result r;
+    call_ctx(rd, err, c);
     if (i >= rd->tile_count)
         return vdi__fail(c, VDI_ERR_ARG, "", -1, -1, "tile %u of %u", i, rd->tile_count);
     t = &rd->tiles[i];
     chunk = rd->data + t->offset;
-    packed = chunk + 8 + VDI__TILE_HDR_LEN;
+    hdr = chunk + 8;                 /* checked by parse_tile */
+    packed = hdr + VDI__TILE_HDR_LEN;
+    unpacked = vdi__rd64(hdr + 8);
     /* CRC over type + payload (spec §3.2), deferred from the walk. */
     if (vdi__crc(chunk + 4, chunk + 8, vdi__rd32(chunk)) !=
         vdi__rd32(chunk + 8 + vdi__rd32(chunk)))
         return vdi__fail(c, VDI_ERR_CRC, "R-0104", t->chunk, -1,
                          "TILE %u: CRC mismatch", t->index);
     vdi_reader_tile_info(rd, i, info);
-    if (t->compression == 1) {
-        r = vdi__inflate_exact(c, &rd->inf, t->chunk, packed, t->packed, &rd->raw,
-                               &rd->raw_cap, t->unpacked);
+    if (hdr[4] == 1) {
+        r = vdi__inflate_exact(c, &rd->inf, t->chunk, packed, vdi__rd64(hdr + 16), &rd->raw,
+                               &rd->raw_cap, unpacked);
         if (r != VDI_OK)
             return r;
         src = rd->raw;
     } else {
         src = packed;
     }
-    return vdi__tile_open(c, t->chunk, rd->head.h.layout, t->filter, src, t->unpacked,
+    return vdi__tile_open(c, t->chunk, rd->head.h.layout, hdr[5], src, unpacked,
                           (uint64_t)info->w * info->h, t->supersegments,
                           rd->head.max_per_list, cur);
 }
@@ -817,56 +870,54 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
     return r;
 }
 
-/* Streams tile by tile (spec §13's order): the walk, each tile's decode
- * and lists, R-0406 and R-0702, the header's semantics, then the first
- * broken list in pixel order. No image is built: memory is the reader's
- * tables and one tile's buffers (vdi.h). */
-vdi_result vdi_validate_memory(const void *data, size_t size,
-                               const vdi_read_options *opt, vdi_error *err)
+/* Streams tile by tile (spec §13's order): each tile's decode and lists,
+ * R-0406 and R-0702, the header's semantics, then the first broken list
+ * in pixel order. No image is built: memory is the reader's tables and one
+ * tile's inflated bytes (vdi.h). A tile's lists are checked in one pass
+ * over its depth bytes (vdi__tile_first_bad_list); only a broken list is
+ * decoded, to name its supersegment. */
+vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *err)
 {
     vdi__ctx c;
-    vdi_reader *rd = NULL;
     vdi_header h;
     vdi_qsegment bad[2];
-    uint64_t maxlen = 0, bad_pixel = UINT64_MAX, bad_e = 0;
+    uint64_t maxlen = 0, bad_pixel = UINT64_MAX, bad_e = 0, lists = 0;
     uint32_t i;
-    vdi_result r;
+    vdi_result r = VDI_OK;
 
-    vdi__ctx_init(&c, err, opt ? opt->on_error : NULL, opt ? opt->user : NULL,
-                  opt ? &opt->alloc : NULL);
-    r = vdi_reader_open(data, size, opt, &rd, err);
-    if (r != VDI_OK)
-        return r;
-    for (i = 0; i < rd->tile_count && r == VDI_OK; i++) {
+    if (!rd)
+        return VDI_ERR_ARG;
+    call_ctx(rd, err, &c);
+    for (i = 0; i < rd->tile_count; i++) {
         vdi_tile_info ti;
         vdi__tile_cur cur;
-        vdi__ctx tc;
-        uint64_t k;
-        r = tile_open(rd, i, &tc, err, &ti, &cur);
+        uint64_t k, pix;
+        r = tile_open(rd, i, &c, err, &ti, &cur);
         if (r != VDI_OK)
             break;
+        lists += cur.nonempty;
+        if (cur.longest > maxlen)
+            maxlen = cur.longest;
         /* Tile-local row-major order is pixel order within the tile, so
-         * the tile's first broken list is its lowest pixel index. The
-         * lists are read in place: nothing but the inflated bytes. */
-        for (k = 0; k < cur.pixels; k++) {
-            uint32_t len = vdi__tile_list(&cur), e;
-            uint64_t pix = (uint64_t)(ti.y0 + k / ti.w) * rd->head.h.width +
-                           ti.x0 + k % ti.w;
-            int look = pix < bad_pixel;
+         * the tile's first broken list is its lowest pixel index. */
+        k = vdi__tile_first_bad_list(&cur);
+        if (k == cur.pixels)
+            continue;
+        pix = (uint64_t)(ti.y0 + k / ti.w) * rd->head.h.width + ti.x0 + k % ti.w;
+        if (pix < bad_pixel) {
             vdi_qsegment prev, q;
-            if (len > maxlen)
-                maxlen = len;
-            for (e = 0; e < len; e++) {
+            uint32_t len, e;
+            vdi__tile_seek(&cur, k);
+            len = vdi__tile_list(&cur);
+            for (e = 0; e < len; e++, prev = q) {
                 vdi__tile_seg(&cur, &q);
-                if (look && vdi__seg_bad(e ? &prev : NULL, &q)) {
-                    bad_pixel = pix;
-                    bad_e = e;
-                    bad[0] = e ? prev : q;
-                    bad[1] = q;
-                    look = 0;
-                }
-                prev = q;
+                if (vdi__seg_bad(e ? &prev : NULL, &q))
+                    break;
             }
+            bad_pixel = pix;
+            bad_e = e;
+            bad[0] = e ? prev : q;
+            bad[1] = q;
         }
     }
     if (r == VDI_OK)
@@ -877,6 +928,18 @@ vdi_result vdi_validate_memory(const void *data, size_t size,
     }
     if (r == VDI_OK && bad_pixel != UINT64_MAX)
         r = vdi__list_fail(&c, &bad[0], &bad[1], bad_e, bad_pixel);
+    if (nonempty)
+        *nonempty = r == VDI_OK ? lists : 0;
+    return r;
+}
+
+vdi_result vdi_validate_memory(const void *data, size_t size,
+                               const vdi_read_options *opt, vdi_error *err)
+{
+    vdi_reader *rd = NULL;
+    vdi_result r = vdi_reader_open(data, size, opt, &rd, err);
+    if (r == VDI_OK)
+        r = vdi_validate_reader(rd, NULL, err);
     vdi_reader_close(rd);
     return r;
 }

@@ -546,20 +546,22 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
                           uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur)
 {
     uint64_t p, sum = 0, nonempty = 0, want;
+    uint32_t longest = 0;
     tile_arrays t;
     if (len < 2 * pixels)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0407", chunk, -1,
                          "unpacked tile of %llu bytes cannot hold %llu counts",
                          (unsigned long long)len, (unsigned long long)pixels);
     for (p = 0; p < pixels; p++) {
-        uint16_t count = get16(d, filter, pixels, p);
-        if (count > max_per_list)
-            return vdi__fail(c, VDI_ERR_SIZE, "R-0406", chunk, -1,
-                             "a list of %u supersegments is longer than the header's "
-                             "max_per_list %u", count, max_per_list);
+        uint32_t count = filter ? (uint32_t)(d[p] | d[pixels + p] << 8) : vdi__rd16(d + 2 * p);
         sum += count;
         nonempty += count != 0;
+        longest = count > longest ? count : longest;
     }
+    if (longest > max_per_list)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0406", chunk, -1,
+                         "a list of %u supersegments is longer than the header's "
+                         "max_per_list %u", longest, max_per_list);
     if (sum != n)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0405", chunk, -1,
                          "counts sum to %llu supersegments, the tile index says %llu",
@@ -577,6 +579,7 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
     cur->n = n;
     cur->ndepth = t.ndepth;
     cur->nonempty = nonempty;
+    cur->longest = longest;
     cur->layout = layout;
     cur->filter = filter;
     cur->channels = t.channels;
@@ -622,4 +625,60 @@ void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *o)
         o->b = col[4 * s + 2];
         o->a = col[4 * s + 3];
     }
+}
+
+/* R-0301 and R-0302 say together that a list's depths, in their stored
+ * order (front0 back0 front1 ... or, CONTIGUOUS, front0 back0 back1 ...),
+ * never decrease. With filter 1 each depth is the previous one plus a
+ * stored delta mod 2^16 (spec §10.2), and a step decreases exactly when
+ * that sum wraps: the list's depths never decrease iff the sum of its
+ * stored values (the first depth and the deltas) is at most 65535. So a
+ * list costs one pass over its depth bytes and no decoding; colours are
+ * not read. */
+uint64_t vdi__tile_first_bad_list(const vdi__tile_cur *cur)
+{
+    const unsigned char *c = cur->cnt, *d = cur->dep;
+    uint64_t P = cur->pixels, D = cur->ndepth, p, k = 0;
+    int contig = (cur->layout & VDI_LAYOUT_CONTIGUOUS) != 0;
+    for (p = 0; p < P; p++) {
+        uint64_t n, m, j;
+        n = cur->filter ? (uint64_t)(c[p] | c[P + p] << 8) : vdi__rd16(c + 2 * p);
+        if (!n)
+            continue;
+        m = contig ? n + 1 : 2 * n;
+        if (cur->filter) {
+            const unsigned char *lo = d + k, *hi = d + D + k;
+            uint64_t sl = 0, sh = 0;
+            for (j = 0; j < m; j++) {
+                sl += lo[j];
+                sh += hi[j];
+            }
+            if (sl + 256 * sh > 65535u)
+                return p;
+        } else {
+            const unsigned char *q = d + 2 * k;
+            unsigned bad = 0, prev = vdi__rd16(q), v;
+            for (j = 1; j < m; j++, prev = v) {
+                v = vdi__rd16(q + 2 * j);
+                bad |= v < prev;
+            }
+            if (bad)
+                return p;
+        }
+        k += m;
+    }
+    return P;
+}
+
+void vdi__tile_seek(vdi__tile_cur *cur, uint64_t list)
+{
+    int contig = (cur->layout & VDI_LAYOUT_CONTIGUOUS) != 0;
+    uint64_t p;
+    cur->p = cur->k = cur->s = 0;
+    for (p = 0; p < list; p++) {
+        uint64_t n = get16(cur->cnt, cur->filter, cur->pixels, p);
+        cur->s += n;
+        cur->k += n == 0 ? 0 : contig ? n + 1 : 2 * n;
+    }
+    cur->p = list;
 }

@@ -210,6 +210,14 @@ typedef struct vdi_limits {
     uint64_t max_pixels;           /* width*height; default 1 << 26 (the
                                       whole-image reader allocates 8 bytes
                                       of offsets per pixel) */
+    uint32_t max_inflate_ratio;    /* default 128: the tiles' unpacked bytes
+                                      at most this many times their packed
+                                      bytes or 512 KiB, whichever is more
+                                      (spec §12: it bounds what a small file
+                                      costs in time; 64 MiB for any file) */
+    uint32_t max_chunks;           /* default 1 << 20: chunks in the file (the
+                                      reader's tables take 32 bytes a chunk
+                                      and 24 a tile, at most 56 MiB) */
 } vdi_limits;
 
 /* The defaults above, for a caller that wants to change one field. */
@@ -244,8 +252,11 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
 /* Tile-level access. Opening walks the chunk headers and checks every
  * structural rule that does not need a tile's payload (TILE CRCs are checked
  * when a tile is decoded); memory is proportional to the file's chunks, not
- * its pixels: 32 bytes per chunk, 56 per TIDX entry, the meta pairs (their
- * bytes + 18 per pair). Decoding a tile of P lists, n supersegments and
+ * its pixels: 32 bytes per chunk (allocated once, at the count the file's
+ * framing holds), 24 per TIDX entry, the meta pairs (their bytes + 18 per
+ * pair, and 16 per pair while the keys are sorted). At the default limits
+ * (2^20 chunks, 1 MiB of meta) that is at most 56 MiB + 5.3 MiB: test_hostile
+ * measures 57.7 MiB for the largest (spec §12). Decoding a tile of P lists, n supersegments and
  * unpacked length U adds buffers, kept for the next tile: U bytes for a
  * zlib tile (grown by doubling as the stream produces bytes, so a stream
  * that ends early costs what it produced), 4 P of counts and 8 n of codes;
@@ -318,13 +329,21 @@ vdi_result vdi_validate(const vdi_image *img, vdi_error *err);
  * vdi_reader_check_tile()'s bound above: at most 2 U for the largest
  * unpacked tile length U of the file (spec §12). The verdict
  * is the one vdi_read_memory() + vdi_validate() give (spec §13's order).
- * Time: linear in the file's bytes and in the tiles' unpacked bytes
- * (bounded by limits.max_unpacked_bytes), n log n in the meta pairs. A
- * small file can be slow only by inflating far: a valid 49 KB file of 2^23
- * touching [0, 0] supersegments took 1.8-2.3 s on a shared 2-core machine
- * (load 18); lower max_unpacked_bytes to bound it. */
+ * Time: linear in the file's bytes and in the tiles' unpacked bytes, n log
+ * n in the meta pairs. The unpacked bytes are at most max_inflate_ratio
+ * (default 128) x the tiles' packed bytes or 512 KiB, whichever is more
+ * (R-0707), checked before any tile inflates: a file of at most 1 MiB
+ * inflates at most 128 MiB. Inflating is nearly all of the time (a tile's
+ * lists are checked in one pass over its depth bytes); the worst valid
+ * files of tests/format/worst.h take 0.32-0.35 s of CPU time
+ * (spec/rationale.md, "Hostile input"). */
 vdi_result vdi_validate_memory(const void *data, size_t size,
                                const vdi_read_options *opt, vdi_error *err);
+/* The same on an open reader (vdi_validate_memory() is vdi_reader_open()
+ * and this), for a caller that then describes the file: *nonempty (may be
+ * NULL) gets the lists with at least one supersegment, so that `vdi info`
+ * inflates each tile once. */
+vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *err);
 
 /* ---- writing ----------------------------------------------------------- */
 

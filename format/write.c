@@ -75,7 +75,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
     vdi__ctx c;
     vdi__head hd;
     vdi_limits lim;
-    uint64_t unpacked_sum = 0;
+    uint64_t unpacked_sum = 0, packed_sum = 0;
     vdi_qsegment *own = NULL;
     const vdi_qsegment *q;
     uint64_t pixels, p, maxlen = 0, *tile_n = NULL;
@@ -198,6 +198,14 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
     }
     for (t = 0; t < ntiles; t++)
         present += tile_n[t] != 0;
+    /* HEAD, meta, TIDX, the tiles, VEND */
+    if ((uint64_t)present + 3 + (img->meta_count && !(opt && opt->no_meta)) >
+        lim.max_chunks) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0708", -1, -1,
+                      "%u tiles make more than the reader limit of %u chunks", present,
+                      lim.max_chunks);
+        goto done;
+    }
     if (present > (UINT32_MAX - VDI__TIDX_FIXED) / VDI__TIDX_ENTRY ||
         (uint64_t)present * VDI__TIDX_ENTRY > SIZE_MAX / 2) {
         r = vdi__fail(&c, VDI_ERR_OVERFLOW, "R-0702", -1, -1,
@@ -255,6 +263,7 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
                           "limit %llu", t, (unsigned long long)lim.max_unpacked_bytes);
             goto done;
         }
+        packed_sum += tb.len - VDI__TILE_HDR_LEN;
         if (!vdi__buf_chunk(out, "TILE", tb.p, tb.len)) {
             r = vdi__fail(&c, VDI_ERR_NOMEM, "", -1, -1, "out of memory");
             goto done;
@@ -265,6 +274,13 @@ vdi_result vdi__write_buf(const vdi_image *img, const vdi_write_options *opt,
         vdi__wr64(e + 8, tile_n[t]);
         vdi__wr64(e + 16, (uint64_t)at);
         k++;
+    }
+    if (!vdi__inflate_ratio_ok(unpacked_sum, packed_sum, lim.max_inflate_ratio)) {
+        r = vdi__fail(&c, VDI_ERR_LIMIT, "R-0707", -1, -1,
+                      "the tiles unpack to %llu bytes from %llu packed, more than %u x "
+                      "max(packed, 512 KiB) (the reader limit)", (unsigned long long)unpacked_sum,
+                      (unsigned long long)packed_sum, lim.max_inflate_ratio);
+        goto done;
     }
     {
         uint32_t len = VDI__TIDX_FIXED + present * VDI__TIDX_ENTRY;

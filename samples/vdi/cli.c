@@ -234,6 +234,7 @@ const char cli_limit_usage[] =
     "reader limits (spec section 12; N is a number or 'max'):\n"
     "  --max-width N  --max-height N  --max-pixels N  --max-per-list N\n"
     "  --max-supersegments N  --max-unpacked-bytes N  --max-meta-bytes N\n"
+    "  --max-inflate-ratio N  --max-chunks N\n"
     "  --max-all        every limit at its largest value\n";
 
 int cli_limit_flag(vdi_limits *lim, int argc, char **argv, int *i)
@@ -246,6 +247,8 @@ int cli_limit_flag(vdi_limits *lim, int argc, char **argv, int *i)
         { "--max-unpacked-bytes", 1, offsetof(vdi_limits, max_unpacked_bytes) },
         { "--max-meta-bytes", 0, offsetof(vdi_limits, max_meta_bytes) },
         { "--max-pixels", 1, offsetof(vdi_limits, max_pixels) },
+        { "--max-inflate-ratio", 0, offsetof(vdi_limits, max_inflate_ratio) },
+        { "--max-chunks", 0, offsetof(vdi_limits, max_chunks) },
     };
     const char *v;
     size_t k;

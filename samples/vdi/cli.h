@@ -81,7 +81,8 @@ const char *cli_img_message(vdi_img_result r);
 
 /* The reader-limit flags (vdi_limits): --max-width N, --max-height N,
  * --max-per-list N, --max-supersegments N, --max-unpacked-bytes N,
- * --max-meta-bytes N, --max-pixels N (N a number or "max"), and
+ * --max-meta-bytes N, --max-pixels N, --max-inflate-ratio N, --max-chunks N
+ * (N a number or "max"), and
  * --max-all (every limit at its largest value). Same returns as
  * cli_camera_flag. */
 int cli_limit_flag(vdi_limits *lim, int argc, char **argv, int *i);

@@ -59,7 +59,6 @@ int cmd_info(int argc, char **argv)
     vdi_result r;
     uint64_t nonempty = 0, lists;
     const vdi_header *h;
-    uint32_t t;
 
     memset(&opt, 0, sizeof opt);
     for (i = 1; i < argc; i++) {
@@ -90,23 +89,12 @@ int cmd_info(int argc, char **argv)
     /* A file that breaks any rule is bad input (exit 2, CLI.md), even when
      * it would parse: info never describes an invalid file as if it were
      * fine. */
-    r = vdi_validate_memory(data, size, &opt, &err);
-    if (r == VDI_OK)
-        r = vdi_reader_open(data, size, &opt, &rd, &err);
+    r = vdi_reader_open(data, size, &opt, &rd, &err);
+    if (r == VDI_OK && (r = vdi_validate_reader(rd, &nonempty, &err)) != VDI_OK)
+        vdi_reader_close(rd);
     if (r != VDI_OK) {
         free(data);
         return fail("info", path, &err, r);
-    }
-    for (t = 0; t < vdi_reader_tile_count(rd); t++) {
-        vdi_tile_info ti;
-        uint64_t n;
-        r = vdi_reader_check_tile(rd, t, &ti, &n, &err);
-        if (r != VDI_OK) {
-            vdi_reader_close(rd);
-            free(data);
-            return fail("info", path, &err, r);
-        }
-        nonempty += n;
     }
     h = vdi_reader_header(rd);
     lists = (uint64_t)h->width * h->height;

@@ -16,7 +16,8 @@ import zlib
 
 SIG = b"\x89VDI\r\n\x1a\n"
 LIMITS = dict(width=16384, height=16384, pixels=1 << 26, total=1 << 27,
-              per_list=65535, unpacked=1 << 30, meta=1 << 20)
+              per_list=65535, unpacked=1 << 30, meta=1 << 20, inflate_ratio=128,
+              chunks=1 << 20)
 
 
 class Invalid(Exception):
@@ -75,11 +76,14 @@ def chunks(data):
         need(len(data) < 8 and SIG.startswith(data), "R-0101", "bad signature")
         raise Invalid("R-0102", "ends inside the signature")
     pos = 8
+    count = 0
     while True:
         need(len(data) - pos >= 8, "R-0102", "ends before VEND")
         length, = struct.unpack_from("<I", data, pos)
         ctype = data[pos + 4:pos + 8]
         need(length + 12 <= len(data) - pos, "R-0102", "chunk runs past the end")
+        need(count < LIMITS["chunks"], "R-0708", "chunk limit")
+        count += 1
         need(all(0x41 <= c <= 0x5A or 0x61 <= c <= 0x7A for c in ctype), "R-0103",
              "type is not letters")
         payload = data[pos + 8:pos + 8 + length]
@@ -127,6 +131,10 @@ def read(data):
             need(stage == 2, "R-0107", "VEND before TIDX")
             need(len(payload) == 0, "R-0109", "VEND length")
             need(len(tiles) == len(tidx), "R-0403", "TILE count")
+            unpacked = sum(struct.unpack_from("<Q", t[0], 8)[0] for t in tiles)
+            packed = sum(len(t[0]) - 24 for t in tiles)
+            need(unpacked <= LIMITS["inflate_ratio"] * max(packed, 1 << 19), "R-0707",
+                 "inflate ratio limit")
         else:
             need(ctype[0].islower(), "R-0105", "unknown critical chunk " + ctype)
     meta = [m for m in meta if m is not None]

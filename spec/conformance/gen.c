@@ -811,6 +811,37 @@ static void tile_rules(const gfile *base, const gfile *stored)
     }
     emit("R-0703_compression_bomb_past_limit.vdi", &g, 1, "R-0703", NULL);
     release(&g);
+
+    /* Past the inflate ratio: the first tile's TIDX count and HEAD's total
+     * grow by 2^24, its header declares the length that count needs (over
+     * 128 MiB, within R-0703 and R-0407), and its stream is 1 MiB of zeros
+     * deflated (about 1 KiB). Every check of the walk passes; at VEND the
+     * tiles unpack to more than 128 x 512 KiB (R-0707). With every limit
+     * raised the stream ends short of the declared length: R-0506. */
+    copy(base, &g);
+    {
+        size_t big = 1u << 20;
+        unsigned char *zeros = (unsigned char *)calloc(1, big), *hd = g.c[0].d;
+        unsigned char *e = g.c[find(&g, "TIDX", 0)].d + 12;
+        uint64_t add = (uint64_t)1 << 24, n = vdi__rd64(e + 8) + add, len;
+        vdi_header vh;
+        uint32_t x0, y0, w, h;
+        memset(&vh, 0, sizeof vh);
+        vh.width = vdi__rd32(hd + H_WIDTH);
+        vh.height = vdi__rd32(hd + H_HEIGHT);
+        vh.tile_width = vdi__rd16(hd + H_TW);
+        vh.tile_height = vdi__rd16(hd + H_TH);
+        vdi__tile_rect(&vh, vdi__rd32(e), &x0, &y0, &w, &h);
+        if (!vdi__tile_unpacked_len(hd[H_LAYOUT], (uint64_t)w * h, n, 1, &len))
+            die("tile length");
+        tile_deflate_into(&g.c[t], zeros, big);
+        vdi__wr64(g.c[t].d + 8, len);
+        vdi__wr64(e + 8, n);
+        vdi__wr64(hd + H_TOTAL, vdi__rd64(hd + H_TOTAL) + add);
+        free(zeros);
+    }
+    emit("R-0707_tiles_unpack_past_the_inflate_ratio.vdi", &g, 1, "R-0707", "R-0506");
+    release(&g);
     free(raw);
 }
 

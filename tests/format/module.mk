@@ -50,3 +50,9 @@ $(TBIN)/spec_tables: $(OBJ)/tests/format/spec_tables.o $(FORMAT_LIB)
 
 test-programs: $(TBIN)/spec_tables
 UNIT_TESTS += tests/format/spec_tables.sh
+
+# Not a test: the worst-case files of worst.h, for the timings of
+# spec/rationale.md ("Hostile input").
+$(TBIN)/worst_gen: $(OBJ)/tests/format/worst_gen.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)

@@ -12,10 +12,19 @@
  *     order (item 10);
  *   - meta costs O(n log n): a 1 MiB file with 74k keys reads, clones and
  *     validates within an allocation budget linear in its size (item 2);
+ *   - a file of at most 1 MiB inflates at most 128 MiB (R-0707, item 2):
+ *     the worst files of worst.h are valid and at that bound, the files
+ *     the other limits allowed (512 MiB .. 1 GiB from 1 MiB) are refused
+ *     before any tile inflates, and the writer refuses what R-0707 refuses;
+ *   - the one-pass list check (vdi__tile_first_bad_list) reports the rule
+ *     and pixel the model's vdi_validate reports, on both filters;
+ *   - the reader's tables stay within 64 MiB for any file at the default
+ *     limits: 2^20 chunks (R-0708) and 1 MiB of meta (item 1);
  * Each check names the bound it holds the library to. */
 #include "testutil.h"
 #include "check.h"
 #include "internal.h"
+#include "worst.h"
 
 #include <zlib.h>
 
@@ -247,6 +256,12 @@ static void claims_cost(void)
     m.cap = (size_t)256 << 20; /* nothing of 256 MiB or more is ever granted */
     memset(&o, 0, sizeof o);
     o.alloc = meter_hooks(&m);
+    /* 514 MiB from 2 KiB: R-0707 at the defaults; without that limit the
+     * stream's output is what costs memory */
+    r = vdi_validate_memory(b, size, &o, &err);
+    CHECK(r == VDI_ERR_LIMIT && strcmp(err.rule, "R-0707") == 0, "defaults: %s %s",
+          err.rule, err.message);
+    o.limits.max_inflate_ratio = UINT32_MAX;
     r = vdi_validate_memory(b, size, &o, &err);
     CHECK(r == VDI_ERR_SIZE && strcmp(err.rule, "R-0506") == 0, "validate: %s %s %s",
           vdi_result_string(r), err.rule, err.message);
@@ -497,6 +512,205 @@ static void meta_cost(void)
     free(b);
 }
 
+
+/* Item 2: what a file of at most 1 MiB may cost. Each worst case of
+ * worst.h is valid at the defaults, and at R-0707's bound: the same file
+ * with one more zlib tile is refused by it. The unlimited cases are
+ * refused before any tile inflates (a peak of a few MiB, not hundreds),
+ * and they are valid files otherwise (checked for two of them with the
+ * ratio at its maximum: 2^27 supersegments and 2^26 lists through the
+ * one-pass list check). */
+static void worst_time(void)
+{
+    size_t i;
+    for (i = 0; i < sizeof worst_cases / sizeof worst_cases[0]; i++) {
+        worst_spec s = worst_cases[i];
+        size_t size;
+        unsigned char *b = worst_file(&s, &size);
+        vdi_error err;
+        vdi_result r;
+        CHECK(b && size <= (1u << 20), "%s: %zu bytes", s.name, size);
+        r = vdi_validate_memory(b, size, NULL, &err);
+        CHECK(r == VDI_OK, "%s: %s %s", s.name, err.rule, err.message);
+        free(b);
+        if (!s.stored)
+            continue;
+        s.lists += (uint64_t)s.tw * s.th; /* one more zlib tile */
+        b = worst_file(&s, &size);
+        r = vdi_validate_memory(b, size, NULL, &err);
+        CHECK(r == VDI_ERR_LIMIT && strcmp(err.rule, "R-0707") == 0,
+              "%s + one zlib tile: %s %s", s.name, err.rule, err.message);
+        free(b);
+    }
+    for (i = 0; i < sizeof worst_unlimited / sizeof worst_unlimited[0]; i++) {
+        const worst_spec *s = &worst_unlimited[i];
+        size_t size;
+        unsigned char *b = worst_file(s, &size);
+        vdi_read_options o;
+        vdi_error err;
+        vdi_result r;
+        meter m;
+        CHECK(b && size <= (1u << 20), "%s: %zu bytes", s->name, size);
+        memset(&m, 0, sizeof m);
+        memset(&o, 0, sizeof o);
+        o.alloc = meter_hooks(&m);
+        r = vdi_validate_memory(b, size, &o, &err);
+        CHECK(r == VDI_ERR_LIMIT && strcmp(err.rule, "R-0707") == 0, "%s: %s %s", s->name,
+              err.rule, err.message);
+        CHECK(m.peak <= (size_t)4 << 20, "%s: peak %zu before R-0707", s->name, m.peak);
+        if (i != 1) {
+            o.limits.max_inflate_ratio = UINT32_MAX;
+            r = vdi_validate_memory(b, size, &o, &err);
+            CHECK(r == VDI_OK, "%s with no ratio limit: %s %s", s->name, err.rule,
+                  err.message);
+        }
+        free(b);
+    }
+}
+
+/* The writer refuses what R-0707 refuses (item 7's one limit set): a 64 x
+ * 64 image of touching [0, 0] lists unpacks to 3.2 MB and deflates about
+ * 1000:1, within 128 x 512 KiB but not within 1 x 512 KiB; a reader with
+ * that ratio refuses the file the default writer wrote. */
+static void writer_ratio(void)
+{
+    vdi_image *img = tu_random(64, 64, 0, 0, TU_GREY | TU_CONTIG, 1, 7);
+    vdi_write_options wo;
+    vdi_read_options ro;
+    vdi_error err;
+    unsigned char *b;
+    size_t n, size;
+    uint64_t p, k = 0;
+    free(img->qseg);
+    img->qseg = NULL;
+    for (p = 0; p < 64 * 64; p++)
+        img->offsets[p + 1] = img->offsets[p] + 200;
+    img->count = img->offsets[64 * 64];
+    CHECK(vdi_image_alloc(img, img->count, 0, 1) == VDI_OK, "alloc");
+    for (k = 0; k < img->count; k++)
+        img->qseg[k].a = 255; /* depth and colour codes 0 */
+    memset(&wo, 0, sizeof wo);
+    wo.limits.max_inflate_ratio = 1;
+    CHECK(vdi_write_size(img, &wo, &n, &err) == VDI_ERR_LIMIT &&
+              strcmp(err.rule, "R-0707") == 0,
+          "ratio 1: %s %s", err.rule, err.message);
+    CHECK(vdi_write_size(img, NULL, &size, &err) == VDI_OK, "default: %s", err.message);
+    b = (unsigned char *)malloc(size);
+    CHECK(vdi_write_memory(img, NULL, b, size, &size, &err) == VDI_OK, "%s", err.message);
+    memset(&ro, 0, sizeof ro);
+    ro.limits.max_inflate_ratio = 1;
+    CHECK(vdi_validate_memory(b, size, &ro, &err) == VDI_ERR_LIMIT &&
+              strcmp(err.rule, "R-0707") == 0,
+          "reader, ratio 1: %s %s", err.rule, err.message);
+    CHECK(vdi_validate_memory(b, size, NULL, &err) == VDI_OK, "reader: %s", err.message);
+    free(b);
+    vdi_image_destroy(img);
+}
+
+/* The one-pass list check against the model: random images (both
+ * layouts) with one to three lists broken at random places (a front past
+ * its back, or a supersegment starting before the previous one ends),
+ * written without the validity check, half of them stored (filter 0);
+ * vdi_validate_memory must report
+ * the rule, pixel and message that vdi_read_memory + vdi_validate report.
+ * Both filters must occur among the tiles. */
+static void list_check_agrees(void)
+{
+    uint64_t seed = 1234;
+    int i, filters[2] = { 0, 0 };
+    for (i = 0; i < 60; i++) {
+        int kind = i % 2 ? TU_GREY | TU_CONTIG : TU_RGBA;
+        vdi_image *img = tu_random(40, 24, 8, 8, kind, 6 + i % 20, 100 + i), *back = NULL;
+        vdi__buf out;
+        vdi_error e1, e2;
+        vdi_result r1, r2;
+        int k, breaks = 1 + (int)(tu_rand(&seed) % 3);
+        size_t at;
+        for (k = 0; k < breaks && img->count > 1; k++) {
+            uint64_t e = tu_rand(&seed) % img->count;
+            vdi_qsegment *q = &img->qseg[e];
+            if (tu_rand(&seed) % 2 && q->front > 0)
+                q->back = (uint16_t)(q->front - 1); /* R-0301 */
+            else if (q->front > 0)
+                q->front = (uint16_t)(q->front - 1); /* R-0302 when a list goes before */
+            if ((kind & TU_CONTIG) && e + 1 < img->count)
+                img->qseg[e + 1].front = q->back; /* keep it CONTIGUOUS */
+        }
+        vdi_write_options wo;
+        memset(&wo, 0, sizeof wo);
+        wo.level = i % 4 < 2 ? VDI_LEVEL_STORE : 0; /* stored tiles are filter 0 */
+        memset(&out, 0, sizeof out);
+        CHECK(vdi__write_buf(img, &wo, 0, &out, &e1) == VDI_OK, "write: %s", e1.message);
+        r1 = vdi_validate_memory(out.p, out.len, NULL, &e1);
+        r2 = vdi_read_memory(out.p, out.len, NULL, &back, &e2);
+        if (r2 == VDI_OK)
+            r2 = vdi_validate(back, &e2);
+        CHECK(r1 == r2 && strcmp(e1.rule, e2.rule) == 0 && e1.pixel == e2.pixel &&
+                  strcmp(e1.message, e2.message) == 0,
+              "image %d: stream %s %s (pixel %lld), model %s %s (pixel %lld)", i, e1.rule,
+              e1.message, (long long)e1.pixel, e2.rule, e2.message, (long long)e2.pixel);
+        /* which filters the writer chose */
+        for (at = 8; at + 12 <= out.len; at += 12 + vdi__rd32(out.p + at))
+            if (memcmp(out.p + at + 4, "TILE", 4) == 0)
+                filters[out.p[at + 8 + 5] & 1] = 1;
+        vdi_image_destroy(back);
+        vdi_image_destroy(img);
+        vdi__buf_free(&out);
+    }
+    CHECK(filters[0] && filters[1], "filters seen: 0 %d, 1 %d", filters[0], filters[1]);
+}
+
+/* Item 1's bound for any file: the reader's tables stay within 64 MiB at
+ * the default limits (spec §12: 32 bytes a chunk, 24 a tile, at most 2^20
+ * chunks, and at most 1 MiB of meta). The largest tables a valid file can
+ * make: 2^20 - 4 stored 1 x 1 tiles and 74000 meta pairs (a 72 MB file);
+ * vdi_validate_memory's peak stays within 64 MiB + 2 U, and one more chunk
+ * is R-0708, refused by the reader and, with a caller's lower limit, by
+ * the writer. */
+static void table_bound(void)
+{
+    worst_spec s = { "tables", 1024, 1024, 1, 1, VDI_LAYOUT_GREY | VDI_LAYOUT_CONTIGUOUS,
+                     0, 0, 1, (1u << 20) - 4, 0, 0, 74000 };
+    size_t size, bound = ((size_t)64 << 20) + 2 * 8; /* U = 8 (2 + 4 + 2) */
+    unsigned char *b = worst_file(&s, &size);
+    vdi_read_options o;
+    vdi_write_options wo;
+    vdi_image *img;
+    vdi_error err;
+    vdi_result r;
+    meter m;
+    memset(&m, 0, sizeof m);
+    memset(&o, 0, sizeof o);
+    o.alloc = meter_hooks(&m);
+    CHECK(b, "the %u-tile file", (unsigned)s.lists);
+    r = vdi_validate_memory(b, size, &o, &err);
+    CHECK(r == VDI_OK, "2^20 chunks: %s %s", err.rule, err.message);
+    CHECK(m.peak <= bound, "2^20 chunks, %zu-byte file: peak %zu > 64 MiB + 2 U", size,
+          m.peak);
+    printf("tables: 2^20 chunks, %zu-byte file: validate peak %.1f MiB\n", size,
+           m.peak / 1048576.0);
+    free(b);
+    s.ancillary = 1; /* chunk 2^20 */
+    b = worst_file(&s, &size);
+    r = vdi_validate_memory(b, size, NULL, &err);
+    CHECK(r == VDI_ERR_LIMIT && strcmp(err.rule, "R-0708") == 0 && err.chunk == 1 << 20,
+          "2^20 + 1 chunks: %s %s (chunk %lld)", err.rule, err.message, (long long)err.chunk);
+    o.limits.max_chunks = (1u << 20) + 1;
+    CHECK(vdi_validate_memory(b, size, &o, &err) == VDI_OK, "raised: %s", err.message);
+    free(b);
+    /* the writer: 4 tiles make 7 chunks (HEAD, TIDX, 4 TILE, VEND) */
+    img = tu_random(16, 16, 8, 8, TU_RGBA, 3, 77);
+    memset(&wo, 0, sizeof wo);
+    wo.no_meta = 1;
+    wo.limits.max_chunks = 6;
+    CHECK(vdi_write_size(img, &wo, &size, &err) == VDI_ERR_LIMIT &&
+              strcmp(err.rule, "R-0708") == 0,
+          "writer, 6 chunks: %s %s", err.rule, err.message);
+    wo.limits.max_chunks = 7;
+    CHECK(vdi_write_size(img, &wo, &size, &err) == VDI_OK, "writer, 7: %s", err.message);
+    vdi_image_destroy(img);
+}
+
 int main(void)
 {
     if (!mkdtemp(dir)) {
@@ -511,6 +725,10 @@ int main(void)
     near_singular();
     transparent();
     meta_cost();
+    worst_time();
+    writer_ratio();
+    list_check_agrees();
+    table_bound();
     rmdir(dir);
     if (!failures)
         printf("hostile ok\n");
