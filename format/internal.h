@@ -208,7 +208,7 @@ vdi_result vdi__inflate_exact(const vdi__ctx *c, vdi__inflater *inf, int64_t chu
 /* A tile's unpacked bytes read in place, list by list, supersegment by
  * supersegment (spec §9.2, §10.2): what the validator uses so that a tile
  * costs its inflated bytes and nothing more. vdi__tile_open checks the
- * counts (R-0406 in pixel order, then R-0405, then R-0407);
+ * counts (R-0406 for the longest list, then R-0405, then R-0407);
  * then, for each of the `pixels` lists in turn, vdi__tile_list returns
  * its length and vdi__tile_seg decodes its supersegments in order. */
 typedef struct vdi__tile_cur {

@@ -340,7 +340,17 @@ static void stream_bound(uint32_t w, uint32_t hh, uint32_t tw, uint32_t th)
     CHECK(vdi_validate_memory(b, size, &o, &err) == VDI_OK, "%s", err.message);
     CHECK(m.peak <= bound, "validate %ux%u tiles %ux%u: peak %zu > %zu (tables %zu + 64 KiB "
           "+ 2 U, U = %llu)", w, hh, tw, th, m.peak, bound, tables, (unsigned long long)U);
-    printf(", validate peak %zu (%.2f U)\n", m.peak, (double)(m.peak - tables) / (double)U);
+    printf(", validate peak %zu (%.2f U)", m.peak, (double)(m.peak - tables) / (double)U);
+    /* `vdi info`'s one pass: vdi_validate_reader counts the lists too */
+    memset(&m, 0, sizeof m);
+    CHECK(vdi_reader_open(b, size, &o, &rd, &err) == VDI_OK, "%s", err.message);
+    nonempty = 0;
+    CHECK(vdi_validate_reader(rd, &nonempty, &err) == VDI_OK, "%s", err.message);
+    CHECK(nonempty == want, "validate_reader: %llu non-empty lists, %llu expected",
+          (unsigned long long)nonempty, (unsigned long long)want);
+    CHECK(m.peak <= bound, "validate_reader: peak %zu > %zu", m.peak, bound);
+    printf(", validate_reader peak %zu\n", m.peak);
+    vdi_reader_close(rd);
     vdi_image_destroy(img);
     free(b);
 }
