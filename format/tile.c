@@ -620,6 +620,7 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
                           uint64_t n, uint32_t max_per_list, vdi__tile_cur *cur)
 {
     uint64_t p, sum = 0, nonempty = 0, want;
+    uint32_t longest = 0;
     tile_arrays t;
     if (w < 1 || w > VDI__MAX_TILE || pixels % w != 0)
         return vdi__fail(c, VDI_ERR_ARG, "", chunk, -1, "tile width %u for %llu lists", w,
@@ -629,14 +630,15 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
                          "unpacked tile of %llu bytes cannot hold %llu counts",
                          (unsigned long long)len, (unsigned long long)pixels);
     for (p = 0; p < pixels; p++) {
-        uint16_t count = get16(d, filter, pixels, p);
-        if (count > max_per_list)
-            return vdi__fail(c, VDI_ERR_SIZE, "R-0406", chunk, -1,
-                             "a list of %u supersegments is longer than the header's "
-                             "max_per_list %u", count, max_per_list);
+        uint32_t count = filter ? (uint32_t)(d[p] | d[pixels + p] << 8) : vdi__rd16(d + 2 * p);
         sum += count;
         nonempty += count != 0;
+        longest = count > longest ? count : longest;
     }
+    if (longest > max_per_list)
+        return vdi__fail(c, VDI_ERR_SIZE, "R-0406", chunk, -1,
+                         "a list of %u supersegments is longer than the header's "
+                         "max_per_list %u", longest, max_per_list);
     if (sum != n)
         return vdi__fail(c, VDI_ERR_SIZE, "R-0405", chunk, -1,
                          "counts sum to %llu supersegments, the tile index says %llu",
@@ -660,6 +662,7 @@ vdi_result vdi__tile_open(const vdi__ctx *c, int64_t chunk, uint32_t layout, int
     cur->nonempty = nonempty;
     cur->nfirst = t.nfirst;
     cur->ngap = t.ngap;
+    cur->longest = longest;
     cur->layout = layout;
     cur->w = w;
     cur->filter = filter;
@@ -674,20 +677,28 @@ uint32_t vdi__tile_list(vdi__tile_cur *cur)
     return cur->left;
 }
 
+/* spec §10.4: the first front of non-empty list p, the kf-th first front:
+ * its prediction (first_pred) plus the stored difference. It becomes *last
+ * and column x's up[x], the state the next lists predict from. */
+static uint16_t first_front2(const vdi__tile_cur *cur, uint64_t p, uint64_t kf,
+                             uint16_t *last, uint16_t *up)
+{
+    uint32_t x = (uint32_t)(p % cur->w);
+    uint16_t f = (uint16_t)(first_pred(cur->cnt, cur->pixels, cur->w, p, *last, up[x]) +
+                            get16(cur->firsts, 1, cur->nfirst, kf));
+    *last = up[x] = f;
+    return f;
+}
+
 /* Filter 2's depths of the next supersegment (spec §10.4). */
 static void seg_depths2(vdi__tile_cur *cur, vdi_qsegment *o)
 {
-    if (cur->e == 0) {
-        uint64_t p = cur->p - 1;
-        uint32_t x = (uint32_t)(p % cur->w);
-        uint16_t pred = first_pred(cur->cnt, cur->pixels, cur->w, p, cur->last, cur->up[x]);
-        o->front = (uint16_t)(pred + get16(cur->firsts, 1, cur->nfirst, cur->kf++));
-        cur->last = cur->up[x] = o->front;
-    } else if (cur->layout & VDI_LAYOUT_CONTIGUOUS) {
+    if (cur->e == 0)
+        o->front = first_front2(cur, cur->p - 1, cur->kf++, &cur->last, cur->up);
+    else if (cur->layout & VDI_LAYOUT_CONTIGUOUS)
         o->front = cur->prev; /* the previous supersegment's back */
-    } else {
+    else
         o->front = (uint16_t)(cur->prev + get16(cur->gaps, 1, cur->ngap, cur->kg++));
-    }
     o->back = (uint16_t)(o->front + get16(cur->lengths, 1, cur->n, cur->s));
     cur->prev = o->back;
 }
@@ -729,4 +740,105 @@ void vdi__tile_seg(vdi__tile_cur *cur, vdi_qsegment *o)
         o->b = col[4 * s + 2];
         o->a = col[4 * s + 3];
     }
+}
+
+/* R-0301 and R-0302 say together that a list's depths, in their stored
+ * order (front0 back0 front1 ... or, CONTIGUOUS, front0 back0 back1 ...),
+ * never decrease. With filters 1 and 2 each depth after a list's first is
+ * the previous one plus a stored value mod 2^16 (filter 1: a delta, spec
+ * §10.2; filter 2: a gap after the previous back or a length after the
+ * front, §10.4), and a step decreases exactly when that sum wraps: the
+ * list's depths never decrease iff its first depth plus its stored values
+ * is at most 65535. So a list costs one pass over its depth bytes and no
+ * decoding (filter 2 predicts each first front, O(1) a list); colours are
+ * not read. */
+static uint64_t first_bad_list2(const vdi__tile_cur *cur)
+{
+    const unsigned char *c = cur->cnt, *L = cur->lengths, *G = cur->gaps;
+    uint64_t P = cur->pixels, N = cur->n, NG = cur->ngap, p, kf = 0, kg = 0, s = 0, j;
+    int contig = (cur->layout & VDI_LAYOUT_CONTIGUOUS) != 0;
+    uint16_t up[VDI__MAX_TILE], last = 0;
+    memset(up, 0, (size_t)cur->w * sizeof up[0]);
+    for (p = 0; p < P; p++) {
+        uint64_t n = (uint64_t)(c[p] | c[P + p] << 8), sl, sh = 0;
+        if (!n)
+            continue;
+        sl = first_front2(cur, p, kf++, &last, up);
+        for (j = 0; j < n; j++) {
+            sl += L[s + j];
+            sh += L[N + s + j];
+        }
+        s += n;
+        if (!contig) {
+            for (j = 0; j < n - 1; j++) {
+                sl += G[kg + j];
+                sh += G[NG + kg + j];
+            }
+            kg += n - 1;
+        }
+        if (sl + 256 * sh > 65535u)
+            return p;
+    }
+    return P;
+}
+
+uint64_t vdi__tile_first_bad_list(const vdi__tile_cur *cur)
+{
+    const unsigned char *c = cur->cnt, *d = cur->dep;
+    uint64_t P = cur->pixels, D = cur->ndepth, p, k = 0;
+    int contig = (cur->layout & VDI_LAYOUT_CONTIGUOUS) != 0;
+    if (cur->filter == 2)
+        return first_bad_list2(cur);
+    for (p = 0; p < P; p++) {
+        uint64_t n, m, j;
+        n = cur->filter ? (uint64_t)(c[p] | c[P + p] << 8) : vdi__rd16(c + 2 * p);
+        if (!n)
+            continue;
+        m = contig ? n + 1 : 2 * n;
+        if (cur->filter) {
+            const unsigned char *lo = d + k, *hi = d + D + k;
+            uint64_t sl = 0, sh = 0;
+            for (j = 0; j < m; j++) {
+                sl += lo[j];
+                sh += hi[j];
+            }
+            if (sl + 256 * sh > 65535u)
+                return p;
+        } else {
+            const unsigned char *q = d + 2 * k;
+            unsigned bad = 0, prev = vdi__rd16(q), v;
+            for (j = 1; j < m; j++, prev = v) {
+                v = vdi__rd16(q + 2 * j);
+                bad |= v < prev;
+            }
+            if (bad)
+                return p;
+        }
+        k += m;
+    }
+    return P;
+}
+
+/* Filter 2 also replays the first fronts of the lists before `list`
+ * (first_front2), so that the list's prediction is the decoder's. */
+void vdi__tile_seek(vdi__tile_cur *cur, uint64_t list)
+{
+    int contig = (cur->layout & VDI_LAYOUT_CONTIGUOUS) != 0;
+    uint64_t p;
+    cur->p = cur->k = cur->s = cur->kf = cur->kg = 0;
+    cur->last = 0;
+    memset(cur->up, 0, (size_t)cur->w * sizeof cur->up[0]);
+    for (p = 0; p < list; p++) {
+        uint64_t n = get16(cur->cnt, cur->filter, cur->pixels, p);
+        if (n == 0)
+            continue;
+        cur->s += n;
+        if (cur->filter == 2) {
+            first_front2(cur, p, cur->kf++, &cur->last, cur->up);
+            cur->kg += contig ? 0 : n - 1;
+        } else {
+            cur->k += contig ? n + 1 : 2 * n;
+        }
+    }
+    cur->p = list;
 }

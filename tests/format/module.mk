@@ -68,3 +68,11 @@ $(TBIN)/test_level: $(OBJ)/tests/format/test_level.o $(CPU_LIB) $(FORMAT_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(CPU_LDLIBS) $(FORMAT_LDLIBS)
 
 UNIT_TESTS += $(TBIN)/test_level
+
+# Not a test: the worst-case files of worst.h, for the timings of
+# spec/rationale.md ("Hostile input").
+$(TBIN)/worst_gen: $(OBJ)/tests/format/worst_gen.o $(FORMAT_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $< $(FORMAT_LIB) $(FORMAT_LDLIBS)
+
+test-programs: $(TBIN)/worst_gen   # built with the tests, so it keeps compiling
