@@ -48,6 +48,48 @@ static void end_piece(vdi__piece *p, const vdi_tf_point *q, double x0, double x1
     p->ka = p->opaque ? INFINITY : -log1p(-(double)q->opacity);
 }
 
+/* The midpoint rule's table (preint.h). In a cell of width w inside one
+ * piece, colour is linear (exact up to float rounding) and the step opacity
+ * alpha = 1 - y^s (y = 1 - a linear in x, s = step_vox) has |alpha''| =
+ * s |s - 1| y^(s-2) m^2, monotone in y: linear interpolation errs by at most
+ * w^2 / 8 times its larger value at the cell's two ends; a cell where that
+ * exceeds VDI__MID_TOL (or opacity reaches 1) is left to the exact form. */
+static int mid_table(vdi__preint *pi)
+{
+    const double s = pi->step_vox;
+    double w;
+    uint32_t i;
+    pi->mnode = (float (*)[4])malloc((VDI__MID_N + 1) * sizeof *pi->mnode);
+    pi->mpiece = (int32_t *)malloc(VDI__MID_N * sizeof *pi->mpiece);
+    if (!pi->mnode || !pi->mpiece)
+        return 0;
+    w = (pi->xhi - pi->xlo) / VDI__MID_N;
+    pi->mscale = w > 0.0 ? 1.0 / w : 0.0;
+    for (i = 0; i <= VDI__MID_N; i++) {
+        double x = pi->xlo + (double)i * w;
+        vdi__preint_mid(pi, x, vdi__preint_piece(pi, &x), pi->mnode[i]);
+    }
+    for (i = 0; i < VDI__MID_N; i++) {
+        double x0 = pi->xlo + (double)i * w, x1 = pi->xlo + (double)(i + 1) * w;
+        uint32_t p0 = vdi__preint_piece(pi, &x0), p1 = vdi__preint_piece(pi, &x1);
+        const vdi__piece *p = &pi->p[p0];
+        int32_t id = -1;
+        if (w > 0.0 && p0 == p1 && x1 < p->x1 && x0 > p->x0 && !p->opaque) {
+            double y0 = 1.0 - (p->aa + p->m * (x0 - p->xa) * p->sgn);
+            double y1 = 1.0 - (p->aa + p->m * (x1 - p->xa) * p->sgn);
+            double ym = y0 < y1 ? y0 : y1, yM = y0 < y1 ? y1 : y0, d2;
+            if (ym > 0.0) {
+                d2 = s * fabs(s - 1.0) * (s < 2.0 ? pow(ym, s - 2.0) : pow(yM, s - 2.0)) *
+                     p->m * p->m;
+                if (w * w / 8.0 * d2 <= VDI__MID_TOL)
+                    id = (int32_t)p0;
+            }
+        }
+        pi->mpiece[i] = id;
+    }
+    return 1;
+}
+
 int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax,
                      double step_vox)
 {
@@ -142,7 +184,18 @@ int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax
     /* 1/32 of the TF's range in one step: a sharp boundary of the data
      * (measured in spec/rationale.md, "Sampling"). */
     pi->refine_dx = (range > 0.0 ? range : 1.0) / 32.0;
+    if (!mid_table(pi)) {
+        vdi__preint_free(pi);
+        return 0;
+    }
     return 1;
+}
+
+uint32_t vdi__preint_mid_exact(const vdi__preint *pi, double x, float out[4])
+{
+    uint32_t i = vdi__preint_piece(pi, &x);
+    vdi__preint_mid(pi, x, i, out);
+    return i;
 }
 
 void vdi__preint_free(vdi__preint *pi)
@@ -151,6 +204,8 @@ void vdi__preint_free(vdi__preint *pi)
     free(pi->opq_before);
     free(pi->zrun);
     free(pi->grid);
+    free(pi->mnode);
+    free(pi->mpiece);
     memset(pi, 0, sizeof *pi);
 }
 

@@ -60,7 +60,18 @@ typedef struct vdi__preint {
     double norm_lo, norm_scale; /* x = (value - norm_lo) * norm_scale */
     double refine_dx;       /* above it, the raycaster splits the step */
     double step_vox;        /* L / voxel */
+    /* The midpoint rule's table (vdi__preint_mid_fast): MID_N cells over
+     * [xlo, xhi]; node i holds colour and step opacity at xlo + i / mscale,
+     * mpiece[c] the piece that holds all of cell c, or -1: the cell holds a
+     * control point, or linear interpolation of its opacity could err by
+     * more than VDI__MID_TOL, and is evaluated exactly. */
+    float (*mnode)[4];
+    int32_t *mpiece;
+    double mscale;
 } vdi__preint;
+
+#define VDI__MID_N 4096u
+#define VDI__MID_TOL 1e-4   /* opacity; colour is linear in a cell: exact */
 
 /* The TF at one value: what a segment needs from each of its ends. */
 typedef struct vdi__tfpt {
@@ -116,23 +127,33 @@ static inline void vdi__preint_psichi(double e, double l, double *psi, double *c
 
 /* The TF at x (the TF's units). NaN and infinities (a caller's volume may
  * hold them) are clamped to the ends of the range. */
-static inline void vdi__preint_at(const vdi__preint *pi, double x, vdi__tfpt *o)
+/* x clamped to the range (NaN and infinities, which a caller's volume may
+ * hold, to its ends) and the piece that holds it. */
+static inline uint32_t vdi__preint_piece(const vdi__preint *pi, double *x)
 {
-    double g, v, eps, l = 0.0, psi = 0.0, chi = 0.0, kp, jp;
-    const vdi__piece *p;
+    double g;
     uint32_t i;
-    int j;
-    if (!(x >= pi->xlo))
-        x = pi->xlo;
-    if (x > pi->xhi)
-        x = pi->xhi;
-    g = (x - pi->g0) * pi->gscale;
+    if (!(*x >= pi->xlo))
+        *x = pi->xlo;
+    if (*x > pi->xhi)
+        *x = pi->xhi;
+    g = (*x - pi->g0) * pi->gscale;
     if (!(g >= 0.0))
         i = 0;
     else
         i = pi->grid[g < (double)(pi->ngrid - 1) ? (uint32_t)g : pi->ngrid - 1];
-    while (x > pi->p[i].x1)
+    while (*x > pi->p[i].x1)
         i++;
+    return i;
+}
+
+/* The TF at x (the TF's units). */
+static inline void vdi__preint_at(const vdi__preint *pi, double x, vdi__tfpt *o)
+{
+    double v, eps, l = 0.0, psi = 0.0, chi = 0.0, kp, jp;
+    const vdi__piece *p;
+    uint32_t i = vdi__preint_piece(pi, &x);
+    int j;
     p = &pi->p[i];
     o->x = x;
     o->piece = i;
@@ -248,14 +269,53 @@ done:
     return tau;
 }
 
-/* Point sampling (the reference of the study): the front value's colour and
- * the opacity of a slab step_vox voxels thick, 1 - (1 - a)^step (Eq. 2). */
-static inline void vdi__preint_pointseg(const vdi__preint *pi, const vdi__tfpt *f, float out[4])
+/* The midpoint rule over one step of step_vox voxels: the colour at x (in
+ * piece i, from vdi__preint_piece) and the opacity of a slab of that value,
+ * 1 - (1 - a)^step_vox (Eq. 2), in out[0..3]. */
+static inline void vdi__preint_mid(const vdi__preint *pi, double x, uint32_t i, float out[4])
 {
-    out[0] = f->c[0];
-    out[1] = f->c[1];
-    out[2] = f->c[2];
-    out[3] = f->opq ? 1.0f : (float)-expm1(-pi->step_vox * f->kappa);
+    const vdi__piece *p = &pi->p[i];
+    double v = (x - p->xa) * p->sgn, a;
+    int j;
+    if (v < 0.0)
+        v = 0.0;   /* rounding at the anchor */
+    for (j = 0; j < 3; j++) {
+        double c = p->ca[j] + p->n[j] * v;
+        out[j] = (float)(c < 0.0 ? 0.0 : c > 1.0 ? 1.0 : c);   /* rounding */
+    }
+    a = p->aa + p->m * v;
+    if (p->opaque || x == p->xone || a >= 1.0)
+        out[3] = 1.0f;   /* a = 1 at the control point, or rounding next to it */
+    else
+        out[3] = a > 0.0 ? (float)-expm1(pi->step_vox * log1p(-a)) : 0.0f;
+}
+
+/* vdi__preint_mid at x (the TF's units, clamped here): the piece. Out of
+ * line: the table's fallback. */
+uint32_t vdi__preint_mid_exact(const vdi__preint *pi, double x, float out[4]);
+
+/* vdi__preint_mid at value x (the TF's units, unclamped) from the table:
+ * exact colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in
+ * *piece. */
+static inline void vdi__preint_mid_fast(const vdi__preint *pi, double x, uint32_t *piece,
+                                        float out[4])
+{
+    double g = (x - pi->xlo) * pi->mscale;
+    if (g >= 0.0 && g < (double)VDI__MID_N) {
+        uint32_t c = (uint32_t)g;
+        int32_t p = pi->mpiece[c];
+        if (p >= 0) {
+            const float *a = pi->mnode[c], *b = pi->mnode[c + 1];
+            float f = (float)(g - (double)c);
+            out[0] = a[0] + f * (b[0] - a[0]);
+            out[1] = a[1] + f * (b[1] - a[1]);
+            out[2] = a[2] + f * (b[2] - a[2]);
+            out[3] = a[3] + f * (b[3] - a[3]);
+            *piece = (uint32_t)p;
+            return;
+        }
+    }
+    *piece = vdi__preint_mid_exact(pi, x, out);
 }
 
 #endif

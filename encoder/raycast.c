@@ -16,7 +16,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#define REFINE 4       /* sub-steps of a step whose value changes sharply */
 #define BAND 4         /* image rows per work unit of the threads */
 #define MAX_THREADS 256
 
@@ -232,37 +231,59 @@ static inline size_t block_of(const rc *c, int x, int y, int z)
            (size_t)(x >> c->bshift);
 }
 
-/* A step whose value changes by more than the refinement threshold
- * (preint.h) is split into REFINE sub-steps of the same ray, each
- * pre-integrated between values interpolated from the volume, and
- * composited front to back into the one colour and opacity of the step: the
- * linear ramp between two samples misplaces where along the step a sharp
- * boundary of the data crosses the TF's features (the wood grain). */
-static void refine(const rc *c, const double ov[3], const double dv[3], const double off[3],
-                   double t, const vdi__tfpt *pf, const vdi__tfpt *pb, float e[4])
+/* A ray's position t (voxel coordinates of the volume held) and the value
+ * there. */
+typedef struct raypos {
+    double o[3], d[3], off[3];   /* the whole volume's voxels; the held part's offset */
+} raypos;
+
+static inline float value_at(const rc *c, const raypos *r, double t)
 {
-    double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
-    vdi__tfpt pts[2];
-    const vdi__tfpt *p = pf;
-    int j, i;
-    for (j = 1; j <= REFINE; j++) {
-        const vdi__tfpt *q = pb;
-        float es[4];
-        if (j < REFINE) {
-            double ts = t + c->step * j / REFINE;
-            vdi__tfpt *w = &pts[j & 1];
-            vdi__preint_point(&c->pre,
-                              trilinear(c->vol, ov[0] + ts * dv[0] - off[0],
-                                        ov[1] + ts * dv[1] - off[1], ov[2] + ts * dv[2] - off[2]),
-                              w);
-            q = w;
-        }
-        vdi__preint_segment(&c->pre, p, q, c->pre.step_vox / REFINE, es);
-        for (i = 0; i < 3; i++)
-            C[i] += T * es[3] * es[i];
-        T *= 1.0 - es[3];
-        p = q;
+    return trilinear(c->vol, r->o[0] + t * r->d[0] - r->off[0],
+                     r->o[1] + t * r->d[1] - r->off[1], r->o[2] + t * r->d[2] - r->off[2]);
+}
+
+/* The segment of the ray from ta to tb (values at its ends in f and b),
+ * pre-integrated (preint.h) and composited front to back into *C, *T; a
+ * segment whose value changes by more than the refinement threshold is
+ * split at its middle (down to depth 0): the linear ramp between two
+ * samples misplaces where along the ray a sharp boundary of the data
+ * crosses the TF's features. */
+static void segment(const rc *c, const raypos *r, double ta, double tb, const vdi__tfpt *f,
+                    const vdi__tfpt *b, int depth, double C[3], double *T)
+{
+    float e[4];
+    int i;
+    if (depth > 0 && fabs(b->x - f->x) > c->pre.refine_dx * (tb - ta) / c->step) {
+        double tm = 0.5 * (ta + tb);
+        vdi__tfpt m;
+        vdi__preint_point(&c->pre, value_at(c, r, tm), &m);
+        segment(c, r, ta, tm, f, &m, depth - 1, C, T);
+        segment(c, r, tm, tb, &m, b, depth - 1, C, T);
+        return;
     }
+    vdi__preint_segment(&c->pre, f, b, c->pre.step_vox * (tb - ta) / c->step, e);
+    for (i = 0; i < 3; i++)
+        C[i] += *T * e[3] * e[i];
+    *T *= 1.0 - e[3];
+}
+
+/* Step k at a TF boundary (raycast's sampling rule, trace): pre-integrated
+ * from t - step/2 (value *lo, or NaN: not known) through t (value vm) to
+ * t + step/2 (its value left in *hi), each half refined once; the step's
+ * one colour and opacity in e. */
+static void straddle(const rc *c, const raypos *r, double t, float lo, float vm, float *hi,
+                     float e[4])
+{
+    double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0, h = 0.5 * c->step;
+    vdi__tfpt p0, p1, p2;
+    int i;
+    *hi = value_at(c, r, t + h);
+    vdi__preint_point(&c->pre, lo == lo ? lo : value_at(c, r, t - h), &p0);
+    vdi__preint_point(&c->pre, vm, &p1);
+    vdi__preint_point(&c->pre, *hi, &p2);
+    segment(c, r, t - h, t, &p0, &p1, 1, C, &T);
+    segment(c, r, t, t + h, &p1, &p2, 1, C, &T);
     e[3] = (float)(1.0 - T);
     for (i = 0; i < 3; i++) {
         double x = T < 1.0 ? C[i] / (1.0 - T) : 0.0;
@@ -288,10 +309,12 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     uint64_t samples = 0;
     size_t nh = 0;
     hit *hits = NULL;
-    vdi__tfpt pts[2], *pf = &pts[0], *pb = &pts[1];
+    raypos r;
     int i, have_front = 0, forced = 0;
     int32_t zone;
-    float vf = 0.0f, cache_v = NAN, cache_e[4] = { 0, 0, 0, 0 };
+    uint32_t ip = 0, iff = 0;
+    double xp = 0.0, xf = 0.0;
+    float vf = 0.0f, vhalf = NAN, emid[2][4], *ef = emid[0];
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
     if (sg)
@@ -306,6 +329,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         dv[i] = d[i] / v->spacing[i];
         hi[i] = (double)(c->gdim[i] - 1);
         offv[i] = (double)c->off[i];
+        r.o[i] = ov[i];
+        r.d[i] = dv[i];
+        r.off[i] = offv[i];
     }
     if (!slab(ov, dv, lo, hi, &t0, &t1) || t1 < 0.0)
         return 1;
@@ -341,16 +367,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     for (; k <= kend; k++) {
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
-        int ix = (int)px, iy = (int)py, iz = (int)pz;
         float e[4], a;
-        if (ix > (int)nx - 2) ix = (int)nx - 2;
-        if (iy > (int)ny - 2) iy = (int)ny - 2;
-        if (iz > (int)nz - 2) iz = (int)nz - 2;
-        if (ix < 0) ix = 0;
-        if (iy < 0) iy = 0;
-        if (iz < 0) iz = 0;
         if (br) {
-            /* The step is the brick's when its front p has lo <= p < hi on
+            /* The step is the brick's when its middle p has lo <= p < hi on
              * every axis, a face of the volume standing for -inf or +inf:
              * disjoint bricks that cover the volume take each step exactly
              * once. */
@@ -360,20 +379,25 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 have_front = 0;
                 continue;
             }
-            ix -= (int)c->off[0];
-            iy -= (int)c->off[1];
-            iz -= (int)c->off[2];
         }
-        if (c->skip && !forced &&
-            (zone = c->zone[block_of(c, ix, iy, iz)]) >= 0) {
-            /* In an empty block: the steps that end in it have zero
-             * opacity, exactly as if they had been taken; so has the last
-             * step that starts in it when it ends in a block of the same
-             * zone. Jump past them; a last step that leaves the zone is
-             * taken. */
-            double blo[3], bhi[3], u0, u1;
-            int b3[3] = { ix >> c->bshift, iy >> c->bshift, iz >> c->bshift };
+        if (c->skip && !forced) {
+            /* The step stands for t - step/2 .. t + step/2 (its footprint).
+             * Starting in an empty block: the steps whose footprints lie in
+             * it have zero opacity, exactly as if they had been taken; so
+             * has the last step that starts in it when it ends in a block
+             * of the same zone. Jump past them; a last step that leaves the
+             * zone is taken. */
+            double s0 = t - 0.5 * c->step, blo[3], bhi[3], u0, u1;
+            int b3[3];
             for (i = 0; i < 3; i++) {
+                b3[i] = (int)(ov[i] + s0 * dv[i]) - (int)c->off[i];
+                if (b3[i] > (int)v->dim[i] - 2) b3[i] = (int)v->dim[i] - 2;
+                if (b3[i] < 0) b3[i] = 0;
+            }
+            zone = c->zone[block_of(c, b3[0], b3[1], b3[2])];
+            for (i = 0; i < 3; i++)
+                b3[i] >>= c->bshift;
+            for (i = 0; i < 3 && zone >= 0; i++) {
                 blo[i] = (double)((uint32_t)b3[i] << c->bshift);
                 bhi[i] = blo[i] + (double)(1u << c->bshift);
                 if (bhi[i] > (double)(v->dim[i] - 1))
@@ -381,9 +405,10 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 blo[i] += c->off[i];   /* back to the whole volume's voxels */
                 bhi[i] += c->off[i];
             }
-            if (slab(ov, dv, blo, bhi, &u0, &u1)) {
-                int64_t kl = (int64_t)floor(u1 / c->step);   /* the last to start in it */
-                double tb = (double)(kl + 1) * c->step;
+            if (zone >= 0 && slab(ov, dv, blo, bhi, &u0, &u1)) {
+                /* the last whose footprint starts in it, and where it ends */
+                int64_t kl = (int64_t)floor(u1 / c->step + 0.5);
+                double tb = ((double)kl + 0.5) * c->step;
                 int jx = (int)(ov[0] + tb * dv[0]) - (int)c->off[0];
                 int jy = (int)(ov[1] + tb * dv[1]) - (int)c->off[1];
                 int jz = (int)(ov[2] + tb * dv[2]) - (int)c->off[2];
@@ -402,35 +427,47 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         }
         forced = 0;
         samples++;
-        if (!have_front) {
-            vf = trilinear(v, px - offv[0], py - offv[1], pz - offv[2]);
-            vdi__preint_point(&c->pre, vf, pf);
-        }
         if (c->point_sampling) {
-            vdi__preint_pointseg(&c->pre, pf, e);
-            have_front = 0;
+            double xm = ((double)trilinear(v, px - offv[0], py - offv[1], pz - offv[2]) -
+                         c->pre.norm_lo) * c->pre.norm_scale;
+            uint32_t pm = vdi__preint_piece(&c->pre, &xm);
+            vdi__preint_mid(&c->pre, xm, pm, e);   /* exact: the study's reference */
         } else {
-            double tb = t + c->step;
-            float vb = trilinear(v, ov[0] + tb * dv[0] - offv[0], ov[1] + tb * dv[1] - offv[1],
-                                 ov[2] + tb * dv[2] - offv[2]);
-            vdi__tfpt *sw;
-            if (vb == vf && vf == cache_v) {
-                /* A uniform stretch: the same step as the last uniform one. */
-                memcpy(e, cache_e, sizeof e);
+            /* The sampling rule (vdi_encoder.h, "Sampling"): a step whose
+             * neighbours' values lie in its own piece or the next ones
+             * takes the midpoint rule at t; one whose neighbours lie
+             * beyond (the data jumps over a piece of the TF, which the
+             * midpoint can miss) is pre-integrated over its footprint. */
+            float vb = value_at(c, &r, t + c->step), *eb = ef == emid[0] ? emid[1] : emid[0];
+            double xb = ((double)vb - c->pre.norm_lo) * c->pre.norm_scale;
+            uint32_t ib;
+            if (vb == vf && have_front) {
+                ib = iff;   /* a uniform stretch */
+                memcpy(eb, ef, 4 * sizeof *eb);
             } else {
-                vdi__preint_point(&c->pre, vb, pb);
-                vdi__preint_segment(&c->pre, pf, pb, c->pre.step_vox, e);
-                if (e[3] > 0.0f && fabs(pb->x - pf->x) > c->pre.refine_dx)
-                    refine(c, ov, dv, offv, t, pf, pb, e);
-                if (vb == vf) {
-                    cache_v = vb;
-                    memcpy(cache_e, e, sizeof e);
-                }
+                vdi__preint_mid_fast(&c->pre, xb, &ib, eb);
             }
-            sw = pf;
-            pf = pb;
-            pb = sw;
+            if (!have_front) {
+                float ep[4];
+                xp = ((double)value_at(c, &r, t - c->step) - c->pre.norm_lo) * c->pre.norm_scale;
+                vdi__preint_mid_fast(&c->pre, xp, &ip, ep);
+                vf = value_at(c, &r, t);
+                xf = ((double)vf - c->pre.norm_lo) * c->pre.norm_scale;
+                vdi__preint_mid_fast(&c->pre, xf, &iff, ef);
+                vhalf = NAN;
+            }
+            if ((ip > iff ? ip - iff : iff - ip) <= 1 && (ib > iff ? ib - iff : iff - ib) <= 1) {
+                memcpy(e, ef, sizeof e);
+                vhalf = NAN;
+            } else {
+                straddle(c, &r, t, vhalf, vf, &vhalf, e);
+            }
+            ip = iff;
+            xp = xf;
+            iff = ib;
+            ef = eb;
             vf = vb;
+            xf = xb;
             have_front = 1;
         }
         a = e[3];
@@ -440,7 +477,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             /* Shading changes the colour only (a stays the step's), lit at
              * the point the step stands for: its front with point sampling,
              * its middle when pre-integrated. */
-            double tq = c->point_sampling ? t : t + 0.5 * c->step, q[3];
+            double tq = t, q[3];
             for (i = 0; i < 3; i++)
                 q[i] = ov[i] + tq * dv[i] - offv[i];
             vdi__shade(&c->shader, q, d, e, e);
@@ -466,7 +503,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     out[3] = A;
     *samples_out += samples;
     if (sg && nh)
-        vdi__segmenter_feed_hits(sg, hits, nh, dnear, sc, c->step);
+        vdi__segmenter_feed_hits(sg, hits, nh, dnear - 0.5 * sc, sc, c->step);
     return 1;
 }
 

@@ -90,8 +90,9 @@ rc=0; "$VDI" encode $P -o x.vdi $S --brick 0,0,0,20,40,40 --budget 3 >/dev/null 
 [ "$rc" = 1 ] || fail "--brick with --budget: exit $rc, not 1"
 [ ! -e x.vdi ] || fail "x.vdi written by a refused encode"
 
-# Raw and uncompressed NRRD bricks read only their bytes: voxels x >= 13
-# (past brick [0, 12) and its ghost layer) are poisoned in a second copy,
+# Raw and uncompressed NRRD bricks read only their bytes: voxels x >= 14
+# (past brick [0, 12) and its ghost layer up to voxel 13, which a step's
+# neighbours one step either side reach) are poisoned in a second copy,
 # and the brick encodes to the same bytes (same relative paths).
 python3 - <<'PY'
 n = 24
@@ -101,7 +102,7 @@ for z in range(n):
         for x in range(n):
             r = ((x - 11.5) ** 2 + (y - 11.5) ** 2 + (z - 11.5) ** 2) ** 0.5
             v = 200 if r < 6 else 90 if r < 10 else 0
-            clean.append(v); poison.append(255 if x >= 13 else v)
+            clean.append(v); poison.append(255 if x >= 14 else v)
 hdr = b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 24 24 24\nencoding: raw\n\n"
 nhdr = b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 24 24 24\nencoding: raw\ndata file: v.raw\n"
 for d, data in (("c", clean), ("p", poison)):

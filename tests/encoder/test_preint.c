@@ -311,6 +311,110 @@ static void test_raycast_linear(void)
     vdi_volume_destroy(v);
 }
 
+/* 64 x 9 x 9 voxels of value f(x), the camera looking along x
+ * (orthographic): a field that varies along every ray. */
+static vdi_volume *field_along_x(double (*f)(uint32_t), vdi_header *cam)
+{
+    uint32_t dim[3] = { 64, 9, 9 }, x, y, z;
+    double sp[3] = { 1.0, 1.0, 1.0 }, bmin[3], bmax[3];
+    vdi_volume *v;
+    vdi_orbit orb;
+    if (vdi_volume_create(dim, sp, NULL, &v, NULL) != VDI_ENC_OK)
+        exit(1);
+    for (z = 0; z < 9; z++)
+        for (y = 0; y < 9; y++)
+            for (x = 0; x < 64; x++)
+                v->data[((size_t)z * 9 + y) * 64 + x] = (float)f(x);
+    vdi_volume_update_range(v);
+    v->vmin = 0.0f;   /* normalise over 0..1, so the value is itself */
+    v->vmax = 1.0f;
+    vdi_volume_bounds(v, bmin, bmax);
+    vdi_orbit_defaults(&orb);
+    orb.azimuth_deg = 0.0;
+    orb.elevation_deg = 0.0;
+    orb.ortho = 1;
+    memset(cam, 0, sizeof *cam);
+    vdi_camera_orbit(&orb, bmin, bmax, 9, 9, cam);
+    cam->width = cam->height = 9;
+    return v;
+}
+
+static double wave(uint32_t x)
+{
+    return 0.5 + 0.45 * sin(6.283185307179586 * x / 7.0);
+}
+
+static double jump(uint32_t x)
+{
+    return x < 32 ? 0.0 : 1.0;
+}
+
+static int cast_centre(const vdi_volume *v, const vdi_tf *tf, const vdi_header *cam,
+                       double step, vdi_sampling sm, float px[4])
+{
+    vdi_raycast_options o;
+    vdi_raycast_output out;
+    vdi_enc_error err;
+    memset(&o, 0, sizeof o);
+    o.step = step;
+    o.threads = 1;
+    o.ert = 1.0;
+    o.sampling = sm;
+    if (vdi_raycast(v, tf, cam, &o, &out, &err) != VDI_ENC_OK)
+        return 0;
+    memcpy(px, &out.rgba[(4 * 9 + 4) * 4], 4 * sizeof *px);
+    vdi_raycast_output_free(&out);
+    return 1;
+}
+
+/* The sampling rule (vdi_encoder.h, "Sampling"). Steps whose neighbours lie
+ * in their own piece take the midpoint rule: on a wave inside one piece the
+ * default equals point sampling (the exact TF at each step's middle) within
+ * the table's bound (for this TF w^2/8 |alpha''| < 2e-9 per step, float
+ * rounding 1e-7; 130 steps). Steps across a jump of the data over a spike of
+ * the TF 0.002 wide are pre-integrated: the ray's alpha is the exact
+ * 1 - exp(-int kappa dx) (the trilinear ramp crosses the spike over one
+ * voxel), which the midpoint rule misses. */
+static void test_sampling_rule(void)
+{
+    static const double steps[] = { 1.0, 0.5, 0.3 };
+    const char *smooth = "0 0.2 0.4 0.6 0\n1 0.8 0.6 0.4 0.5\n";
+    const char *spike = "0 0 0 0 0\n0.499 1 0 0 0\n0.5 1 0 0 0.9\n0.501 1 0 0 0\n"
+                        "1 0 0 0 0\n";
+    vdi_header cam;
+    vdi_volume *v = field_along_x(wave, &cam);
+    vdi_tf tf;
+    size_t s;
+    int j;
+    vdi_tf_parse(smooth, "smooth", &tf, NULL);
+    for (s = 0; s < sizeof steps / sizeof steps[0]; s++) {
+        float d[4], p[4];
+        if (!cast_centre(v, &tf, &cam, steps[s], VDI_SAMPLING_PREINTEGRATED, d) ||
+            !cast_centre(v, &tf, &cam, steps[s], VDI_SAMPLING_POINT, p))
+            exit(1);
+        for (j = 0; j < 4; j++)
+            CHECK(fabsf(d[j] - p[j]) <= 2e-5f, "wave step %g: channel %d %.8g, midpoint %.8g",
+                  steps[s], j, d[j], p[j]);
+    }
+    vdi_volume_destroy(v);
+    v = field_along_x(jump, &cam);
+    vdi_tf_parse(spike, "spike", &tf, NULL);
+    for (s = 0; s < sizeof steps / sizeof steps[0]; s++) {
+        double K, E[3], want;
+        float d[4], p[4];
+        integrate(&tf, 0.0, 1.0, &K, E);
+        want = -expm1(-K);   /* dx/dt = 1 per voxel over the ramp */
+        if (!cast_centre(v, &tf, &cam, steps[s], VDI_SAMPLING_PREINTEGRATED, d) ||
+            !cast_centre(v, &tf, &cam, steps[s], VDI_SAMPLING_POINT, p))
+            exit(1);
+        CHECK(fabs(d[3] - want) <= 1e-5 * want + 1e-7 && fabsf(d[0] - d[3]) <= 1e-6f * d[3],
+              "jump step %g: alpha %.8g, want %.8g (red %g premultiplied)", steps[s], d[3], want, d[0]);
+        CHECK(p[3] < 0.5 * want, "jump step %g: the midpoint rule found the spike (%g)",
+              steps[s], p[3]);
+    }
+    vdi_volume_destroy(v);
+}
+
 /* Point sampling (the study's comparison) takes the exact TF at each
  * step's front: a uniform field on the shell's outer ramp has exactly the
  * TF's opacity there (a 4,096-entry table's nearest entry had 0); an
@@ -407,6 +511,7 @@ int main(void)
     test_raycast_linear();
     test_divisibility();
     test_point_sampling();
+    test_sampling_rule();
     if (!failures)
         printf("preint: all checks passed\n");
     return failures != 0;
