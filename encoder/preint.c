@@ -181,9 +181,6 @@ int vdi__preint_init(vdi__preint *pi, const vdi_tf *tf, double vmin, double vmax
     xv1 = (vmax - pi->norm_lo) * pi->norm_scale;
     pi->xlo = isfinite(xv0) && xv0 < q[0].value ? xv0 : q[0].value;
     pi->xhi = isfinite(xv1) && xv1 > q[n - 1].value ? xv1 : q[n - 1].value;
-    /* 1/32 of the TF's range in one step: a sharp boundary of the data
-     * (measured in spec/rationale.md, "Sampling"). */
-    pi->refine_dx = (range > 0.0 ? range : 1.0) / 32.0;
     if (!mid_table(pi)) {
         vdi__preint_free(pi);
         return 0;

@@ -58,7 +58,6 @@ typedef struct vdi__preint {
     double g0, gscale;
     double xlo, xhi;        /* clamp of x (non-finite data) */
     double norm_lo, norm_scale; /* x = (value - norm_lo) * norm_scale */
-    double refine_dx;       /* above it, the raycaster splits the step */
     double step_vox;        /* L / voxel */
     /* The midpoint rule's table (vdi__preint_mid_fast): MID_N cells over
      * [xlo, xhi]; node i holds colour and step opacity at xlo + i / mscale,

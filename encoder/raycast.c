@@ -237,53 +237,41 @@ typedef struct raypos {
     double o[3], d[3], off[3];   /* the whole volume's voxels; the held part's offset */
 } raypos;
 
-static inline float value_at(const rc *c, const raypos *r, double t)
+static float value_at(const rc *c, const raypos *r, double t)
 {
     return trilinear(c->vol, r->o[0] + t * r->d[0] - r->off[0],
                      r->o[1] + t * r->d[1] - r->off[1], r->o[2] + t * r->d[2] - r->off[2]);
 }
 
-/* The segment of the ray from ta to tb (values at its ends in f and b),
- * pre-integrated (preint.h) and composited front to back into *C, *T; a
- * segment whose value changes by more than the refinement threshold is
- * split at its middle (down to depth 0): the linear ramp between two
- * samples misplaces where along the ray a sharp boundary of the data
- * crosses the TF's features. */
-static void segment(const rc *c, const raypos *r, double ta, double tb, const vdi__tfpt *f,
-                    const vdi__tfpt *b, int depth, double C[3], double *T)
+/* The midpoint rule at value val (data units) in e: its piece. */
+static uint32_t mid_at(const rc *c, float val, float e[4])
 {
-    float e[4];
-    int i;
-    if (depth > 0 && fabs(b->x - f->x) > c->pre.refine_dx * (tb - ta) / c->step) {
-        double tm = 0.5 * (ta + tb);
-        vdi__tfpt m;
-        vdi__preint_point(&c->pre, value_at(c, r, tm), &m);
-        segment(c, r, ta, tm, f, &m, depth - 1, C, T);
-        segment(c, r, tm, tb, &m, b, depth - 1, C, T);
-        return;
-    }
-    vdi__preint_segment(&c->pre, f, b, c->pre.step_vox * (tb - ta) / c->step, e);
-    for (i = 0; i < 3; i++)
-        C[i] += *T * e[3] * e[i];
-    *T *= 1.0 - e[3];
+    uint32_t i;
+    vdi__preint_mid_fast(&c->pre, ((double)val - c->pre.norm_lo) * c->pre.norm_scale, &i, e);
+    return i;
 }
 
 /* Step k at a TF boundary (raycast's sampling rule, trace): pre-integrated
- * from t - step/2 (value *lo, or NaN: not known) through t (value vm) to
- * t + step/2 (its value left in *hi), each half refined once; the step's
- * one colour and opacity in e. */
+ * (preint.h) from t - step/2 (value lo, or NaN: not known) through t (value
+ * vm) to t + step/2 (its value left in *hi), the two halves composited
+ * front to back into the step's one colour and opacity in e. */
 static void straddle(const rc *c, const raypos *r, double t, float lo, float vm, float *hi,
                      float e[4])
 {
     double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0, h = 0.5 * c->step;
-    vdi__tfpt p0, p1, p2;
-    int i;
+    vdi__tfpt p[3];
+    int i, j;
     *hi = value_at(c, r, t + h);
-    vdi__preint_point(&c->pre, lo == lo ? lo : value_at(c, r, t - h), &p0);
-    vdi__preint_point(&c->pre, vm, &p1);
-    vdi__preint_point(&c->pre, *hi, &p2);
-    segment(c, r, t - h, t, &p0, &p1, 1, C, &T);
-    segment(c, r, t, t + h, &p1, &p2, 1, C, &T);
+    vdi__preint_point(&c->pre, lo == lo ? lo : value_at(c, r, t - h), &p[0]);
+    vdi__preint_point(&c->pre, vm, &p[1]);
+    vdi__preint_point(&c->pre, *hi, &p[2]);
+    for (j = 0; j < 2; j++) {
+        float s[4];
+        vdi__preint_segment(&c->pre, &p[j], &p[j + 1], 0.5 * c->pre.step_vox, s);
+        for (i = 0; i < 3; i++)
+            C[i] += T * s[3] * s[i];
+        T *= 1.0 - s[3];
+    }
     e[3] = (float)(1.0 - T);
     for (i = 0; i < 3; i++) {
         double x = T < 1.0 ? C[i] / (1.0 - T) : 0.0;
@@ -313,7 +301,6 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     int i, have_front = 0, forced = 0;
     int32_t zone;
     uint32_t ip = 0, iff = 0;
-    double xp = 0.0, xf = 0.0;
     float vf = 0.0f, vhalf = NAN, emid[2][4], *ef = emid[0];
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
@@ -367,7 +354,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     for (; k <= kend; k++) {
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
-        float e[4], a;
+        float e[4], a, vn;
         if (br) {
             /* The step is the brick's when its middle p has lo <= p < hi on
              * every axis, a face of the volume standing for -inf or +inf:
@@ -380,9 +367,12 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 continue;
             }
         }
-        if (c->skip && !forced) {
-            /* The step stands for t - step/2 .. t + step/2 (its footprint).
-             * Starting in an empty block: the steps whose footprints lie in
+        if (c->skip && !forced &&
+            c->zone[block_of(c, (int)px - (int)c->off[0], (int)py - (int)c->off[1],
+                             (int)pz - (int)c->off[2])] >= 0) {
+            /* The step stands for t - step/2 .. t + step/2 (its footprint);
+             * its middle lies in an empty block. When the footprint starts
+             * in an empty block: the steps whose footprints lie in
              * it have zero opacity, exactly as if they had been taken; so
              * has the last step that starts in it when it ends in a block
              * of the same zone. Jump past them; a last step that leaves the
@@ -427,9 +417,15 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         }
         forced = 0;
         samples++;
+        {
+            /* the step's middle with point sampling, else the next step's
+             * middle (the neighbour the rule looks at) */
+            double tn = c->point_sampling ? t : t + c->step;
+            vn = trilinear(v, ov[0] + tn * dv[0] - offv[0], ov[1] + tn * dv[1] - offv[1],
+                           ov[2] + tn * dv[2] - offv[2]);
+        }
         if (c->point_sampling) {
-            double xm = ((double)trilinear(v, px - offv[0], py - offv[1], pz - offv[2]) -
-                         c->pre.norm_lo) * c->pre.norm_scale;
+            double xm = ((double)vn - c->pre.norm_lo) * c->pre.norm_scale;
             uint32_t pm = vdi__preint_piece(&c->pre, &xm);
             vdi__preint_mid(&c->pre, xm, pm, e);   /* exact: the study's reference */
         } else {
@@ -438,36 +434,32 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
              * takes the midpoint rule at t; one whose neighbours lie
              * beyond (the data jumps over a piece of the TF, which the
              * midpoint can miss) is pre-integrated over its footprint. */
-            float vb = value_at(c, &r, t + c->step), *eb = ef == emid[0] ? emid[1] : emid[0];
-            double xb = ((double)vb - c->pre.norm_lo) * c->pre.norm_scale;
+            float vb = vn, *eb = ef == emid[0] ? emid[1] : emid[0];
             uint32_t ib;
             if (vb == vf && have_front) {
                 ib = iff;   /* a uniform stretch */
                 memcpy(eb, ef, 4 * sizeof *eb);
             } else {
-                vdi__preint_mid_fast(&c->pre, xb, &ib, eb);
+                vdi__preint_mid_fast(&c->pre, ((double)vb - c->pre.norm_lo) * c->pre.norm_scale,
+                                     &ib, eb);
             }
             if (!have_front) {
                 float ep[4];
-                xp = ((double)value_at(c, &r, t - c->step) - c->pre.norm_lo) * c->pre.norm_scale;
-                vdi__preint_mid_fast(&c->pre, xp, &ip, ep);
+                ip = mid_at(c, value_at(c, &r, t - c->step), ep);
                 vf = value_at(c, &r, t);
-                xf = ((double)vf - c->pre.norm_lo) * c->pre.norm_scale;
-                vdi__preint_mid_fast(&c->pre, xf, &iff, ef);
+                iff = mid_at(c, vf, ef);
                 vhalf = NAN;
             }
-            if ((ip > iff ? ip - iff : iff - ip) <= 1 && (ib > iff ? ib - iff : iff - ib) <= 1) {
+            if (ip - iff + 1u <= 2u && ib - iff + 1u <= 2u) {   /* |i - iff| <= 1 */
                 memcpy(e, ef, sizeof e);
                 vhalf = NAN;
             } else {
                 straddle(c, &r, t, vhalf, vf, &vhalf, e);
             }
             ip = iff;
-            xp = xf;
             iff = ib;
             ef = eb;
             vf = vb;
-            xf = xb;
             have_front = 1;
         }
         a = e[3];
