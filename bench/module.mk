@@ -147,8 +147,8 @@ volume-readers: $(VOLUME_READERS)
 	sh bench/volume_readers.sh $(VOLUME_READERS)
 
 # ---- make bench-sampling (issue 19 items 1, 6, 8): sampling error against time
-# bench/sampling_study.c: point sampling and pre-integration at steps 1 .. 1/8
-# against the pre-integrated raycast at step 1/16, on the Shepp-Logan and
+# bench/sampling_study.c: the midpoint rule and the default sampling rule at
+# steps 1 .. 1/8 against the default at step 1/16, on the Shepp-Logan and
 # Marschner-Lobb phantoms and lidc2 (skipped when absent); writes
 # BENCH_OUT/sampling.md and sampling.csv. SAMPLING_STUDY_FLAGS: e.g. --quick.
 SAMPLING_STUDY := $(BUILD)/bench/sampling_study

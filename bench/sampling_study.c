@@ -1,17 +1,19 @@
 /* sampling_study.c — error against time of the raycaster's sampling (issue
  * 19 items 1, 6 and 8; the table "Sampling" in spec/rationale.md).
  *
- * For every scene it raycasts the reference, pre-integrated at step 1/16
- * (the TF evaluated exactly, preint.h), then each method at each step, and
+ * For every scene it raycasts the reference, the default sampling at step
+ * 1/16 (the TF evaluated exactly, preint.h), then each method at each step, and
  * reports the raycast's time (the median of --runs runs, ms as `vdi raycast
  * --json` measures it) and its error against the reference: PSNR and SSIM
  * of the 8-bit images over black, as `vdi diff` computes them. Methods:
- *   point    the exact TF at each step's front (today's sampling without its
- *            4,096-entry table), opacity corrected per step (Eq. 2)
- *   preint   the default: the TF pre-integrated between a step's two ends,
- *            steps whose value changes by over 1/32 of the TF's range split
- *            in 4 (raycast.c, refine)
- * The row "point 1/16" shows how far the two methods' limits differ.
+ *   point    the midpoint rule at every step: the exact TF at the step's
+ *            middle, opacity corrected per step (Eq. 2)
+ *   rule     the default (raycast.c, trace): the midpoint rule from the TF's
+ *            table where a step's neighbours lie in its piece or the next,
+ *            else the TF pre-integrated over the step's two halves
+ * The row "point 1/16" shows how far the two methods' limits differ. The
+ * comparison with the 4,096-entry table raycaster of 5eefed8 needs its
+ * binary: spec/rationale.md, "Sampling", gives the command.
  *
  * Usage: sampling_study [--quick] [--runs N] [--csv FILE] [--data DIR]
  *   --quick  the phantom only, at 128 x 128, one run (a smoke run)
@@ -180,7 +182,7 @@ int main(int argc, char **argv)
                 if (m == 1 && st == 0.0625)
                     continue;   /* the reference itself */
                 r->scene = sc->name;
-                r->method = m == 0 ? "point" : "preint";
+                r->method = m == 0 ? "point" : "rule";
                 r->step = st;
                 if (!cast(vol, &tf, &cam, st, m == 0 ? VDI_SAMPLING_POINT
                                                      : VDI_SAMPLING_PREINTEGRATED,

@@ -65,6 +65,8 @@ static int mid_table(vdi__preint *pi)
         return 0;
     w = (pi->xhi - pi->xlo) / VDI__MID_N;
     pi->mscale = w > 0.0 ? 1.0 / w : 0.0;
+    pi->mg_a = pi->norm_scale * pi->mscale;
+    pi->mg_b = (-pi->norm_lo * pi->norm_scale - pi->xlo) * pi->mscale;
     for (i = 0; i <= VDI__MID_N; i++) {
         double x = pi->xlo + (double)i * w;
         vdi__preint_mid(pi, x, vdi__preint_piece(pi, &x), pi->mnode[i]);

@@ -67,6 +67,7 @@ typedef struct vdi__preint {
     float (*mnode)[4];
     int32_t *mpiece;
     double mscale;
+    double mg_a, mg_b;      /* a sample value's cell: value mg_a + mg_b */
 } vdi__preint;
 
 #define VDI__MID_N 4096u
@@ -293,13 +294,12 @@ static inline void vdi__preint_mid(const vdi__preint *pi, double x, uint32_t i, 
  * line: the table's fallback. */
 uint32_t vdi__preint_mid_exact(const vdi__preint *pi, double x, float out[4]);
 
-/* vdi__preint_mid at value x (the TF's units, unclamped) from the table:
- * exact colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in
- * *piece. */
-static inline void vdi__preint_mid_fast(const vdi__preint *pi, double x, uint32_t *piece,
+/* vdi__preint_mid at a sample value (data units) from the table: exact
+ * colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in *piece. */
+static inline void vdi__preint_mid_fast(const vdi__preint *pi, float value, uint32_t *piece,
                                         float out[4])
 {
-    double g = (x - pi->xlo) * pi->mscale;
+    double g = (double)value * pi->mg_a + pi->mg_b;
     if (g >= 0.0 && g < (double)VDI__MID_N) {
         uint32_t c = (uint32_t)g;
         int32_t p = pi->mpiece[c];
@@ -314,7 +314,7 @@ static inline void vdi__preint_mid_fast(const vdi__preint *pi, double x, uint32_
             return;
         }
     }
-    *piece = vdi__preint_mid_exact(pi, x, out);
+    *piece = vdi__preint_mid_exact(pi, ((double)value - pi->norm_lo) * pi->norm_scale, out);
 }
 
 #endif

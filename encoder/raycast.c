@@ -247,7 +247,7 @@ static float value_at(const rc *c, const raypos *r, double t)
 static uint32_t mid_at(const rc *c, float val, float e[4])
 {
     uint32_t i;
-    vdi__preint_mid_fast(&c->pre, ((double)val - c->pre.norm_lo) * c->pre.norm_scale, &i, e);
+    vdi__preint_mid_fast(&c->pre, val, &i, e);
     return i;
 }
 
@@ -301,7 +301,8 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     int i, have_front = 0, forced = 0;
     int32_t zone;
     uint32_t ip = 0, iff = 0;
-    float vf = 0.0f, vhalf = NAN, emid[2][4], *ef = emid[0];
+    int64_t khalf = INT64_MIN;   /* the step whose t - step/2 has value vhalf */
+    float vf = 0.0f, vhalf = 0.0f, emid[2][4], *ef = emid[0];
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
     if (sg)
@@ -440,21 +441,20 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 ib = iff;   /* a uniform stretch */
                 memcpy(eb, ef, 4 * sizeof *eb);
             } else {
-                vdi__preint_mid_fast(&c->pre, ((double)vb - c->pre.norm_lo) * c->pre.norm_scale,
-                                     &ib, eb);
+                vdi__preint_mid_fast(&c->pre, vb, &ib, eb);
             }
             if (!have_front) {
                 float ep[4];
                 ip = mid_at(c, value_at(c, &r, t - c->step), ep);
                 vf = value_at(c, &r, t);
                 iff = mid_at(c, vf, ef);
-                vhalf = NAN;
             }
             if (ip - iff + 1u <= 2u && ib - iff + 1u <= 2u) {   /* |i - iff| <= 1 */
                 memcpy(e, ef, sizeof e);
-                vhalf = NAN;
             } else {
-                straddle(c, &r, t, vhalf, vf, &vhalf, e);
+                /* t - step/2 is the last straddling step's t + step/2 */
+                straddle(c, &r, t, khalf == k ? vhalf : NAN, vf, &vhalf, e);
+                khalf = k + 1;
             }
             ip = iff;
             iff = ib;
