@@ -196,7 +196,7 @@ int main(int argc, char **argv)
         vdi_raycast_output_free(&ref);
         vdi_volume_destroy(vol);
     }
-    printf("Error against the pre-integrated raycast at step 1/16 of the same view "
+    printf("Error against the default sampling at step 1/16 of the same view "
            "(default camera), and the raycast's time (median of %d; all cores).\n\n", runs);
     printf("| scene | method | step | samples | ms | PSNR dB | SSIM |\n");
     printf("| --- | --- | ---: | ---: | ---: | ---: | ---: |\n");

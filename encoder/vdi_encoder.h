@@ -38,20 +38,26 @@
  *     units) at one value has alpha = 1 - (1 - a)^(s / voxel) (Eq. 2).
  *   - Sampling (opt.sampling; measured in spec/rationale.md, "Sampling").
  *     The TF is evaluated exactly, piecewise linear between its points (no
- *     table: a feature of any width keeps its integral). Step k, from t_k
- *     to t_(k+1), is one sample of length step: by default
- *     (VDI_SAMPLING_PREINTEGRATED) the TF is pre-integrated (Engel, Kraus,
- *     Ertl 2001) along the scalar taken linear between the trilinear values
- *     at t_k and t_(k+1): alpha = 1 - exp(-(step/voxel) int kappa dx / dx),
- *     colour the kappa-weighted mean of c over the step (the attenuation
- *     inside one step left out). A step whose value changes by more than
- *     1/32 of the TF's range is split into 4 sub-steps of the same ray,
- *     pre-integrated each and composited into the step's one colour and
- *     opacity. A step reaching a piece of constant opacity 1 is opaque.
- *     VDI_SAMPLING_POINT: the exact TF at t_k, alpha from Eq. 2 (the
- *     comparison of the study). Either way the segmenter and the image see
- *     the same (colour, alpha) over the same length, so Eq. 5 and the
- *     runtimes' opacity correction 1 - (1 - alpha)^(l / mu) stay exact.
+ *     table limits a feature's width; the midpoint rule's table below errs
+ *     by a stated bound). Samples lie at t_k = k step; step k stands for
+ *     t_k - step/2 .. t_k + step/2 and is one (colour, alpha) over length
+ *     step. By default (VDI_SAMPLING_PREINTEGRATED) the rule looks at the
+ *     values at t_(k-1), t_k, t_(k+1): where both neighbours lie in the TF
+ *     piece of t_k or the pieces next to it, the midpoint rule: colour
+ *     c(x_k), alpha = 1 - (1 - a(x_k))^(step/voxel) (Eq. 2), from a table of
+ *     4,096 cells (colour exact, alpha within 1e-4; cells holding a control
+ *     point or of larger error evaluated exactly); where a neighbour lies
+ *     beyond (the data jump over a piece, which the midpoint can miss), the
+ *     TF is pre-integrated (Engel, Kraus, Ertl 2001) along the scalar taken
+ *     linear over each half of the step, between the trilinear values at
+ *     t_k - step/2, t_k and t_k + step/2: alpha = 1 - exp(-(len/voxel)
+ *     int kappa dx / dx), colour the kappa-weighted mean of c (the
+ *     attenuation inside a half left out), the halves composited front to
+ *     back. A half reaching a piece of constant opacity 1 is opaque.
+ *     VDI_SAMPLING_POINT: the midpoint rule at every step (the comparison of
+ *     the study). Either way the segmenter and the image see the same
+ *     (colour, alpha) over the same length, so Eq. 5 and the runtimes'
+ *     opacity correction 1 - (1 - alpha)^(l / mu) stay exact.
  *   - Compositing is front to back, premultiplied, in float:
  *     C += (1 - A) alpha_i c_i, A += (1 - A) alpha_i; early ray termination
  *     at A >= opt.ert (default 0.999) ends the image ray and the VDI list
@@ -353,8 +359,9 @@ void vdi_shade_headlight(const vdi_header *cam, double light[3]);
 typedef void (*vdi_progress_fn)(void *user, double fraction);
 
 typedef enum vdi_sampling {
-    VDI_SAMPLING_PREINTEGRATED = 0, /* default: the TF integrated over each step */
-    VDI_SAMPLING_POINT              /* the TF at each step's front (reference) */
+    VDI_SAMPLING_PREINTEGRATED = 0, /* default: the midpoint rule, the TF pre-integrated
+                                       over steps that straddle its pieces */
+    VDI_SAMPLING_POINT              /* the midpoint rule at every step (reference) */
 } vdi_sampling;
 
 typedef struct vdi_raycast_options {
