@@ -25,7 +25,12 @@
  * psi and chi are computed from their series when |eps| < 1/16 (the closed
  * forms cancel there); pieces of constant opacity 1 are opaque (infinite
  * extinction) and a segment that reaches one is opaque, with the colour of
- * the point where it enters plus what the segment emits before it. */
+ * the point where it enters plus what the segment emits before it.
+ *
+ * The raycaster's midpoint rule (a step inside one piece or the next,
+ * vdi_encoder.h "Sampling") takes the TF at one value: vdi__preint_mid
+ * exactly, vdi__preint_mid_fast from a table with a stated bound (mid_table
+ * in preint.c). */
 #ifndef VDI_ENCODER_PREINT_H
 #define VDI_ENCODER_PREINT_H
 

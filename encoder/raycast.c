@@ -231,8 +231,8 @@ static inline size_t block_of(const rc *c, int x, int y, int z)
            (size_t)(x >> c->bshift);
 }
 
-/* A ray's position t (voxel coordinates of the volume held) and the value
- * there. */
+/* A ray in the whole volume's voxel coordinates, and the offset of the part
+ * held (a brick); value_at: the trilinear value at t. */
 typedef struct raypos {
     double o[3], d[3], off[3];   /* the whole volume's voxels; the held part's offset */
 } raypos;
@@ -280,10 +280,11 @@ static void straddle(const rc *c, const raypos *r, double t, float lo, float vm,
 }
 
 /* One pixel: composites the image and, with sg, feeds the segmenter.
- * Step k spans t_k .. t_(k+1) (t_k = k step): the transfer function is
- * pre-integrated between the values at its two ends (preint.h), or, with
- * point sampling, taken at its front. Adds the steps taken to *samples;
- * 0 if the hit buffer cannot grow. */
+ * Step k spans t_k - step/2 .. t_k + step/2 (t_k = k step; the segmenter
+ * is fed that span): the midpoint rule, or pre-integration where the step
+ * straddles the TF's pieces (straddle; vdi_encoder.h, "Sampling"), or with
+ * point sampling the midpoint rule always. Adds the steps taken to
+ * *samples; 0 if the hit buffer cannot grow. */
 static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf *hb,
                  float out[4], uint64_t *samples_out)
 {
@@ -467,8 +468,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             continue;
         if (c->shade) {
             /* Shading changes the colour only (a stays the step's), lit at
-             * the point the step stands for: its front with point sampling,
-             * its middle when pre-integrated. */
+             * the point the step stands for: its middle. */
             double tq = t, q[3];
             for (i = 0; i < 3; i++)
                 q[i] = ov[i] + tq * dv[i] - offv[i];

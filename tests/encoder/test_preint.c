@@ -3,7 +3,8 @@
  * model, on stiff TFs: a shell 0.0002 wide, a spike 2e-9 wide reaching
  * opacity 1, opacity 1e-7 (alpha -> 0), opaque pieces (alpha = 1); then the
  * raycaster end to end on a linear field, where pre-integration is exact at
- * any step, and the segmenter's divisibility (Eq. 4) with it. */
+ * any step, and the segmenter's divisibility (Eq. 4) with it; the sampling
+ * rule: the midpoint rule inside a piece, pre-integration across a jump. */
 #include "vdi_encoder.h"
 #include "../../encoder/preint.h"
 
