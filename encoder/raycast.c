@@ -356,7 +356,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     for (; k <= kend; k++) {
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
+        double tn, pn[3];
         float e[4], a, vn;
+        int cx, cy, cz;
         if (br) {
             /* The step is the brick's when its middle p has lo <= p < hi on
              * every axis, a face of the volume standing for -inf or +inf:
@@ -369,11 +371,25 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 continue;
             }
         }
+        /* The sample this step reads: its middle with point sampling, else
+         * the next step's middle (the neighbour the rule looks at); its
+         * cell, clamped as in trilinear, also names the block tested. */
+        tn = c->point_sampling ? t : t + c->step;
+        pn[0] = ov[0] + tn * dv[0] - offv[0];
+        pn[1] = ov[1] + tn * dv[1] - offv[1];
+        pn[2] = ov[2] + tn * dv[2] - offv[2];
+        cx = (int)pn[0]; cy = (int)pn[1]; cz = (int)pn[2];
+        if (cx > (int)v->dim[0] - 2) cx = (int)v->dim[0] - 2;
+        if (cy > (int)v->dim[1] - 2) cy = (int)v->dim[1] - 2;
+        if (cz > (int)v->dim[2] - 2) cz = (int)v->dim[2] - 2;
+        if (cx < 0) cx = 0;
+        if (cy < 0) cy = 0;
+        if (cz < 0) cz = 0;
         if (c->skip && !forced &&
-            c->zone[block_of(c, (int)px - (int)c->off[0], (int)py - (int)c->off[1],
-                             (int)pz - (int)c->off[2])] >= 0) {
+            c->zone[(((size_t)(cz >> c->bshift) * c->nb[1]) + (size_t)(cy >> c->bshift)) *
+                    c->nb[0] + (size_t)(cx >> c->bshift)] >= 0) {
             /* The step stands for t - step/2 .. t + step/2 (its footprint);
-             * its middle lies in an empty block. When the footprint starts
+             * the sample it reads lies in an empty block. When the footprint starts
              * in an empty block: the steps whose footprints lie in
              * it have zero opacity, exactly as if they had been taken; so
              * has the last step that starts in it when it ends in a block
@@ -420,11 +436,21 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         forced = 0;
         samples++;
         {
-            /* the step's middle with point sampling, else the next step's
-             * middle (the neighbour the rule looks at) */
-            double tn = c->point_sampling ? t : t + c->step;
-            vn = trilinear(v, ov[0] + tn * dv[0] - offv[0], ov[1] + tn * dv[1] - offv[1],
-                           ov[2] + tn * dv[2] - offv[2]);
+            /* trilinear at pn, in its cell */
+            const size_t sy = v->dim[0], sz = (size_t)v->dim[0] * v->dim[1];
+            float fx = (float)(pn[0] - cx), fy = (float)(pn[1] - cy), fz = (float)(pn[2] - cz);
+            const float *p = v->data + (size_t)cz * sz + (size_t)cy * sy + (size_t)cx;
+            fx = fx < 0.0f ? 0.0f : fx > 1.0f ? 1.0f : fx;
+            fy = fy < 0.0f ? 0.0f : fy > 1.0f ? 1.0f : fy;
+            fz = fz < 0.0f ? 0.0f : fz > 1.0f ? 1.0f : fz;
+            {
+                float c00 = p[0] + fx * (p[1] - p[0]);
+                float c10 = p[sy] + fx * (p[sy + 1] - p[sy]);
+                float c01 = p[sz] + fx * (p[sz + 1] - p[sz]);
+                float c11 = p[sz + sy] + fx * (p[sz + sy + 1] - p[sz + sy]);
+                float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+                vn = c0 + fz * (c1 - c0);
+            }
         }
         if (c->point_sampling) {
             double xm = ((double)vn - c->pre.norm_lo) * c->pre.norm_scale;
