@@ -16,7 +16,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#define REFINE 4       /* sub-steps of a step whose value changes sharply */
 #define BAND 4         /* image rows per work unit of the threads */
 #define MAX_THREADS 256
 
@@ -234,36 +233,46 @@ static inline size_t block_of(const rc *c, int x, int y, int z)
            (size_t)(x >> c->bshift);
 }
 
-/* A step whose value changes by more than the refinement threshold
- * (preint.h) is split into REFINE sub-steps of the same ray, each
- * pre-integrated between values interpolated from the volume, and
- * composited front to back into the one colour and opacity of the step: the
- * linear ramp between two samples misplaces where along the step a sharp
- * boundary of the data crosses the TF's features (the wood grain). */
-static void refine(const rc *c, const double ov[3], const double dv[3], const double off[3],
-                   double t, const vdi__tfpt *pf, const vdi__tfpt *pb, float e[4])
+/* A ray in the whole volume's voxel coordinates, and the offset of the part
+ * held (a brick); value_at: the trilinear value at t. */
+typedef struct raypos {
+    double o[3], d[3], off[3];   /* the whole volume's voxels; the held part's offset */
+} raypos;
+
+static float value_at(const rc *c, const raypos *r, double t)
 {
-    double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
-    vdi__tfpt pts[2];
-    const vdi__tfpt *p = pf;
-    int j, i;
-    for (j = 1; j <= REFINE; j++) {
-        const vdi__tfpt *q = pb;
-        float es[4];
-        if (j < REFINE) {
-            double ts = t + c->step * j / REFINE;
-            vdi__tfpt *w = &pts[j & 1];
-            vdi__preint_point(&c->pre,
-                              trilinear(c->vol, ov[0] + ts * dv[0] - off[0],
-                                        ov[1] + ts * dv[1] - off[1], ov[2] + ts * dv[2] - off[2]),
-                              w);
-            q = w;
-        }
-        vdi__preint_segment(&c->pre, p, q, c->pre.step_vox / REFINE, es);
+    return trilinear(c->vol, r->o[0] + t * r->d[0] - r->off[0],
+                     r->o[1] + t * r->d[1] - r->off[1], r->o[2] + t * r->d[2] - r->off[2]);
+}
+
+/* The midpoint rule at value val (data units) in e: its piece. */
+static uint32_t mid_at(const rc *c, float val, float e[4])
+{
+    uint32_t i;
+    vdi__preint_mid_fast(&c->pre, val, &i, e);
+    return i;
+}
+
+/* Step k at a TF boundary (raycast's sampling rule, trace): pre-integrated
+ * (preint.h) from t - step/2 (value lo, or NaN: not known) through t (value
+ * vm) to t + step/2 (its value left in *hi), the two halves composited
+ * front to back into the step's one colour and opacity in e. */
+static void straddle(const rc *c, const raypos *r, double t, float lo, float vm, float *hi,
+                     float e[4])
+{
+    double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0, h = 0.5 * c->step;
+    vdi__tfpt p[3];
+    int i, j;
+    *hi = value_at(c, r, t + h);
+    vdi__preint_point(&c->pre, lo == lo ? lo : value_at(c, r, t - h), &p[0]);
+    vdi__preint_point(&c->pre, vm, &p[1]);
+    vdi__preint_point(&c->pre, *hi, &p[2]);
+    for (j = 0; j < 2; j++) {
+        float s[4];
+        vdi__preint_segment(&c->pre, &p[j], &p[j + 1], 0.5 * c->pre.step_vox, s);
         for (i = 0; i < 3; i++)
-            C[i] += T * es[3] * es[i];
-        T *= 1.0 - es[3];
-        p = q;
+            C[i] += T * s[3] * s[i];
+        T *= 1.0 - s[3];
     }
     e[3] = (float)(1.0 - T);
     for (i = 0; i < 3; i++) {
@@ -273,10 +282,11 @@ static void refine(const rc *c, const double ov[3], const double dv[3], const do
 }
 
 /* One pixel: composites the image and, with sg, feeds the segmenter.
- * Step k spans t_k .. t_(k+1) (t_k = k step): the transfer function is
- * pre-integrated between the values at its two ends (preint.h), or, with
- * point sampling, taken at its front. Adds the steps taken to *samples;
- * 0 if the hit buffer cannot grow. */
+ * Step k spans t_k - step/2 .. t_k + step/2 (t_k = k step; the segmenter
+ * is fed that span): the midpoint rule, or pre-integration where the step
+ * straddles the TF's pieces (straddle; vdi_encoder.h, "Sampling"), or with
+ * point sampling the midpoint rule always. Adds the steps taken to
+ * *samples; 0 if the hit buffer cannot grow. */
 static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf *hb,
                  float out[4], uint64_t *samples_out)
 {
@@ -290,10 +300,12 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     uint64_t samples = 0;
     size_t nh = 0;
     hit *hits = NULL;
-    vdi__tfpt pts[2], *pf = &pts[0], *pb = &pts[1];
+    raypos r;
     int i, have_front = 0, forced = 0;
     int32_t zone;
-    float vf = 0.0f, cache_v = NAN, cache_e[4] = { 0, 0, 0, 0 };
+    uint32_t ip = 0, iff = 0;
+    int64_t khalf = INT64_MIN;   /* the step whose t - step/2 has value vhalf */
+    float vf = 0.0f, vhalf = 0.0f, emid[2][4], *ef = emid[0];
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
     if (sg)
@@ -308,6 +320,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         dv[i] = d[i] / v->spacing[i];
         hi[i] = (double)(c->gdim[i] - 1);
         offv[i] = (double)c->off[i];
+        r.o[i] = ov[i];
+        r.d[i] = dv[i];
+        r.off[i] = offv[i];
     }
     if (!slab(ov, dv, lo, hi, &t0, &t1) || t1 < 0.0)
         return 1;
@@ -343,16 +358,11 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     for (; k <= kend; k++) {
         double t = (double)k * c->step;
         double px = ov[0] + t * dv[0], py = ov[1] + t * dv[1], pz = ov[2] + t * dv[2];
-        int ix = (int)px, iy = (int)py, iz = (int)pz;
-        float e[4], a;
-        if (ix > (int)nx - 2) ix = (int)nx - 2;
-        if (iy > (int)ny - 2) iy = (int)ny - 2;
-        if (iz > (int)nz - 2) iz = (int)nz - 2;
-        if (ix < 0) ix = 0;
-        if (iy < 0) iy = 0;
-        if (iz < 0) iz = 0;
+        double tn, pn[3];
+        float e[4], a, vn;
+        int cx, cy, cz;
         if (br) {
-            /* The step is the brick's when its front p has lo <= p < hi on
+            /* The step is the brick's when its middle p has lo <= p < hi on
              * every axis, a face of the volume standing for -inf or +inf:
              * disjoint bricks that cover the volume take each step exactly
              * once. */
@@ -362,20 +372,42 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 have_front = 0;
                 continue;
             }
-            ix -= (int)c->off[0];
-            iy -= (int)c->off[1];
-            iz -= (int)c->off[2];
         }
+        /* The sample this step reads: its middle with point sampling, else
+         * the next step's middle (the neighbour the rule looks at); its
+         * cell, clamped as in trilinear, also names the block tested. */
+        tn = c->point_sampling ? t : t + c->step;
+        pn[0] = ov[0] + tn * dv[0] - offv[0];
+        pn[1] = ov[1] + tn * dv[1] - offv[1];
+        pn[2] = ov[2] + tn * dv[2] - offv[2];
+        cx = (int)pn[0]; cy = (int)pn[1]; cz = (int)pn[2];
+        if (cx > (int)v->dim[0] - 2) cx = (int)v->dim[0] - 2;
+        if (cy > (int)v->dim[1] - 2) cy = (int)v->dim[1] - 2;
+        if (cz > (int)v->dim[2] - 2) cz = (int)v->dim[2] - 2;
+        if (cx < 0) cx = 0;
+        if (cy < 0) cy = 0;
+        if (cz < 0) cz = 0;
         if (c->skip && !forced &&
-            (zone = c->zone[block_of(c, ix, iy, iz)]) >= 0) {
-            /* In an empty block: the steps that end in it have zero
-             * opacity, exactly as if they had been taken; so has the last
-             * step that starts in it when it ends in a block of the same
-             * zone. Jump past them; a last step that leaves the zone is
-             * taken. */
-            double blo[3], bhi[3], u0, u1;
-            int b3[3] = { ix >> c->bshift, iy >> c->bshift, iz >> c->bshift };
+            c->zone[(((size_t)(cz >> c->bshift) * c->nb[1]) + (size_t)(cy >> c->bshift)) *
+                    c->nb[0] + (size_t)(cx >> c->bshift)] >= 0) {
+            /* The step stands for t - step/2 .. t + step/2 (its footprint);
+             * the sample it reads lies in an empty block. When the footprint starts
+             * in an empty block: the steps whose footprints lie in
+             * it have zero opacity, exactly as if they had been taken; so
+             * has the last step that starts in it when it ends in a block
+             * of the same zone. Jump past them; a last step that leaves the
+             * zone is taken. */
+            double s0 = t - 0.5 * c->step, blo[3], bhi[3], u0, u1;
+            int b3[3];
             for (i = 0; i < 3; i++) {
+                b3[i] = (int)(ov[i] + s0 * dv[i]) - (int)c->off[i];
+                if (b3[i] > (int)v->dim[i] - 2) b3[i] = (int)v->dim[i] - 2;
+                if (b3[i] < 0) b3[i] = 0;
+            }
+            zone = c->zone[block_of(c, b3[0], b3[1], b3[2])];
+            for (i = 0; i < 3; i++)
+                b3[i] >>= c->bshift;
+            for (i = 0; i < 3 && zone >= 0; i++) {
                 blo[i] = (double)((uint32_t)b3[i] << c->bshift);
                 bhi[i] = blo[i] + (double)(1u << c->bshift);
                 if (bhi[i] > (double)(v->dim[i] - 1))
@@ -383,9 +415,10 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 blo[i] += c->off[i];   /* back to the whole volume's voxels */
                 bhi[i] += c->off[i];
             }
-            if (slab(ov, dv, blo, bhi, &u0, &u1)) {
-                int64_t kl = (int64_t)floor(u1 / c->step);   /* the last to start in it */
-                double tb = (double)(kl + 1) * c->step;
+            if (zone >= 0 && slab(ov, dv, blo, bhi, &u0, &u1)) {
+                /* the last whose footprint starts in it, and where it ends */
+                int64_t kl = (int64_t)floor(u1 / c->step + 0.5);
+                double tb = ((double)kl + 0.5) * c->step;
                 int jx = (int)(ov[0] + tb * dv[0]) - (int)c->off[0];
                 int jy = (int)(ov[1] + tb * dv[1]) - (int)c->off[1];
                 int jz = (int)(ov[2] + tb * dv[2]) - (int)c->off[2];
@@ -404,34 +437,57 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         }
         forced = 0;
         samples++;
-        if (!have_front) {
-            vf = trilinear(v, px - offv[0], py - offv[1], pz - offv[2]);
-            vdi__preint_point(&c->pre, vf, pf);
+        {
+            /* trilinear at pn, in its cell */
+            const size_t sy = v->dim[0], sz = (size_t)v->dim[0] * v->dim[1];
+            float fx = (float)(pn[0] - cx), fy = (float)(pn[1] - cy), fz = (float)(pn[2] - cz);
+            const float *p = v->data + (size_t)cz * sz + (size_t)cy * sy + (size_t)cx;
+            fx = fx < 0.0f ? 0.0f : fx > 1.0f ? 1.0f : fx;
+            fy = fy < 0.0f ? 0.0f : fy > 1.0f ? 1.0f : fy;
+            fz = fz < 0.0f ? 0.0f : fz > 1.0f ? 1.0f : fz;
+            {
+                float c00 = p[0] + fx * (p[1] - p[0]);
+                float c10 = p[sy] + fx * (p[sy + 1] - p[sy]);
+                float c01 = p[sz] + fx * (p[sz + 1] - p[sz]);
+                float c11 = p[sz + sy] + fx * (p[sz + sy + 1] - p[sz + sy]);
+                float c0 = c00 + fy * (c10 - c00), c1 = c01 + fy * (c11 - c01);
+                vn = c0 + fz * (c1 - c0);
+            }
         }
         if (c->point_sampling) {
-            vdi__preint_pointseg(&c->pre, pf, e);
-            have_front = 0;
+            double xm = ((double)vn - c->pre.norm_lo) * c->pre.norm_scale;
+            uint32_t pm = vdi__preint_piece(&c->pre, &xm);
+            vdi__preint_mid(&c->pre, xm, pm, e);   /* exact: the study's reference */
         } else {
-            double tb = t + c->step;
-            float vb = trilinear(v, ov[0] + tb * dv[0] - offv[0], ov[1] + tb * dv[1] - offv[1],
-                                 ov[2] + tb * dv[2] - offv[2]);
-            vdi__tfpt *sw;
-            if (vb == vf && vf == cache_v) {
-                /* A uniform stretch: the same step as the last uniform one. */
-                memcpy(e, cache_e, sizeof e);
+            /* The sampling rule (vdi_encoder.h, "Sampling"): a step whose
+             * neighbours' values lie in its own piece or the next ones
+             * takes the midpoint rule at t; one whose neighbours lie
+             * beyond (the data jumps over a piece of the TF, which the
+             * midpoint can miss) is pre-integrated over its footprint. */
+            float vb = vn, *eb = ef == emid[0] ? emid[1] : emid[0];
+            uint32_t ib;
+            if (vb == vf && have_front) {
+                ib = iff;   /* a uniform stretch */
+                memcpy(eb, ef, 4 * sizeof *eb);
             } else {
-                vdi__preint_point(&c->pre, vb, pb);
-                vdi__preint_segment(&c->pre, pf, pb, c->pre.step_vox, e);
-                if (e[3] > 0.0f && fabs(pb->x - pf->x) > c->pre.refine_dx)
-                    refine(c, ov, dv, offv, t, pf, pb, e);
-                if (vb == vf) {
-                    cache_v = vb;
-                    memcpy(cache_e, e, sizeof e);
-                }
+                vdi__preint_mid_fast(&c->pre, vb, &ib, eb);
             }
-            sw = pf;
-            pf = pb;
-            pb = sw;
+            if (!have_front) {
+                float ep[4];
+                ip = mid_at(c, value_at(c, &r, t - c->step), ep);
+                vf = value_at(c, &r, t);
+                iff = mid_at(c, vf, ef);
+            }
+            if (ip - iff + 1u <= 2u && ib - iff + 1u <= 2u) {   /* |i - iff| <= 1 */
+                memcpy(e, ef, sizeof e);
+            } else {
+                /* t - step/2 is the last straddling step's t + step/2 */
+                straddle(c, &r, t, khalf == k ? vhalf : NAN, vf, &vhalf, e);
+                khalf = k + 1;
+            }
+            ip = iff;
+            iff = ib;
+            ef = eb;
             vf = vb;
             have_front = 1;
         }
@@ -440,10 +496,11 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
             continue;
         if (c->shade) {
             /* Shading changes the colour only (a stays the step's), lit at
-             * the step's front, the point a brick owns (lo <= p < hi: the
-             * ghost layer of VDI__SHADE_GHOST_HI covers its gradient). The
-             * shader works in whole-volume voxels, where ov and dv are, so
-             * a brick computes the single-process point bit for bit. */
+             * the step's sample, its middle and the point a brick owns
+             * (lo <= p < hi: the ghost layer of VDI__SHADE_GHOST_HI covers
+             * its gradient). The shader works in whole-volume voxels, where
+             * ov and dv are, so a brick computes the single-process point
+             * bit for bit. */
             double q[3];
             q[0] = px;
             q[1] = py;
@@ -471,7 +528,7 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     out[3] = A;
     *samples_out += samples;
     if (sg && nh)
-        vdi__segmenter_feed_hits(sg, hits, nh, dnear, sc, c->step);
+        vdi__segmenter_feed_hits(sg, hits, nh, dnear - 0.5 * sc, sc, c->step);
     return 1;
 }
 
