@@ -25,9 +25,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def preset(name):
-    """The points of a preset of encoder/tf.c: VALUE R G B OPACITY lines."""
+    """The points of a preset of encoder/tf.c: VALUE R G B OPACITY lines, of
+    its form over the normalised values (the first string of its entry; the
+    Hounsfield form that follows applies to volumes in HU, and lidc2 is not)."""
     src = open(os.path.join(HERE, "..", "..", "encoder", "tf.c")).read()
-    m = re.search(r'\{\s*"%s",\s*((?:"[^"]*"\s*)+)\}' % re.escape(name), src)
+    m = re.search(r'\{\s*"%s",\s*((?:"[^"]*"\s*)+)[,}]' % re.escape(name), src)
     if not m:
         sys.exit(f"report.py: no preset '{name}' in encoder/tf.c")
     text = "".join(re.findall(r'"([^"]*)"', m.group(1))).replace("\\n", "\n")
