@@ -82,7 +82,7 @@ typedef struct vdi__preint {
 typedef struct vdi__tfpt {
     double x, v;            /* the value and its distance from the anchor */
     double kp, ep[3];       /* K_p, E_p of its piece */
-    double kappa;           /* point extinction per voxel (inf: opaque) */
+    double eps;             /* -m v / y_a of the header comment (0: opaque) */
     float c[3];             /* point colour */
     uint32_t piece;
     int opq;                /* a(x) = 1 */
@@ -155,7 +155,7 @@ static inline uint32_t vdi__preint_piece(const vdi__preint *pi, double *x)
 /* The TF at x (the TF's units). */
 static inline void vdi__preint_at(const vdi__preint *pi, double x, vdi__tfpt *o)
 {
-    double v, eps, l = 0.0, psi = 0.0, chi = 0.0, kp, jp;
+    double v, eps = 0.0, l = 0.0, psi = 0.0, chi = 0.0, kp, jp;
     const vdi__piece *p;
     uint32_t i = vdi__preint_piece(pi, &x);
     int j;
@@ -169,14 +169,13 @@ static inline void vdi__preint_at(const vdi__preint *pi, double x, vdi__tfpt *o)
     if (p->opaque) {
         o->kp = 0.0;
         o->ep[0] = o->ep[1] = o->ep[2] = 0.0;
-        o->kappa = INFINITY;
         o->opq = 1;
     } else {
         eps = p->beta * v;
         if (eps < -1.0)
             eps = -1.0;   /* rounding: a reaches 1 at the piece's far end */
-        if (eps != 0.0)
-            l = log1p(eps);
+        if (eps <= -0.0625 && eps > -1.0)
+            l = log1p(eps);   /* only psichi's closed form needs it here */
         if (p->beta != 0.0)
             vdi__preint_psichi(eps, l, &psi, &chi);
         kp = v * (p->ka - psi);
@@ -186,12 +185,21 @@ static inline void vdi__preint_at(const vdi__preint *pi, double x, vdi__tfpt *o)
             o->ep[j] = p->ca[j] * kp + p->n[j] * jp;
         /* a = 1 exactly at the control point, not where rounding of a puts it */
         o->opq = x == p->xone;
-        o->kappa = o->opq ? INFINITY : p->ka - l;
     }
+    o->eps = eps;
     for (j = 0; j < 3; j++) {
         double c = p->ca[j] + p->n[j] * v;
         o->c[j] = (float)(c < 0.0 ? 0.0 : c > 1.0 ? 1.0 : c);   /* rounding */
     }
+}
+
+/* The point extinction per voxel at o (inf: opaque), kappa_a - log1p(eps):
+ * out of vdi__preint_at, which needs the logarithm only for large |eps|. */
+static inline double vdi__preint_kappa(const vdi__preint *pi, const vdi__tfpt *o)
+{
+    if (o->opq)
+        return INFINITY;
+    return pi->p[o->piece].ka - (o->eps != 0.0 ? log1p(o->eps) : 0.0);
 }
 
 /* The TF at a sample value (data units). */
@@ -253,9 +261,10 @@ static inline double vdi__preint_segment(const vdi__preint *pi, const vdi__tfpt 
         /* One piece, nearly one value: the difference of K_p would keep
          * under 22 bits; the trapezoid rule of the two point values errs by
          * 2^-60 of the extinction's curvature. Also the case dx = 0. */
-        dk = 0.5 * (f->kappa + b->kappa);
+        double kf = vdi__preint_kappa(pi, f), kb = vdi__preint_kappa(pi, b);
+        dk = 0.5 * (kf + kb);
         for (j = 0; j < 3; j++)
-            de[j] = 0.5 * (f->kappa * f->c[j] + b->kappa * b->c[j]);
+            de[j] = 0.5 * (kf * f->c[j] + kb * b->c[j]);
         tau = len * dk;
         goto done;
     }
@@ -319,7 +328,14 @@ static inline void vdi__preint_mid_fast(const vdi__preint *pi, float value, uint
             return;
         }
     }
-    *piece = vdi__preint_mid_exact(pi, ((double)value - pi->norm_lo) * pi->norm_scale, out);
+    {
+        float x[4];   /* out itself stays the caller's registers */
+        *piece = vdi__preint_mid_exact(pi, ((double)value - pi->norm_lo) * pi->norm_scale, x);
+        out[0] = x[0];
+        out[1] = x[1];
+        out[2] = x[2];
+        out[3] = x[3];
+    }
 }
 
 #endif

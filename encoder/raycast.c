@@ -254,19 +254,26 @@ static uint32_t mid_at(const rc *c, float val, float e[4])
 }
 
 /* Step k at a TF boundary (raycast's sampling rule, trace): pre-integrated
- * (preint.h) from t - step/2 (value lo, or NaN: not known) through t (value
- * vm) to t + step/2 (its value left in *hi), the two halves composited
- * front to back into the step's one colour and opacity in e. */
-static void straddle(const rc *c, const raypos *r, double t, float lo, float vm, float *hi,
-                     float e[4])
+ * (preint.h) from t - step/2 (the TF there in *half when have_lo, else
+ * evaluated) through t (value vm) to t + step/2 (the TF there left in
+ * *half), the two halves composited front to back into the step's one
+ * colour and opacity in e. */
+#if defined(__GNUC__)
+__attribute__((noinline))   /* rare: out of the marching loop's registers */
+#endif
+static void straddle(const rc *c, const raypos *r, double t, int have_lo, float vm,
+                     vdi__tfpt *half, float e[4])
 {
     double C[3] = { 0.0, 0.0, 0.0 }, T = 1.0, h = 0.5 * c->step;
     vdi__tfpt p[3];
     int i, j;
-    *hi = value_at(c, r, t + h);
-    vdi__preint_point(&c->pre, lo == lo ? lo : value_at(c, r, t - h), &p[0]);
+    if (have_lo)
+        p[0] = *half;
+    else
+        vdi__preint_point(&c->pre, value_at(c, r, t - h), &p[0]);
     vdi__preint_point(&c->pre, vm, &p[1]);
-    vdi__preint_point(&c->pre, *hi, &p[2]);
+    vdi__preint_point(&c->pre, value_at(c, r, t + h), &p[2]);
+    *half = p[2];
     for (j = 0; j < 2; j++) {
         float s[4];
         vdi__preint_segment(&c->pre, &p[j], &p[j + 1], 0.5 * c->pre.step_vox, s);
@@ -304,8 +311,9 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
     int i, have_front = 0, forced = 0;
     int32_t zone;
     uint32_t ip = 0, iff = 0;
-    int64_t khalf = INT64_MIN;   /* the step whose t - step/2 has value vhalf */
-    float vf = 0.0f, vhalf = 0.0f, emid[2][4], *ef = emid[0];
+    int64_t khalf = INT64_MIN;   /* the step whose t - step/2 has the TF in half */
+    vdi__tfpt half;
+    float vf = 0.0f, ef[4] = { 0.0f, 0.0f, 0.0f, 0.0f };   /* the TF at t */
 
     out[0] = out[1] = out[2] = out[3] = 0.0f;
     if (sg)
@@ -464,11 +472,11 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
              * takes the midpoint rule at t; one whose neighbours lie
              * beyond (the data jumps over a piece of the TF, which the
              * midpoint can miss) is pre-integrated over its footprint. */
-            float vb = vn, *eb = ef == emid[0] ? emid[1] : emid[0];
+            float vb = vn, eb[4];
             uint32_t ib;
             if (vb == vf && have_front) {
                 ib = iff;   /* a uniform stretch */
-                memcpy(eb, ef, 4 * sizeof *eb);
+                eb[0] = ef[0]; eb[1] = ef[1]; eb[2] = ef[2]; eb[3] = ef[3];
             } else {
                 vdi__preint_mid_fast(&c->pre, vb, &ib, eb);
             }
@@ -479,15 +487,17 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
                 iff = mid_at(c, vf, ef);
             }
             if (ip - iff + 1u <= 2u && ib - iff + 1u <= 2u) {   /* |i - iff| <= 1 */
-                memcpy(e, ef, sizeof e);
+                e[0] = ef[0]; e[1] = ef[1]; e[2] = ef[2]; e[3] = ef[3];
             } else {
                 /* t - step/2 is the last straddling step's t + step/2 */
-                straddle(c, &r, t, khalf == k ? vhalf : NAN, vf, &vhalf, e);
+                float s[4];
+                straddle(c, &r, t, khalf == k, vf, &half, s);
+                e[0] = s[0]; e[1] = s[1]; e[2] = s[2]; e[3] = s[3];
                 khalf = k + 1;
             }
             ip = iff;
             iff = ib;
-            ef = eb;
+            ef[0] = eb[0]; ef[1] = eb[1]; ef[2] = eb[2]; ef[3] = eb[3];
             vf = vb;
             have_front = 1;
         }
@@ -502,10 +512,13 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
              * ov and dv are, so a brick computes the single-process point
              * bit for bit. */
             double q[3];
+            float s[4];
             q[0] = px;
             q[1] = py;
             q[2] = pz;
-            vdi__shade(&c->shader, q, d, e, e);
+            s[0] = e[0]; s[1] = e[1]; s[2] = e[2]; s[3] = e[3];
+            vdi__shade(&c->shader, q, d, s, s);
+            e[0] = s[0]; e[1] = s[1]; e[2] = s[2]; e[3] = s[3];
         }
         {
             float w = (1.0f - A) * a;   /* front to back, premultiplied */
@@ -516,7 +529,10 @@ static int trace(const rc *c, uint32_t x, uint32_t y, vdi_segmenter *sg, hitbuf 
         }
         if (hits) {
             hits[nh].k = k;
-            memcpy(hits[nh].c, e, sizeof e);
+            hits[nh].c[0] = e[0];
+            hits[nh].c[1] = e[1];
+            hits[nh].c[2] = e[2];
+            hits[nh].c[3] = e[3];
             nh++;
         }
         if (A >= c->ert)
