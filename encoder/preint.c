@@ -59,9 +59,10 @@ static int mid_table(vdi__preint *pi)
     const double s = pi->step_vox;
     double w;
     uint32_t i;
-    pi->mnode = (float (*)[4])malloc((VDI__MID_N + 1) * sizeof *pi->mnode);
+    float node[2][4];
+    pi->mcell = (float (*)[8])malloc(VDI__MID_N * sizeof *pi->mcell);
     pi->mpiece = (int32_t *)malloc(VDI__MID_N * sizeof *pi->mpiece);
-    if (!pi->mnode || !pi->mpiece)
+    if (!pi->mcell || !pi->mpiece)
         return 0;
     w = (pi->xhi - pi->xlo) / VDI__MID_N;
     pi->mscale = w > 0.0 ? 1.0 / w : 0.0;
@@ -69,7 +70,13 @@ static int mid_table(vdi__preint *pi)
     pi->mg_b = (-pi->norm_lo * pi->norm_scale - pi->xlo) * pi->mscale;
     for (i = 0; i <= VDI__MID_N; i++) {
         double x = pi->xlo + (double)i * w;
-        vdi__preint_mid(pi, x, vdi__preint_piece(pi, &x), pi->mnode[i]);
+        float *a = node[i & 1], *b = node[(i & 1) ^ 1];
+        int j;
+        vdi__preint_mid(pi, x, vdi__preint_piece(pi, &x), a);
+        for (j = 0; i > 0 && j < 4; j++) {   /* cell i - 1: node b, b to a */
+            pi->mcell[i - 1][j] = b[j];
+            pi->mcell[i - 1][4 + j] = a[j] - b[j];
+        }
     }
     for (i = 0; i < VDI__MID_N; i++) {
         double x0 = pi->xlo + (double)i * w, x1 = pi->xlo + (double)(i + 1) * w;
@@ -203,7 +210,7 @@ void vdi__preint_free(vdi__preint *pi)
     free(pi->opq_before);
     free(pi->zrun);
     free(pi->grid);
-    free(pi->mnode);
+    free(pi->mcell);
     free(pi->mpiece);
     memset(pi, 0, sizeof *pi);
 }

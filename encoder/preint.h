@@ -66,10 +66,11 @@ typedef struct vdi__preint {
     double step_vox;        /* L / voxel */
     /* The midpoint rule's table (vdi__preint_mid_fast): MID_N cells over
      * [xlo, xhi]; node i holds colour and step opacity at xlo + i / mscale,
+     * mcell[c] node c and the difference node c + 1 minus node c (float),
      * mpiece[c] the piece that holds all of cell c, or -1: the cell holds a
      * control point, or linear interpolation of its opacity could err by
      * more than VDI__MID_TOL, and is evaluated exactly. */
-    float (*mnode)[4];
+    float (*mcell)[8];
     int32_t *mpiece;
     double mscale;
     double mg_a, mg_b;      /* a sample value's cell: value mg_a + mg_b */
@@ -318,12 +319,12 @@ static inline void vdi__preint_mid_fast(const vdi__preint *pi, float value, uint
         uint32_t c = (uint32_t)g;
         int32_t p = pi->mpiece[c];
         if (p >= 0) {
-            const float *a = pi->mnode[c], *b = pi->mnode[c + 1];
+            const float *a = pi->mcell[c];
             float f = (float)(g - (double)c);
-            out[0] = a[0] + f * (b[0] - a[0]);
-            out[1] = a[1] + f * (b[1] - a[1]);
-            out[2] = a[2] + f * (b[2] - a[2]);
-            out[3] = a[3] + f * (b[3] - a[3]);
+            out[0] = a[0] + f * a[4];
+            out[1] = a[1] + f * a[5];
+            out[2] = a[2] + f * a[6];
+            out[3] = a[3] + f * a[7];
             *piece = (uint32_t)p;
             return;
         }
