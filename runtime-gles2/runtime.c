@@ -520,27 +520,21 @@ vdi_gles2_result vdi_gles2_set_view(vdi_gles2 *r, const double view[16],
             return VDI_GLES2_ERR_ARG;
     if (width > (uint32_t)r->max_viewport[0] || height > (uint32_t)r->max_viewport[1])
         return VDI_GLES2_ERR_LIMIT;
-    if (r->level) {
-        /* the coarse level draws; this one catches up in set_level(0) */
-        if ((res = vdi_gles2_set_view(r->coarse, view, proj, x, y, width, height)) != VDI_GLES2_OK)
-            return res;
-        memcpy(r->view, view, sizeof r->view);
-        memcpy(r->proj, proj, sizeof r->proj);
-        r->vx = x;
-        r->vy = y;
-        r->vw = width;
-        r->vh = height;
-        r->stale = 1;
-        return VDI_GLES2_OK;
-    }
-    r->stale = 0;
-    ortho = proj[3] == 0.0 && proj[7] == 0.0 && proj[11] == 0.0 && proj[15] == 1.0;
+    if (r->level &&
+        (res = vdi_gles2_set_view(r->coarse, view, proj, x, y, width, height)) != VDI_GLES2_OK)
+        return res;
     memcpy(r->view, view, sizeof r->view);
     memcpy(r->proj, proj, sizeof r->proj);
     r->vx = x;
     r->vy = y;
     r->vw = width;
     r->vh = height;
+    /* While the coarse level draws, this one only keeps the view and
+     * catches up in set_level(0). */
+    r->stale = r->level != 0;
+    if (r->stale)
+        return VDI_GLES2_OK;
+    ortho = proj[3] == 0.0 && proj[7] == 0.0 && proj[11] == 0.0 && proj[15] == 1.0;
     r->new_ortho = ortho;
     q_maps(&r->h, r->gen_ortho, qeye, qworld);
     vdi_mat4_mul(view, qworld, m);
