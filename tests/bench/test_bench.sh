@@ -7,6 +7,9 @@
 set -eu
 BUILD=${BUILD:-build}
 VDI=$BUILD/bin/vdi
+# Under ASan: LeakSanitizer without its TLS scan, whose tracer dies on a
+# garbage DTLS entry at exit of this command (tests/reliability/lsan-mesa.supp).
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}use_tls=0"
 [ -x "$VDI" ] || { echo "FAIL: $VDI not built"; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT INT TERM
