@@ -31,6 +31,9 @@ $(WASM_BUILD)/lib/libz.a: $(WASM_ZLIB)/inflate.c
 WASM_MAKE = $(WASM_ENV) $(MAKE) --no-print-directory BUILD=$(WASM_BUILD) OPT=-O2 \
     CC="$(EMCC) -I$(WASM_ZLIB) -DVDI_NO_BZIP2" AR=$(EMAR)
 
+# `web` and `web-golden` build the libraries they share through this one
+# target first, so that under make -j their sub-makes never write the same
+# archive at once.
 .PHONY: wasm-libs web
 wasm-libs: $(WASM_BUILD)/lib/libz.a
 	$(WASM_MAKE) $(filter-out %/libz.a,$(WASM_LIBS))
@@ -59,7 +62,7 @@ $(WEB_DIR)/%: samples/web/%
 	@mkdir -p $(dir $@)
 	cp $< $@
 
-web: $(WASM_BUILD)/lib/libz.a
+web: wasm-libs
 	$(WASM_MAKE) $(WEB_DIR)/vdi.js $(WEB_STATIC:%=$(WEB_DIR)/%)
 	@cd $(WEB_DIR) && total=$$(for f in $(WEB_STATIC) vdi.js vdi.wasm; do gzip -9c $$f; done | wc -c) && \
 	    echo "make web: $(WEB_DIR)/index.html, $$total bytes gzip -9 in all (without the .vdi)"

@@ -34,5 +34,5 @@ $(TBIN)/web_golden.html: $(OBJ)/tests/web/golden.o $(GLES2_LIB) $(CPU_LIB) $(ENC
 	$(CC) $(LDFLAGS) $(WEB_GOLDEN_LDFLAGS) -o $@ $(filter %.o %.a,$^) $(LIB)/libz.a -lm
 
 .PHONY: web-golden
-web-golden: $(WASM_BUILD)/lib/libz.a
+web-golden: wasm-libs
 	$(WASM_MAKE) $(WEB_GOLDEN)
