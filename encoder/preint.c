@@ -48,53 +48,89 @@ static void end_piece(vdi__piece *p, const vdi_tf_point *q, double x0, double x1
     p->ka = p->opaque ? INFINITY : -log1p(-(double)q->opacity);
 }
 
-/* The midpoint rule's table (preint.h). In a cell of width w inside one
- * piece, colour is linear (exact up to float rounding) and the step opacity
- * alpha = 1 - y^s (y = 1 - a linear in x, s = step_vox) has |alpha''| =
- * s |s - 1| y^(s-2) m^2, monotone in y: linear interpolation errs by at most
- * w^2 / 8 times its larger value at the cell's two ends; a cell where that
- * exceeds VDI__MID_TOL (or opacity reaches 1) is left to the exact form. */
+/* One linear side of a midpoint-rule cell (preint.h): x in [xa, xb], f in
+ * [fa, fb], inside piece i; its node at f = 0 and slope in f in a[0..7]. In
+ * a piece, colour is linear (exact up to float rounding) and the step
+ * opacity alpha = 1 - y^s (y = 1 - a linear in x, s = step_vox) has
+ * |alpha''| = s |s - 1| y^(s-2) m^2, monotone in y: linear interpolation
+ * over width w errs by at most w^2 / 8 times its larger value at the two
+ * ends. 0 where that exceeds VDI__MID_TOL or opacity reaches 1 (y = 0). */
+static int mid_side(const vdi__preint *pi, uint32_t i, double xa, double xb, double fa,
+                    double fb, float a[8])
+{
+    const vdi__piece *p = &pi->p[i];
+    const double s = pi->step_vox;
+    float va[4], vb[4];
+    int j;
+    if (!p->opaque) {
+        double y0 = 1.0 - (p->aa + p->m * (xa - p->xa) * p->sgn);
+        double y1 = 1.0 - (p->aa + p->m * (xb - p->xa) * p->sgn);
+        double ym = y0 < y1 ? y0 : y1, yM = y0 < y1 ? y1 : y0, d2;
+        if (!(ym > 0.0) || xa == p->xone || xb == p->xone)
+            return 0;
+        d2 = s * fabs(s - 1.0) * (s < 2.0 ? pow(ym, s - 2.0) : pow(yM, s - 2.0)) * p->m * p->m;
+        if ((xb - xa) * (xb - xa) / 8.0 * d2 > VDI__MID_TOL)
+            return 0;
+    }
+    vdi__preint_mid(pi, xa, i, va);
+    vdi__preint_mid(pi, xb, i, vb);
+    for (j = 0; j < 4; j++) {
+        double slope = fb > fa ? ((double)vb[j] - va[j]) / (fb - fa) : 0.0;
+        a[j] = (float)(va[j] - fa * slope);
+        a[4 + j] = (float)slope;
+    }
+    return 1;
+}
+
+/* The piece that holds x's neighbourhood above (x inside a piece: its own). */
+static uint32_t piece_of(const vdi__preint *pi, double x)
+{
+    return vdi__preint_piece(pi, &x);
+}
+
+/* The midpoint rule's table (preint.h): each cell over the closed interval
+ * [x0, x1], one linear side where it holds no control point, two where it
+ * holds one, exact otherwise or where a side errs by more than
+ * VDI__MID_TOL (mid_side). */
 static int mid_table(vdi__preint *pi)
 {
-    const double s = pi->step_vox;
     double w;
-    uint32_t i;
-    float node[2][4];
-    pi->mcell = (float (*)[8])malloc(VDI__MID_N * sizeof *pi->mcell);
-    pi->mpiece = (int32_t *)malloc(VDI__MID_N * sizeof *pi->mpiece);
-    if (!pi->mcell || !pi->mpiece)
+    uint32_t c, nsplit = 0;
+    pi->mcell = (float (*)[8])calloc(VDI__MID_N + 1, sizeof *pi->mcell);
+    pi->mpiece = (int32_t *)malloc((VDI__MID_N + 1) * sizeof *pi->mpiece);
+    pi->msplit = (struct vdi__split *)calloc(pi->np, sizeof *pi->msplit);
+    if (!pi->mcell || !pi->mpiece || !pi->msplit)
         return 0;
     w = (pi->xhi - pi->xlo) / VDI__MID_N;
     pi->mscale = w > 0.0 ? 1.0 / w : 0.0;
     pi->mg_a = pi->norm_scale * pi->mscale;
     pi->mg_b = (-pi->norm_lo * pi->norm_scale - pi->xlo) * pi->mscale;
-    for (i = 0; i <= VDI__MID_N; i++) {
-        double x = pi->xlo + (double)i * w;
-        float *a = node[i & 1], *b = node[(i & 1) ^ 1];
-        int j;
-        vdi__preint_mid(pi, x, vdi__preint_piece(pi, &x), a);
-        for (j = 0; i > 0 && j < 4; j++) {   /* cell i - 1: node b, b to a */
-            pi->mcell[i - 1][j] = b[j];
-            pi->mcell[i - 1][4 + j] = a[j] - b[j];
-        }
-    }
-    for (i = 0; i < VDI__MID_N; i++) {
-        double x0 = pi->xlo + (double)i * w, x1 = pi->xlo + (double)(i + 1) * w;
-        uint32_t p0 = vdi__preint_piece(pi, &x0), p1 = vdi__preint_piece(pi, &x1);
-        const vdi__piece *p = &pi->p[p0];
+    for (c = 0; c <= VDI__MID_N; c++) {
+        /* cell N is xhi alone: a value at the top of the range */
+        double x0 = c < VDI__MID_N ? pi->xlo + (double)c * w : pi->xhi;
+        double x1 = c + 1 < VDI__MID_N ? pi->xlo + (double)(c + 1) * w : pi->xhi, xs = 0.0;
+        uint32_t i = piece_of(pi, x0), ncp = 0, lo = 0;
         int32_t id = -1;
-        if (w > 0.0 && p0 == p1 && x1 < p->x1 && x0 > p->x0 && !p->opaque) {
-            double y0 = 1.0 - (p->aa + p->m * (x0 - p->xa) * p->sgn);
-            double y1 = 1.0 - (p->aa + p->m * (x1 - p->xa) * p->sgn);
-            double ym = y0 < y1 ? y0 : y1, yM = y0 < y1 ? y1 : y0, d2;
-            if (ym > 0.0) {
-                d2 = s * fabs(s - 1.0) * (s < 2.0 ? pow(ym, s - 2.0) : pow(yM, s - 2.0)) *
-                     p->m * p->m;
-                if (w * w / 8.0 * d2 <= VDI__MID_TOL)
-                    id = (int32_t)p0;
+        for (; pi->p[i].x1 < x1; i++)   /* control points inside (x0, x1) */
+            if (pi->p[i].x1 > x0) {
+                ncp++;
+                xs = pi->p[i].x1;
+                lo = i;
             }
+        if (ncp == 0) {
+            uint32_t pm = piece_of(pi, 0.5 * (x0 + x1));
+            if (mid_side(pi, pm, x0, x1, 0.0, 1.0, pi->mcell[c]))
+                id = (int32_t)pm;
+        } else if (ncp == 1) {
+            struct vdi__split *sp = &pi->msplit[nsplit];   /* one per control point at most */
+            sp->f = (xs - x0) * pi->mscale;
+            sp->lo = lo;
+            sp->hi = lo + 1;
+            if (mid_side(pi, lo, x0, xs, 0.0, sp->f, pi->mcell[c]) &&
+                mid_side(pi, lo + 1, xs, x1, sp->f, 1.0, sp->side))
+                id = -2 - (int32_t)nsplit++;
         }
-        pi->mpiece[i] = id;
+        pi->mpiece[c] = id;
     }
     return 1;
 }
@@ -212,6 +248,7 @@ void vdi__preint_free(vdi__preint *pi)
     free(pi->grid);
     free(pi->mcell);
     free(pi->mpiece);
+    free(pi->msplit);
     memset(pi, 0, sizeof *pi);
 }
 

@@ -65,13 +65,21 @@ typedef struct vdi__preint {
     double norm_lo, norm_scale; /* x = (value - norm_lo) * norm_scale */
     double step_vox;        /* L / voxel */
     /* The midpoint rule's table (vdi__preint_mid_fast): MID_N cells over
-     * [xlo, xhi]; node i holds colour and step opacity at xlo + i / mscale,
-     * mcell[c] node c and the difference node c + 1 minus node c (float),
-     * mpiece[c] the piece that holds all of cell c, or -1: the cell holds a
-     * control point, or linear interpolation of its opacity could err by
-     * more than VDI__MID_TOL, and is evaluated exactly. */
+     * [xlo, xhi] and one for xhi itself. Cell c (x = xlo + (c + f) /
+     * mscale, f in [0, 1]) holds, as node at f = 0 and slope in f, the
+     * colour and step opacity of all of it, or of the part below its
+     * control point when it holds one: mcell[c][0..3], [4..7], in piece
+     * mpiece[c]. mpiece[c] <= -2: it holds one, at f = msplit[-2 -
+     * mpiece[c]].f, and msplit holds the pieces and the part above it;
+     * -1: it holds more than one, or linear interpolation of its opacity
+     * could err by more than VDI__MID_TOL, and is evaluated exactly. */
     float (*mcell)[8];
     int32_t *mpiece;
+    struct vdi__split {
+        double f;
+        uint32_t lo, hi;    /* the pieces below and above it */
+        float side[8];      /* above it, as mcell */
+    } *msplit;
     double mscale;
     double mg_a, mg_b;      /* a sample value's cell: value mg_a + mg_b */
 } vdi__preint;
@@ -310,26 +318,44 @@ static inline void vdi__preint_mid(const vdi__preint *pi, double x, uint32_t i, 
 uint32_t vdi__preint_mid_exact(const vdi__preint *pi, double x, float out[4]);
 
 /* vdi__preint_mid at a sample value (data units) from the table: exact
- * colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in *piece. */
-static inline void vdi__preint_mid_fast(const vdi__preint *pi, float value, uint32_t *piece,
+ * colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in *piece
+ * (at a control point itself either piece: the TF is continuous there). */
+static inline int vdi__preint_mid_table(const vdi__preint *pi, float value, uint32_t *piece,
                                         float out[4])
 {
     double g = (double)value * pi->mg_a + pi->mg_b;
-    if (g >= 0.0 && g < (double)VDI__MID_N) {
+    if (g >= 0.0 && g < (double)(VDI__MID_N + 1)) {
         uint32_t c = (uint32_t)g;
         int32_t p = pi->mpiece[c];
+        double f = g - (double)c;
+        const float *a = pi->mcell[c];
+        if (p < -1) {   /* a cell with a control point: rare on most data */
+            const struct vdi__split *s = &pi->msplit[-2 - p];
+            if (f > s->f) {
+                a = s->side;
+                p = (int32_t)s->hi;
+            } else {
+                p = (int32_t)s->lo;
+            }
+        }
         if (p >= 0) {
-            const float *a = pi->mcell[c];
-            float f = (float)(g - (double)c);
-            out[0] = a[0] + f * a[4];
-            out[1] = a[1] + f * a[5];
-            out[2] = a[2] + f * a[6];
-            out[3] = a[3] + f * a[7];
+            float ff = (float)f;
+            out[0] = a[0] + ff * a[4];
+            out[1] = a[1] + ff * a[5];
+            out[2] = a[2] + ff * a[6];
+            out[3] = a[3] + ff * a[7];
             *piece = (uint32_t)p;
-            return;
+            return 1;
         }
     }
-    {
+    return 0;
+}
+
+/* The same, evaluated exactly where the table holds no entry. */
+static inline void vdi__preint_mid_fast(const vdi__preint *pi, float value, uint32_t *piece,
+                                        float out[4])
+{
+    if (!vdi__preint_mid_table(pi, value, piece, out)) {
         float x[4];   /* out itself stays the caller's registers */
         *piece = vdi__preint_mid_exact(pi, ((double)value - pi->norm_lo) * pi->norm_scale, x);
         out[0] = x[0];

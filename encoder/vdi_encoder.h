@@ -45,8 +45,9 @@
  *     values at t_(k-1), t_k, t_(k+1): where both neighbours lie in the TF
  *     piece of t_k or the pieces next to it, the midpoint rule: colour
  *     c(x_k), alpha = 1 - (1 - a(x_k))^(step/voxel) (Eq. 2), from a table of
- *     4,096 cells (colour exact, alpha within 1e-4; cells holding a control
- *     point or of larger error evaluated exactly); where a neighbour lies
+ *     4,096 cells (colour exact, alpha within 1e-4; a cell holding one
+ *     control point in two linear sides, cells holding more or of larger
+ *     error evaluated exactly); where a neighbour lies
  *     beyond (the data jump over a piece, which the midpoint can miss), the
  *     TF is pre-integrated (Engel, Kraus, Ertl 2001) along the scalar taken
  *     linear over each half of the step, between the trilinear values at

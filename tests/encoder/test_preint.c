@@ -506,9 +506,105 @@ static void test_divisibility(void)
     vdi_volume_destroy(v);
 }
 
+/* The midpoint rule's table (preint.h, vdi__preint_mid_table) against the
+ * exact midpoint rule (vdi__preint_mid), on the stiff TFs, the presets and
+ * a TF in data units, at four steps: at every cell edge and centre, every
+ * control point and its float neighbours, the range's ends and 4,000
+ * random values. Where the table answers: colour within float rounding
+ * (2e-6), step opacity within VDI__MID_TOL (+ rounding), the piece the
+ * exact form names (at a control point itself either piece next to it). A
+ * cell holding one control point is in the table (two linear sides): the
+ * presets need no exact evaluation at all; the old table sent every cell
+ * holding a control point, and the value at the top of the range, to it. */
+static void test_mid_table(void)
+{
+    static const char *const presets[] = { "phantom", "ct-bone", "ct-soft", "mri", "ml" };
+    static const double steps[] = { 0.5, 1.0, 0.3, 2.5 };
+    const char *hu = "units data\n-1000 0 0 0 0\n150 0.6 0.45 0.35 0\n300 0.9 0.8 0.7 0.2\n"
+                     "700 1 0.97 0.9 0.6\n1500 1 1 1 0.8\n";
+    size_t t, si;
+    uint32_t seed = 12345;
+    for (t = 0; t < sizeof tfs / sizeof tfs[0] + sizeof presets / sizeof presets[0] + 1; t++) {
+        vdi_tf tf;
+        double vmin = 0.0, vmax = 1.0;
+        size_t nt = sizeof tfs / sizeof tfs[0];
+        if (t < nt)
+            CHECK(vdi_tf_parse(tfs[t], "test", &tf, NULL) == VDI_ENC_OK, "tf %zu", t);
+        else if (t < nt + sizeof presets / sizeof presets[0])
+            CHECK(vdi_tf_preset(presets[t - nt], &tf) == VDI_ENC_OK, "preset %s", presets[t - nt]);
+        else {
+            CHECK(vdi_tf_parse(hu, "hu", &tf, NULL) == VDI_ENC_OK, "hu tf");
+            vmin = -3024.0;
+            vmax = 3071.0;
+        }
+        for (si = 0; si < sizeof steps / sizeof steps[0]; si++) {
+            vdi__preint pi;
+            double worst_a = 0.0, worst_c = 0.0, span = vmax - vmin;
+            uint32_t nexact = 0, i, n = 0;
+            float vals[3 * (VDI__MID_N + 1) + 3 * VDI_TF_MAX_POINTS + 4000 + 2];
+            CHECK(vdi__preint_init(&pi, &tf, vmin, vmax, steps[si]), "init");
+            for (i = 0; i <= VDI__MID_N; i++) {
+                double x0 = pi.xlo + (double)i / pi.mscale;
+                /* the cell's lower edge and centre, in data units */
+                vals[n++] = (float)(x0 / pi.norm_scale + pi.norm_lo);
+                vals[n++] = (float)((x0 + 0.5 / pi.mscale) / pi.norm_scale + pi.norm_lo);
+                if (i < VDI__MID_N && pi.mpiece[i] == -1)
+                    nexact++;
+            }
+            for (i = 0; i < tf.count; i++) {
+                float v = (float)(tf.data_units ? tf.points[i].value
+                                                : vmin + tf.points[i].value * span);
+                vals[n++] = v;
+                vals[n++] = nextafterf(v, -INFINITY);
+                vals[n++] = nextafterf(v, INFINITY);
+            }
+            vals[n++] = (float)vmin;
+            vals[n++] = (float)vmax;
+            for (i = 0; i < 4000; i++) {
+                seed = seed * 1664525u + 1013904223u;
+                vals[n++] = (float)(vmin + span * (double)(seed >> 8) / 16777216.0);
+            }
+            for (i = 0; i < n; i++) {
+                float tab[4], ex[4];
+                uint32_t pt, pe;
+                double x = ((double)vals[i] - pi.norm_lo) * pi.norm_scale;
+                int j;
+                if (!(vals[i] >= vmin && vals[i] <= vmax))
+                    continue;
+                if (!vdi__preint_mid_table(&pi, vals[i], &pt, tab))
+                    continue;
+                pe = vdi__preint_mid_exact(&pi, x, ex);
+                for (j = 0; j < 3; j++)
+                    if (fabs(tab[j] - ex[j]) > worst_c)
+                        worst_c = fabs(tab[j] - ex[j]);
+                if (fabs(tab[3] - ex[3]) > worst_a)
+                    worst_a = fabs(tab[3] - ex[3]);
+                CHECK(fabsf(tab[0] - ex[0]) <= 2e-6f && fabsf(tab[1] - ex[1]) <= 2e-6f &&
+                          fabsf(tab[2] - ex[2]) <= 2e-6f,
+                      "table %zu step %g: value %.9g colour %g %g %g, exact %g %g %g", t,
+                      steps[si], vals[i], tab[0], tab[1], tab[2], ex[0], ex[1], ex[2]);
+                CHECK(fabs(tab[3] - ex[3]) <= VDI__MID_TOL + 2e-6,
+                      "table %zu step %g: value %.9g opacity %.9g, exact %.9g", t, steps[si],
+                      vals[i], tab[3], ex[3]);
+                CHECK(pt == pe || (pt == pe + 1 && x == pi.p[pe].x1),
+                      "table %zu step %g: value %.9g piece %u, exact %u", t, steps[si], vals[i],
+                      pt, pe);
+            }
+            if (t >= nt)   /* the presets and the HU TF: every cell in the table */
+                CHECK(nexact == 0, "table %zu step %g: %u cells evaluated exactly", t, steps[si],
+                      nexact);
+            if (si == 0)
+                printf("table %zu: %u of %u cells exact, worst opacity %.3g, colour %.3g\n", t,
+                       nexact, VDI__MID_N, worst_a, worst_c);
+            vdi__preint_free(&pi);
+        }
+    }
+}
+
 int main(void)
 {
     test_segments();
+    test_mid_table();
     test_raycast_linear();
     test_divisibility();
     test_point_sampling();
