@@ -537,9 +537,11 @@ static void test_mid_table(void)
             vmin = -3024.0;
             vmax = 3071.0;
         }
+        double worst_a = 0.0, worst_c = 0.0;
+        uint32_t most_exact = 0;
         for (si = 0; si < sizeof steps / sizeof steps[0]; si++) {
             vdi__preint pi;
-            double worst_a = 0.0, worst_c = 0.0, span = vmax - vmin;
+            double span = vmax - vmin;
             uint32_t nexact = 0, i, n = 0;
             float vals[3 * (VDI__MID_N + 1) + 3 * VDI_TF_MAX_POINTS + 4000 + 2];
             CHECK(vdi__preint_init(&pi, &tf, vmin, vmax, steps[si]), "init");
@@ -593,11 +595,12 @@ static void test_mid_table(void)
             if (t >= nt)   /* the presets and the HU TF: every cell in the table */
                 CHECK(nexact == 0, "table %zu step %g: %u cells evaluated exactly", t, steps[si],
                       nexact);
-            if (si == 0)
-                printf("table %zu: %u of %u cells exact, worst opacity %.3g, colour %.3g\n", t,
-                       nexact, VDI__MID_N, worst_a, worst_c);
+            if (nexact > most_exact)
+                most_exact = nexact;
             vdi__preint_free(&pi);
         }
+        printf("table %zu: at most %u of %u cells exact, worst opacity %.3g, colour %.3g\n", t,
+               most_exact, VDI__MID_N, worst_a, worst_c);
     }
 }
 
