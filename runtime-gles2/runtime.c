@@ -831,7 +831,8 @@ vdi_gles2_result vdi_gles2_get_stats(const vdi_gles2 *r, vdi_gles2_stats *st)
         st->coarse_supersegments = c.supersegments;
         st->coarse_bytes = c.gpu_bytes;
         st->gpu_bytes += c.gpu_bytes;
-        if (r->level) {
+        if (r->level) {   /* the frame drawn is the coarse level's */
+            st->half_float_target = c.half_float_target;
             st->draw_calls = c.draw_calls;
             st->reordered = c.reordered;
             st->order_ms = c.order_ms;

@@ -9,7 +9,8 @@
  *   - level 0 after level 1 (the view set meanwhile) is the image of a
  *     renderer without the coarse level, bit for bit;
  *   - context loss while level 1 is drawn: the same image after restore;
- *   - statistics (its supersegments and GPU bytes) and errors. */
+ *   - statistics (its supersegments and GPU bytes, the target of a level-1
+ *     frame) and errors. */
 #include "references.h"
 #include "scenes.h"
 #include "vdi_gles2.h"
@@ -119,7 +120,7 @@ int main(void)
     vdi_cpu_options co;
     unsigned char *pa, *pb;
     float *refs;
-    int pose, path;
+    int pose, path, l1_half = 0;
     double worst = 100.0;
 
     if (!img)
@@ -175,6 +176,7 @@ int main(void)
         }
         vdi_gles2_get_stats(r, &st);
         CHECK(st.level == 1, "stats.level %u", st.level);
+        l1_half = st.half_float_target;   /* before level 0 ever drew */
         /* set_scale(2) on top: 4 x fewer fragments of the coarse level */
         CHECK(vdi_gles2_set_scale(r, 2) == VDI_GLES2_OK && draw(r, &img->h, 3, pa) == VDI_GLES2_OK,
               "%s: scale 2", name);
@@ -214,6 +216,15 @@ int main(void)
             CHECK(draw(p, &img->h, 5, pb) == VDI_GLES2_OK &&
                       memcmp(pa, pb, (size_t)W * H * 4) == 0,
                   "%s: level 0 after level 1 is not the full VDI's image", name);
+        }
+        {
+            /* the statistics of a level-1 frame are its own: its target is
+             * the one a renderer of the same options draws into */
+            vdi_gles2_stats sp;
+            vdi_gles2_get_stats(p, &sp);
+            CHECK(l1_half == sp.half_float_target,
+                  "%s: level 1 reported the %s target, a renderer without it %s", name,
+                  l1_half ? "RGBA16F" : "RGBA8", sp.half_float_target ? "RGBA16F" : "RGBA8");
         }
         vdi_gles2_destroy(p);
         vdi_gles2_destroy(r);
