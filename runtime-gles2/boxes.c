@@ -226,7 +226,7 @@ void vdi__bind_box_program(vdi_gles2 *r, const box_program *bp)
         r->gl.Uniform3f(bp->u_ey, r->u_ey[0], r->u_ey[1], r->u_ey[2]);
     }
     if (bp->u_push >= 0)
-        r->gl.Uniform1f(bp->u_push, (GLfloat)ldexp(1.0, 3 - (int)r->subpixel_bits));
+        r->gl.Uniform1f(bp->u_push, (GLfloat)ldexp(1.0, 1 - (int)r->subpixel_bits));
 }
 
 static void attrib_pointers(vdi_gles2 *r, uint64_t first_box)

@@ -22,7 +22,7 @@ uniform vec4 u_grid;     // 2/W, 2/H, depth of code 0, depth per code (spec 6)
 uniform float u_near;    // near-plane depth of the new camera
 #ifdef GL_FRAGMENT_PRECISION_HIGH
 uniform vec4 u_vp;       // window -> NDC (box.frag): u_vp.xy is NDC per pixel
-uniform float u_push;    // pixels: 2^(3 - GL_SUBPIXEL_BITS), 16 times the snapping
+uniform float u_push;    // pixels: 2^(1 - GL_SUBPIXEL_BITS), 4 times the snapping
 #endif
 
 // Box-local constraint values, each divided by the box's own extent so
@@ -90,26 +90,44 @@ void main()
     // The rasterizer snaps the corners to its sub-pixel grid (up to half a
     // step, 1/32 pixel at the 4 bits ES 2.0 allows), which can uncover a
     // pixel centre that the dilated box covers by less: the corner is
-    // pushed away from the box's centre by u_push pixels in the window
-    // (an edge then moves out by u_push times the cosine between its
-    // normal and the push: 16 times the snapping leaves a margin down to
-    // cosines of 1/16; twice the snapping left 3 pixels of 4 golden VDI
-    // poses wrong, docs/runtime-gles2.md).
+    // pushed out along each of its three edges, by u_push pixels along
+    // each edge's direction in the window (away from the corner at its
+    // other end). A silhouette edge then moves out by at least u_push
+    // times the largest cosine between its normal and the other two
+    // edges at its ends (each such term is >= 0: the corner is extreme
+    // along the normal), which a sliver seen edge-on keeps near 1; a push
+    // away from the box centre's projection moved such an edge by the
+    // cosine of a nearly right angle and needed 16 times the snapping
+    // (docs/runtime-gles2.md). Edges shorter than 1/4096 pixel (a thin
+    // box's depth) give no direction.
     // The varyings stay those of q: box.frag finds P on its pixel's ray
     // from v_clip, wherever the rasterizer put the fragment.
-    {
-        float xmc = 0.5 * (x0 + x1), ymc = 0.5 * (y0 + y1), dmc = 0.5 * (df + db);
+    if (gl_Position.w > 0.0) {
+        vec2 win = gl_Position.xy / gl_Position.w / u_vp.xy, push = vec2(0.0);
+        vec2 ox = vec2(mix(x1 + VDI_MARGIN * ext.x, x0 - VDI_MARGIN * ext.x, hi.x), c.y);
+        vec2 oy = vec2(c.x, mix(y0 - VDI_MARGIN * ext.y, y1 + VDI_MARGIN * ext.y, hi.y));
+        float oz = u_grid.z + a_depth.y * u_grid.w +
+                   (a_depth.y > a_depth.x ? dm : (a_depth.y < a_depth.x ? -dm : 0.0));
   #ifdef GEN_ORTHO
-        vec4 cm = u_clip * vec4(xmc, ymc, dmc, 1.0);
+        vec4 e0 = u_clip * vec4(ox, dz, 1.0);
+        vec4 e1 = u_clip * vec4(oy, dz, 1.0);
+        vec4 e2 = u_clip * vec4(c, oz, 1.0);
   #else
-        vec4 cm = u_clip * vec4(xmc * dmc, ymc * dmc, dmc, 1.0);
+        vec4 e0 = u_clip * vec4(ox * dz, dz, 1.0);
+        vec4 e1 = u_clip * vec4(oy * dz, dz, 1.0);
+        vec4 e2 = u_clip * vec4(c * oz, oz, 1.0);
   #endif
-        if (cm.w > 0.0 && gl_Position.w > 0.0) {
-            vec2 dpx = (gl_Position.xy / gl_Position.w - cm.xy / cm.w) / u_vp.xy;
-            float len = length(dpx);
-            if (len > 0.0)
-                gl_Position.xy += dpx * (u_push / len) * u_vp.xy * gl_Position.w;
-        }
+        vec2 d0 = win - e0.xy / max(e0.w, 1.0e-30) / u_vp.xy;
+        vec2 d1 = win - e1.xy / max(e1.w, 1.0e-30) / u_vp.xy;
+        vec2 d2 = win - e2.xy / max(e2.w, 1.0e-30) / u_vp.xy;
+        float l0 = length(d0), l1 = length(d1), l2 = length(d2);
+        if (e0.w > 0.0 && l0 > 1.0 / 4096.0)
+            push += d0 / l0;
+        if (e1.w > 0.0 && l1 > 1.0 / 4096.0)
+            push += d1 / l1;
+        if (e2.w > 0.0 && l2 > 1.0 / 4096.0)
+            push += d2 / l2;
+        gl_Position.xy += push * u_push * u_vp.xy * gl_Position.w;
     }
   #ifdef VDI_SNAP
     // Tests (vdi_gles2_options.snap_bits): the corner on the grid of

@@ -8,6 +8,9 @@
  * VDIs: a synthetic RGBA one (perspective generation, thin and contiguous
  * boxes), a synthetic grey one (orthographic generation, the L+A shader
  * variant), and an encoder phantom (Shepp-Logan, real supersegments).
+ * The coarse level (format/level.c, vdi_gles2_set_level) of the synthetic
+ * RGBA VDI and the phantom is held to the same bounds against the CPU
+ * reference renderer of the coarse VDI (golden_coarse_run).
  * At the generating view the phantom must also match the encoder's raycast
  * within the quantization bound of tests/cpu/test_cpu_encoder.c (8-bit
  * colour and opacity codes) plus the target's rounding (one 8-bit readback
@@ -299,6 +302,59 @@ static int golden_run(const config *all, size_t n, int small)
         free(bytes);
         vdi_image_destroy(img);
     }
+    return ran;
+}
+
+/* The coarse level: every configuration of use[0..n) drawing level 1
+ * (VDI_GLES2_LEVEL=1, as `vdi render` reads it: options.coarse_level and
+ * vdi_gles2_set_level) of the synthetic RGBA VDI and of the phantom,
+ * against the CPU reference renderer of the coarse VDI (vdi_level_build of
+ * the same codes) at the poses and bounds above. Returns the number of
+ * configurations that ran, -1 when a VDI cannot be built. */
+static int golden_coarse_run(const config *use, size_t n)
+{
+    int ran = 0, v, i;
+    setenv("VDI_GLES2_LEVEL", "1", 1);
+    for (v = 0; v < 2; v++) {
+        float *raycast = NULL, *ref;
+        vdi_image *img = v == 0 ? scene_synthetic(64, 48, 0, 0) : phantom(&raycast);
+        vdi_image *coarse = NULL;
+        vdi_cpu_renderer *cpu = NULL;
+        vdi_cpu_options co;
+        unsigned char *bytes;
+        size_t size = 0, c;
+        uint32_t w, h;
+        if (!img || vdi_level_build(img, NULL, &coarse) != VDI_OK)
+            return -1;
+        w = img->h.width;
+        h = img->h.height;
+        bytes = scene_bytes(img, &size);
+        ref = (float *)malloc((size_t)w * h * 4 * SCENE_REFS * SCENE_POSES * sizeof *ref);
+        memset(&co, 0, sizeof co);
+        co.use_quantized = 1;
+        if (!bytes || !ref || vdi_cpu_create(coarse, &co, &cpu) != VDI_CPU_OK)
+            return -1;
+        for (i = 0; i < SCENE_POSES; i++) {
+            double view[16], proj[16];
+            scene_pose(&img->h, i, w, h, view, proj);
+            if (scene_references(cpu, view, proj, w, h,
+                                 ref + (size_t)i * w * h * 4 * SCENE_REFS) != 0)
+                return -1;
+        }
+        printf("coarse level of the %s VDI: %llu -> %llu supersegments\n",
+               v == 0 ? "synthetic RGBA" : "phantom", (unsigned long long)img->count,
+               (unsigned long long)coarse->count);
+        for (c = 0; c < n; c++)
+            ran += run_config(&use[c], v == 0 ? "coarse synthetic" : "coarse phantom", bytes,
+                              size, &img->h, w, h, ref, SCENE_POSES);
+        vdi_cpu_destroy(cpu);
+        vdi_image_destroy(coarse);
+        vdi_image_destroy(img);
+        free(raycast);
+        free(ref);
+        free(bytes);
+    }
+    unsetenv("VDI_GLES2_LEVEL");
     return ran;
 }
 

@@ -10,8 +10,10 @@
  * (VDI_GLES2_PATH=boxes) with both index paths (32-bit, and 16-bit batches
  * by ignoring GL_OES_element_index_uint), and on the box path with corners
  * snapped to 1/16 pixel as a rasterizer of 4 sub-pixel bits does
- * (VDI_GLES2_SNAP=4: docs/runtime-gles2.md, "Sub-pixel snapping").
- * tests/web/golden.c runs the same in WebGL.
+ * (VDI_GLES2_SNAP=4: docs/runtime-gles2.md, "Sub-pixel snapping"); then
+ * the coarse levels of the synthetic RGBA VDI and the phantom in every
+ * configuration (golden_coarse_run). tests/web/golden.c runs the same in
+ * WebGL.
  *
  * Argument "softpipe": one small case only (run by test_gles2_softpipe.sh
  * with GALLIUM_DRIVER=softpipe, Mesa's second, independent rasterizer). */
@@ -49,6 +51,8 @@ int main(int argc, char **argv)
         if (!softpipe || (all[c].be == &render_backend_gles2 && !all[c].rgba8))
             use[n++] = all[c];
     ran = golden_run(use, n, softpipe);
+    if (ran > 0 && !softpipe && golden_coarse_run(use, n) < 0)
+        ran = -1;
     if (ran < 0)
         return 1;
     if (!ran) {

@@ -9,7 +9,11 @@
  *      against runtime-cpu, compiled to wasm too, at the native bounds) on
  *      both paths, the box path with 32-bit indices and with 16-bit batches
  *      (by ignoring GL_OES_element_index_uint), and both targets (RGBA16F,
- *      and RGBA8 by ignoring GL_EXT_color_buffer_half_float).
+ *      and RGBA8 by ignoring GL_EXT_color_buffer_half_float);
+ *   3. the coarse level (options.coarse_level, vdi_gles2_set_level) in the
+ *      same configurations, against runtime-cpu's image of the coarse VDI
+ *      that format/level.c builds from the same codes, at the same poses
+ *      and bounds (test_gles2_level on Mesa).
  * Every line goes into <pre id="report"> (golden_shell.html); the last is
  * "golden: PASS", "golden: FAIL ..." or "golden: SKIP ...". The page's
  * query string becomes the environment: only=TEXT keeps the configurations
@@ -83,6 +87,7 @@ static int web_open(void **ctx, const unsigned char *data, size_t size, uint32_t
     vdi_gles2_result gr;
     const char *env;
     char sel[32], js[160];
+    uint32_t level;
     static int canvases;
     *ctx = NULL;
     if (!c || !(c->px = (unsigned char *)malloc((size_t)width * height * 4))) {
@@ -117,6 +122,9 @@ static int web_open(void **ctx, const unsigned char *data, size_t size, uint32_t
     }
     memset(&opt, 0, sizeof opt);
     opt.ignore_extensions = getenv("VDI_GLES2_IGNORE");
+    /* VDI_GLES2_LEVEL=1: the coarse level, as `vdi render` reads it */
+    level = (env = getenv("VDI_GLES2_LEVEL")) != NULL ? (uint32_t)strtoul(env, NULL, 10) : 0;
+    opt.coarse_level = level > 0;
     if ((env = getenv("VDI_GLES2_PATH")) != NULL)
         opt.path = strcmp(env, "boxes") == 0 ? VDI_GLES2_PATH_BOXES
                  : strcmp(env, "walk") == 0 ? VDI_GLES2_PATH_WALK : -1;
@@ -124,6 +132,11 @@ static int web_open(void **ctx, const unsigned char *data, size_t size, uint32_t
     gr = vdi_gles2_create_from_memory(data, size, NULL, &opt, &c->r, &e);
     if (gr != VDI_GLES2_OK) {
         snprintf(err, errlen, "%s %s", vdi_gles2_result_string(gr), e.message);
+        web_close(c);
+        return -1;
+    }
+    if (level && (gr = vdi_gles2_set_level(c->r, level)) != VDI_GLES2_OK) {
+        snprintf(err, errlen, "VDI_GLES2_LEVEL: %s", vdi_gles2_result_string(gr));
         web_close(c);
         return -1;
     }
@@ -153,9 +166,9 @@ static int web_frame(void *p, const double view[16], const double proj[16], floa
         /* what ran: a silent fallback would test another configuration */
         vdi_gles2_stats st;
         vdi_gles2_get_stats(c->r, &st);
-        printf("  (path %s, %d-bit indices, %s target)\n",
+        printf("  (path %s, %d-bit indices, %s target, level %u)\n",
                st.path == VDI_GLES2_PATH_WALK ? "walk" : "boxes", st.index_bits,
-               st.half_float_target ? "RGBA16F" : "RGBA8");
+               st.half_float_target ? "RGBA16F" : "RGBA8", st.level);
     }
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, (GLsizei)c->width, (GLsizei)c->height, GL_RGBA, GL_UNSIGNED_BYTE, c->px);
@@ -280,6 +293,10 @@ int main(void)
             use[n++] = all[c];
     emscripten_webgl_destroy_context(gl);
     ran = golden_run(use, n, 0);
+    if (ran > 0) {
+        int rc = golden_coarse_run(use, n);
+        ran = rc < 0 ? rc : rc == 0 ? 0 : ran;
+    }
     if (ran <= 0)
         printf("golden: FAIL %s\n", ran < 0 ? "cannot build a VDI" : "no configuration ran");
     else if (failures)

@@ -2,7 +2,8 @@
 # test_web_golden.sh — tests/web/golden.c in headless Chromium (Debian's
 # chromium package): every shader variant compiled and linked by ANGLE, and
 # the golden images of test_gles2_render at its bounds on both paths and
-# both targets, on ANGLE over SwiftShader and on ANGLE over Mesa (llvmpipe
+# both targets, and those of the coarse level (vdi_gles2_set_level), on
+# ANGLE over SwiftShader and on ANGLE over Mesa (llvmpipe
 # here). The page is one file (make web-golden, a prerequisite of this
 # test in make test), opened as file://. GOLDEN_GL=swiftshader|llvmpipe
 # runs one GL only; GOLDEN_QUERY (e.g. "?only=boxes&shaders=0") is passed
