@@ -622,31 +622,37 @@ static vdi_result tile_open(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi_error *
                           rd->head.max_per_list, cur);
 }
 
+/* Tile i's counts and codes, from its cursor at the first list, into
+ * reader-owned memory (tile->info already filled). */
+static vdi_result tile_expand(vdi_reader *rd, uint32_t i, vdi__ctx *c, vdi__tile_cur *cur,
+                              vdi_tile *tile)
+{
+    uint64_t p, s = 0;
+    uint32_t e;
+    if (!grow(&c->a, (void **)&rd->counts, &rd->counts_cap, cur->pixels, sizeof *rd->counts) ||
+        !grow(&c->a, (void **)&rd->q, &rd->q_cap, cur->n, sizeof *rd->q))
+        return vdi__fail(c, VDI_ERR_NOMEM, "", rd->tiles[i].chunk, -1,
+                         "TILE %u: out of memory", tile->info.index);
+    for (p = 0; p < cur->pixels; p++) {
+        rd->counts[p] = vdi__tile_list(cur);
+        for (e = 0; e < rd->counts[p]; e++)
+            vdi__tile_seg(cur, &rd->q[s++]);
+    }
+    tile->counts = rd->counts;
+    tile->qseg = rd->q;
+    return VDI_OK;
+}
+
 vdi_result vdi_reader_decode_tile(vdi_reader *rd, uint32_t i, vdi_tile *tile,
                                   vdi_error *err)
 {
     vdi__ctx c;
     vdi__tile_cur cur;
-    uint64_t p, s = 0;
-    uint32_t e;
     vdi_result r;
     if (!rd || !tile)
         return VDI_ERR_ARG;
     r = tile_open(rd, i, &c, err, &tile->info, &cur);
-    if (r != VDI_OK)
-        return r;
-    if (!grow(&c.a, (void **)&rd->counts, &rd->counts_cap, cur.pixels, sizeof *rd->counts) ||
-        !grow(&c.a, (void **)&rd->q, &rd->q_cap, cur.n, sizeof *rd->q))
-        return vdi__fail(&c, VDI_ERR_NOMEM, "", rd->tiles[i].chunk, -1,
-                         "TILE %u: out of memory", tile->info.index);
-    for (p = 0; p < cur.pixels; p++) {
-        rd->counts[p] = vdi__tile_list(&cur);
-        for (e = 0; e < rd->counts[p]; e++)
-            vdi__tile_seg(&cur, &rd->q[s++]);
-    }
-    tile->counts = rd->counts;
-    tile->qseg = rd->q;
-    return VDI_OK;
+    return r == VDI_OK ? tile_expand(rd, i, &c, &cur, tile) : r;
 }
 
 vdi_result vdi_reader_check_tile(vdi_reader *rd, uint32_t i, vdi_tile_info *info,
@@ -880,7 +886,9 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
  * tile's inflated bytes (vdi.h). A tile's lists are checked in one pass
  * over its depth bytes (vdi__tile_first_bad_list); only a broken list is
  * decoded, to name its supersegment. */
-vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *err)
+/* vdi_validate_reader, handing each tile to fn (vdi_validate_decode). */
+static vdi_result validate(vdi_reader *rd, vdi_tile_fn fn, void *user, uint64_t *nonempty,
+                           vdi_error *err)
 {
     vdi__ctx c;
     vdi_header h;
@@ -905,8 +913,20 @@ vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *er
         /* Tile-local row-major order is pixel order within the tile, so
          * the tile's first broken list is its lowest pixel index. */
         k = vdi__tile_first_bad_list(&cur);
-        if (k == cur.pixels)
+        if (k == cur.pixels) {
+            vdi_tile t;
+            /* the tile, once, while no list is broken (then the verdict is
+             * an error whatever the tiles after it hold) */
+            if (!fn || bad_pixel != UINT64_MAX)
+                continue;
+            t.info = ti;
+            r = tile_expand(rd, i, &c, &cur, &t);
+            if (r == VDI_OK)
+                r = fn(user, &t);
+            if (r != VDI_OK)
+                break;
             continue;
+        }
         pix = (uint64_t)(ti.y0 + k / ti.w) * rd->head.h.width + ti.x0 + k % ti.w;
         if (pix < bad_pixel) {
             vdi_qsegment prev, q;
@@ -935,6 +955,16 @@ vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *er
     if (nonempty)
         *nonempty = r == VDI_OK ? lists : 0;
     return r;
+}
+
+vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *err)
+{
+    return validate(rd, NULL, NULL, nonempty, err);
+}
+
+vdi_result vdi_validate_decode(vdi_reader *rd, vdi_tile_fn fn, void *user, vdi_error *err)
+{
+    return fn ? validate(rd, fn, user, NULL, err) : VDI_ERR_ARG;
 }
 
 vdi_result vdi_validate_memory(const void *data, size_t size,

@@ -380,6 +380,14 @@ vdi_result vdi_validate_memory(const void *data, size_t size,
  * NULL) gets the lists with at least one supersegment, so that `vdi info`
  * inflates each tile once. */
 vdi_result vdi_validate_reader(vdi_reader *rd, uint64_t *nonempty, vdi_error *err);
+/* The same, handing each present tile, inflated and decoded once, to fn
+ * as it is checked (tile order; the tile's memory is the reader's, valid
+ * until fn returns): a loader that validates every rule and reads every
+ * tile in one pass. fn's result other than VDI_OK stops and is returned.
+ * The verdict covers the whole file: keep what fn was given only when this
+ * returns VDI_OK (a broken list stops the tiles handed, not the checks). */
+typedef vdi_result (*vdi_tile_fn)(void *user, const vdi_tile *tile);
+vdi_result vdi_validate_decode(vdi_reader *rd, vdi_tile_fn fn, void *user, vdi_error *err);
 
 /* ---- writing ----------------------------------------------------------- */
 

@@ -401,6 +401,31 @@ vdi_gles2_result vdi_gles2_create(const vdi_image *img, const vdi_gles2_options 
     return VDI_GLES2_OK;
 }
 
+/* Pass 1 of vdi_gles2_create_from_memory, per tile as the validation hands
+ * it over: its codes, tile-major, to tmp, its list lengths to counts. */
+typedef struct load_state {
+    const vdi_header *h;
+    uint32_t *counts;
+    vdi_qsegment *tmp;
+    uint64_t total, cursor;
+} load_state;
+
+static vdi_result load_tile(void *user, const vdi_tile *t)
+{
+    load_state *ls = (load_state *)user;
+    uint32_t x, y;
+    if (t->info.x0 + t->info.w > ls->h->width || t->info.y0 + t->info.h > ls->h->height ||
+        t->info.supersegments > ls->total - ls->cursor)
+        return VDI_ERR_SIZE;   /* the checks rule this out; a loader keeps its own bound */
+    for (y = 0; y < t->info.h; y++)
+        for (x = 0; x < t->info.w; x++)
+            ls->counts[(uint64_t)(t->info.y0 + y) * ls->h->width + t->info.x0 + x] =
+                t->counts[(uint64_t)y * t->info.w + x];
+    memcpy(ls->tmp + ls->cursor, t->qseg, sizeof *ls->tmp * (size_t)t->info.supersegments);
+    ls->cursor += t->info.supersegments;
+    return VDI_OK;
+}
+
 vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
                                               const vdi_read_options *ropt,
                                               const vdi_gles2_options *opt,
@@ -414,14 +439,13 @@ vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
     vdi_qsegment *tmp = NULL;
     uint64_t total, lists, cursor = 0, p;
     uint32_t nt, i;
+    load_state ls;
+    vdi_result vr;
     double t0 = vdi__now_ms();
     if (!data || !out)
         return VDI_GLES2_ERR_ARG;
     *out = NULL;
-    /* spec §13: every rule, structural and semantic, as the CPU backend
-     * checks them (#16); one streaming pass (vdi.h) before the load's own */
-    if (vdi_validate_memory(data, size, ropt, err) != VDI_OK ||
-        vdi_reader_open(data, size, ropt, &rd, err) != VDI_OK)
+    if (vdi_reader_open(data, size, ropt, &rd, err) != VDI_OK)
         return VDI_GLES2_ERR_FORMAT;
     h = vdi_reader_header(rd);
     total = vdi_reader_supersegments(rd);
@@ -437,24 +461,20 @@ vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
         res = VDI_GLES2_ERR_NOMEM;
         goto fail;
     }
-    /* Pass 1: decode each present tile once; its codes go, tile-major, to
-     * tmp and its list lengths to counts. Absent tiles are empty lists. */
-    nt = vdi_reader_tile_count(rd);
-    for (i = 0; i < nt; i++) {
-        vdi_tile t;
-        uint32_t x, y;
-        if (vdi_reader_decode_tile(rd, i, &t, err) != VDI_OK)
-            goto fail;
-        if (t.info.x0 + t.info.w > h->width || t.info.y0 + t.info.h > h->height ||
-            t.info.supersegments > total - cursor)
-            goto fail;
-        for (y = 0; y < t.info.h; y++)
-            for (x = 0; x < t.info.w; x++)
-                counts[(uint64_t)(t.info.y0 + y) * h->width + t.info.x0 + x] =
-                    t.counts[(uint64_t)y * t.info.w + x];
-        memcpy(tmp + cursor, t.qseg, sizeof *tmp * (size_t)t.info.supersegments);
-        cursor += t.info.supersegments;
+    /* spec §13: every rule, structural and semantic, as the CPU backend
+     * checks them (#16), in the same pass that decodes each present tile
+     * once (vdi_validate_decode); absent tiles are empty lists. */
+    ls.h = h;
+    ls.counts = counts;
+    ls.tmp = tmp;
+    ls.total = total;
+    ls.cursor = 0;
+    if ((vr = vdi_validate_decode(rd, load_tile, &ls, err)) != VDI_OK) {
+        res = vr == VDI_ERR_NOMEM ? VDI_GLES2_ERR_NOMEM : VDI_GLES2_ERR_FORMAT;
+        goto fail;
     }
+    cursor = ls.cursor;
+    nt = vdi_reader_tile_count(rd);
     if (cursor != total)
         goto fail;
     r->offsets[0] = 0;

@@ -141,12 +141,12 @@ vdi_gles2_result vdi_gles2_create(const vdi_image *img,
                                   const vdi_gles2_options *opt,
                                   vdi_gles2 **out);
 
-/* Creates the renderer from .vdi file bytes, decoding tile by tile
- * (vdi_reader_decode_tile) into the CPU-side code store and the GPU
- * buffers. `data` is not kept. Every rule of the spec is checked first
- * (vdi_validate_memory, one streaming pass: 96 ms of a 2.1-2.7 s load for
- * headsq encoded at 512 x 512, 283 ms of 3.7-4.0 s for lidc2 at 1024 x
- * 1024, medians on a shared 2-core machine with llvmpipe); on
+/* Creates the renderer from .vdi file bytes, decoding tile by tile into
+ * the CPU-side code store and the GPU buffers. `data` is not kept. Every
+ * rule of the spec is checked in the pass that decodes each tile once
+ * (vdi_validate_decode; nothing reaches GL before the verdict): lidc2 at
+ * 512 x 512 loads in 62.0 ms, 71.1 ms when a validation pass of its own
+ * inflated every tile first (least of 6, llvmpipe, 2 shared cores); on
  * VDI_GLES2_ERR_FORMAT, err (optional) holds the rule and the detail. */
 vdi_gles2_result vdi_gles2_create_from_memory(const void *data, size_t size,
                                               const vdi_read_options *ropt,

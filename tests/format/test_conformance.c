@@ -3,7 +3,9 @@
  * canonical dump; invalid files must fail with exactly the rule in their
  * MANIFEST line (and its second rule with every limit raised), the same by
  * vdi_validate_memory (streaming) and by vdi_read_memory + vdi_validate
- * (the model). Every file
+ * (the model), and by vdi_validate_decode (the loaders' one pass), which
+ * must also hand over every tile of a valid file once, in order, as
+ * vdi_reader_decode_tile decodes it. Every file
  * is also opened and all its tiles decoded with every limit raised, which
  * must end in an error or success, never a crash.
  *   test_conformance [DIR [MIN]]   default spec/conformance/files, at least
@@ -28,6 +30,45 @@ static int code_fits(const char *rule, vdi_result r)
     if (strncmp(rule, "R-07", 4) == 0) return r == VDI_ERR_LIMIT;
     if (strncmp(rule, "R-02", 4) == 0) return r == VDI_ERR_HEADER;
     return r != VDI_OK && r != VDI_ERR_NOMEM && r != VDI_ERR_ARG;
+}
+
+/* vdi_validate_decode's tiles against vdi_reader_decode_tile on a second
+ * reader of the same bytes. */
+typedef struct handed {
+    vdi_reader *ref;
+    uint32_t next;
+    int bad;
+} handed;
+
+static vdi_result check_tile(void *user, const vdi_tile *t)
+{
+    handed *h = (handed *)user;
+    vdi_tile u;
+    vdi_error e;
+    if (vdi_reader_decode_tile(h->ref, h->next++, &u, &e) != VDI_OK ||
+        u.info.index != t->info.index || u.info.x0 != t->info.x0 || u.info.y0 != t->info.y0 ||
+        u.info.w != t->info.w || u.info.h != t->info.h ||
+        u.info.supersegments != t->info.supersegments ||
+        memcmp(u.counts, t->counts, sizeof *u.counts * (size_t)u.info.w * u.info.h) != 0 ||
+        memcmp(u.qseg, t->qseg, sizeof *u.qseg * (size_t)u.info.supersegments) != 0)
+        h->bad++;
+    return VDI_OK;
+}
+
+/* The verdict of vdi_validate_decode on data, tiles checked as handed. */
+static vdi_result validate_decode(const unsigned char *data, size_t size, handed *h,
+                                  vdi_error *err)
+{
+    vdi_reader *rd = NULL;
+    vdi_result r = vdi_reader_open(data, size, NULL, &rd, err);
+    memset(h, 0, sizeof *h);
+    if (r == VDI_OK && (r = vdi_reader_open(data, size, NULL, &h->ref, err)) == VDI_OK)
+        r = vdi_validate_decode(rd, check_tile, h, err);
+    if (r == VDI_OK && h->next != vdi_reader_tile_count(rd))
+        h->bad++;
+    vdi_reader_close(h->ref);
+    vdi_reader_close(rd);
+    return r;
 }
 
 int main(int argc, char **argv)
@@ -62,6 +103,19 @@ int main(int argc, char **argv)
             continue;
         }
         r = vdi_validate_memory(data, size, NULL, &err);
+        {
+            handed hd;
+            vdi_error e3;
+            vdi_result r3 = validate_decode(data, size, &hd, &e3);
+            if (r3 != r || hd.bad ||
+                (r != VDI_OK && (strcmp(e3.rule, err.rule) != 0 ||
+                                 strcmp(e3.message, err.message) != 0))) {
+                fprintf(stderr, "FAIL %s: validate_decode gives %s (%s), %d tiles wrong; "
+                        "validate_memory %s\n", name, r3 == VDI_OK ? "valid" : e3.rule,
+                        r3 == VDI_OK ? "" : e3.message, hd.bad, r == VDI_OK ? "valid" : err.rule);
+                bad++;
+            }
+        }
         if (strcmp(expect, "valid") == 0) {
             vdi_image *img;
             char digest[32];
