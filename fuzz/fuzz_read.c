@@ -1,6 +1,7 @@
-/* fuzz_read.c — libFuzzer target for the reader: parse, validate, decode
- * tile by tile, and re-write whatever loads, which must read back to the
- * same codes. Limits are lowered so that no input can ask for more memory
+/* fuzz_read.c — libFuzzer target for the reader: parse, validate (also in
+ * the loaders' one pass, vdi_validate_decode, which must give the same
+ * verdict), decode tile by tile, and re-write whatever loads, which must
+ * read back to the same codes. Limits are lowered so that no input can ask for more memory
  * than a fuzzing job has. */
 #include "vdi.h"
 #include "replay.h"
@@ -17,6 +18,17 @@ static void limits(vdi_read_options *o)
  * reports it. Only for the fuzzer's own invariants, never in the library. */
 #define FUZZ_CHECK(c) do { if (!(c)) { fprintf(stderr, "check failed: %s\n", #c); abort(); } } while (0)
 
+/* vdi_validate_decode's callback: the tile it hands is whole. */
+static vdi_result whole(void *user, const vdi_tile *t)
+{
+    uint64_t k, n = 0;
+    for (k = 0; k < (uint64_t)t->info.w * t->info.h; k++)
+        n += t->counts[k];
+    FUZZ_CHECK(n == t->info.supersegments);
+    ++*(uint32_t *)user;
+    return VDI_OK;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     vdi_read_options o;
@@ -29,6 +41,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     r = vdi_validate_memory(data, size, &o, &err);
     FUZZ_CHECK(r == VDI_OK || err.code == r);
     FUZZ_CHECK(r == VDI_OK || err.message[0] != '\0');
+    {
+        vdi_error e3;
+        uint32_t handed = 0;
+        if (vdi_reader_open(data, size, &o, &rd, &e3) == VDI_OK) {
+            vdi_result r3 = vdi_validate_decode(rd, whole, &handed, &e3);
+            FUZZ_CHECK(r3 == r && (r == VDI_OK || strcmp(e3.rule, err.rule) == 0));
+            FUZZ_CHECK(r != VDI_OK || handed == vdi_reader_tile_count(rd));
+            vdi_reader_close(rd);
+        }
+    }
 
     if (vdi_reader_open(data, size, &o, &rd, &err) == VDI_OK) {
         uint32_t t;
