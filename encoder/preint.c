@@ -111,8 +111,10 @@ static int mid_table(vdi__preint *pi)
         double x1 = c + 1 < VDI__MID_N ? pi->xlo + (double)(c + 1) * w : pi->xhi, xs = 0.0;
         uint32_t i = piece_of(pi, x0), ncp = 0, lo = 0;
         int32_t id = -1;
-        for (; pi->p[i].x1 < x1; i++)   /* control points inside (x0, x1) */
-            if (pi->p[i].x1 > x0) {
+        /* control points in [x0, x1): one at x0 splits the cell there too,
+         * since x0 itself is the lower piece's (vdi__preint_piece) */
+        for (; pi->p[i].x1 < x1; i++)
+            if (pi->p[i].x1 >= x0) {
                 ncp++;
                 xs = pi->p[i].x1;
                 lo = i;
@@ -124,6 +126,7 @@ static int mid_table(vdi__preint *pi)
         } else if (ncp == 1) {
             struct vdi__split *sp = &pi->msplit[nsplit];   /* one per control point at most */
             sp->f = (xs - x0) * pi->mscale;
+            sp->x = xs;
             sp->lo = lo;
             sp->hi = lo + 1;
             if (mid_side(pi, lo, x0, xs, 0.0, sp->f, pi->mcell[c]) &&

@@ -69,14 +69,15 @@ typedef struct vdi__preint {
      * mscale, f in [0, 1]) holds, as node at f = 0 and slope in f, the
      * colour and step opacity of all of it, or of the part below its
      * control point when it holds one: mcell[c][0..3], [4..7], in piece
-     * mpiece[c]. mpiece[c] <= -2: it holds one, at f = msplit[-2 -
-     * mpiece[c]].f, and msplit holds the pieces and the part above it;
-     * -1: it holds more than one, or linear interpolation of its opacity
-     * could err by more than VDI__MID_TOL, and is evaluated exactly. */
+     * mpiece[c]. mpiece[c] <= -2: it holds one in [x0, x1) (at x0 too:
+     * x0 itself is the lower piece's), at f = msplit[-2 - mpiece[c]].f,
+     * and msplit holds the pieces and the part above it; -1: it holds
+     * more than one, or linear interpolation of its opacity could err by
+     * more than VDI__MID_TOL, and is evaluated exactly. */
     float (*mcell)[8];
     int32_t *mpiece;
     struct vdi__split {
-        double f;
+        double f, x;        /* the control point: in the cell, in the TF's units */
         uint32_t lo, hi;    /* the pieces below and above it */
         float side[8];      /* above it, as mcell */
     } *msplit;
@@ -318,8 +319,9 @@ static inline void vdi__preint_mid(const vdi__preint *pi, double x, uint32_t i, 
 uint32_t vdi__preint_mid_exact(const vdi__preint *pi, double x, float out[4]);
 
 /* vdi__preint_mid at a sample value (data units) from the table: exact
- * colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in *piece
- * (at a control point itself either piece: the TF is continuous there). */
+ * colour, opacity within VDI__MID_TOL, in out[0..3]; its piece in *piece,
+ * the one vdi__preint_piece names (at a control point the lower). 0 where
+ * the table holds no entry (the caller evaluates exactly). */
 static inline int vdi__preint_mid_table(const vdi__preint *pi, float value, uint32_t *piece,
                                         float out[4])
 {
@@ -329,9 +331,12 @@ static inline int vdi__preint_mid_table(const vdi__preint *pi, float value, uint
         int32_t p = pi->mpiece[c];
         double f = g - (double)c;
         const float *a = pi->mcell[c];
-        if (p < -1) {   /* a cell with a control point: rare on most data */
+        if (p < -1) {
+            /* a cell with a control point (rare on most data): the side by
+             * x against it, as vdi__preint_piece decides (x <= x1: the
+             * lower piece), whatever the rounding of g */
             const struct vdi__split *s = &pi->msplit[-2 - p];
-            if (f > s->f) {
+            if (((double)value - pi->norm_lo) * pi->norm_scale > s->x) {
                 a = s->side;
                 p = (int32_t)s->hi;
             } else {

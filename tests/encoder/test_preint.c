@@ -512,7 +512,7 @@ static void test_divisibility(void)
  * control point and its float neighbours, the range's ends and 4,000
  * random values. Where the table answers: colour within float rounding
  * (2e-6), step opacity within VDI__MID_TOL (+ rounding), the piece the
- * exact form names (at a control point itself either piece next to it). A
+ * exact form names (at a control point itself the lower one). A
  * cell holding one control point is in the table (two linear sides): the
  * presets need no exact evaluation at all; the old table sent every cell
  * holding a control point, and the value at the top of the range, to it. */
@@ -588,7 +588,7 @@ static void test_mid_table(void)
                 CHECK(fabs(tab[3] - ex[3]) <= VDI__MID_TOL + 2e-6,
                       "table %zu step %g: value %.9g opacity %.9g, exact %.9g", t, steps[si],
                       vals[i], tab[3], ex[3]);
-                CHECK(pt == pe || (pt == pe + 1 && x == pi.p[pe].x1),
+                CHECK(pt == pe,
                       "table %zu step %g: value %.9g piece %u, exact %u", t, steps[si], vals[i],
                       pt, pe);
             }
