@@ -16,7 +16,8 @@
  *
  * For tests: --frames N draws N frames on a clock that advances exactly
  * 1/30 s per frame, writes each to OUT/frame_NNNN.png (glReadPixels) and
- * exits 0. --windowed WxH opens a window instead of the fullscreen one. */
+ * exits 0. --windowed WxH opens a window instead of the fullscreen one.
+ * --help (-h) prints the options to stdout and exits 0. */
 #include <GLES2/gl2.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -284,11 +285,24 @@ static int parse_size(const char *s, int *w, int *h)
            *h <= 16384;
 }
 
+/* The usage line to f; --help asks for it on stdout and exits 0. */
+static int usage_to(FILE *f, int rc)
+{
+    fprintf(f, "usage: vdi-kiosk DIR [--dwell S] [--idle S] [--windowed WxH] "
+               "[--frames N --screenshot-dir OUT]\n");
+    if (f == stdout)
+        fprintf(f, "  DIR               the .vdi files shown, in name order (re-read between files)\n"
+                   "  --dwell S         seconds per file (default 20)\n"
+                   "  --idle S          seconds without input before the show resumes (default 8)\n"
+                   "  --windowed WxH    a window of that size, not fullscreen\n"
+                   "  --frames N        for tests: N frames, 1/30 s apart on the clock, then exit 0\n"
+                   "  --screenshot-dir OUT  with --frames: each frame as OUT/frame_NNNN.png\n");
+    return rc;
+}
+
 static int usage(void)
 {
-    fprintf(stderr, "usage: vdi-kiosk DIR [--dwell S] [--idle S] [--windowed WxH] "
-                    "[--frames N --screenshot-dir OUT]\n");
-    return 1;
+    return usage_to(stderr, 1);
 }
 
 int main(int argc, char **argv)
@@ -308,6 +322,8 @@ int main(int argc, char **argv)
     memset(&opt, 0, sizeof opt);
     k.button = -1;
     for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+            return usage_to(stdout, 0);
         if (strcmp(argv[i], "--dwell") == 0 && i + 1 < argc)
             opt.dwell_s = atof(argv[++i]);
         else if (strcmp(argv[i], "--idle") == 0 && i + 1 < argc)

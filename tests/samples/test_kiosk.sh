@@ -5,10 +5,20 @@
 # (1/30 s per frame) each file shows for 3 frames: frames 0 and 12 (after
 # the wrap-around) equal `vdi render a.vdi`, frame 6 `vdi render c.vdi`
 # (PSNR >= 45 dB), frames 3 and 9 are error cards (red, white centre), and
-# the kiosk exits 0 after its 13 frames: content never ends it.
+# the kiosk exits 0 after its 13 frames: content never ends it. --help
+# prints the options and exits 0.
 set -eu
 BUILD=${BUILD:-build}
 . tests/samples/lib.sh
+# --help: the options on stdout, exit 0, no display needed; a bad option:
+# the usage line on stderr, exit 1
+"$BUILD/bin/vdi-kiosk" --help > "${TMPDIR:-/tmp}/kiosk-help.$$" ||
+    fail "vdi-kiosk --help exited $?"
+grep -q -- '--dwell S' "${TMPDIR:-/tmp}/kiosk-help.$$" || fail "vdi-kiosk --help: no options"
+rm -f "${TMPDIR:-/tmp}/kiosk-help.$$"
+rc=0
+"$BUILD/bin/vdi-kiosk" --no-such-option 2>/dev/null || rc=$?
+[ "$rc" = 1 ] || fail "vdi-kiosk --no-such-option exited $rc, not 1"
 need_xvfb
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
