@@ -885,8 +885,8 @@ vdi_result vdi_read_path(const char *path, const vdi_read_options *opt,
  * in pixel order. No image is built: memory is the reader's tables and one
  * tile's inflated bytes (vdi.h). A tile's lists are checked in one pass
  * over its depth bytes (vdi__tile_first_bad_list); only a broken list is
- * decoded, to name its supersegment. */
-/* vdi_validate_reader, handing each tile to fn (vdi_validate_decode). */
+ * decoded, to name its supersegment. With fn (vdi_validate_decode), each
+ * tile is also decoded from the same inflated bytes and handed to fn. */
 static vdi_result validate(vdi_reader *rd, vdi_tile_fn fn, void *user, uint64_t *nonempty,
                            vdi_error *err)
 {
