@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cast.h"
 #include "check.h"
 
 static const char *const tfs[] = {
@@ -222,9 +223,8 @@ static void test_segments(void)
 static vdi_volume *linear_field(vdi_header *cam)
 {
     uint32_t dim[3] = { 64, 9, 9 }, x, y, z;
-    double sp[3] = { 1.0, 1.0, 1.0 }, bmin[3], bmax[3];
+    double sp[3] = { 1.0, 1.0, 1.0 };
     vdi_volume *v;
-    vdi_orbit orb;
     if (vdi_volume_create(dim, sp, NULL, &v, NULL) != VDI_ENC_OK)
         exit(1);
     for (z = 0; z < 9; z++)
@@ -232,14 +232,7 @@ static vdi_volume *linear_field(vdi_header *cam)
             for (x = 0; x < 64; x++)
                 v->data[((size_t)z * 9 + y) * 64 + x] = (float)x / 63.0f;
     vdi_volume_update_range(v);
-    vdi_volume_bounds(v, bmin, bmax);
-    vdi_orbit_defaults(&orb);
-    orb.azimuth_deg = 0.0;
-    orb.elevation_deg = 0.0;
-    orb.ortho = 1;
-    memset(cam, 0, sizeof *cam);
-    vdi_camera_orbit(&orb, bmin, bmax, 9, 9, cam);
-    cam->width = cam->height = 9;
+    camera_axis(v, 9, 9, cam);
     return v;
 }
 
@@ -317,9 +310,8 @@ static void test_raycast_linear(void)
 static vdi_volume *field_along_x(double (*f)(uint32_t), vdi_header *cam)
 {
     uint32_t dim[3] = { 64, 9, 9 }, x, y, z;
-    double sp[3] = { 1.0, 1.0, 1.0 }, bmin[3], bmax[3];
+    double sp[3] = { 1.0, 1.0, 1.0 };
     vdi_volume *v;
-    vdi_orbit orb;
     if (vdi_volume_create(dim, sp, NULL, &v, NULL) != VDI_ENC_OK)
         exit(1);
     for (z = 0; z < 9; z++)
@@ -329,14 +321,7 @@ static vdi_volume *field_along_x(double (*f)(uint32_t), vdi_header *cam)
     vdi_volume_update_range(v);
     v->vmin = 0.0f;   /* normalise over 0..1, so the value is itself */
     v->vmax = 1.0f;
-    vdi_volume_bounds(v, bmin, bmax);
-    vdi_orbit_defaults(&orb);
-    orb.azimuth_deg = 0.0;
-    orb.elevation_deg = 0.0;
-    orb.ortho = 1;
-    memset(cam, 0, sizeof *cam);
-    vdi_camera_orbit(&orb, bmin, bmax, 9, 9, cam);
-    cam->width = cam->height = 9;
+    camera_axis(v, 9, 9, cam);
     return v;
 }
 
@@ -423,10 +408,9 @@ static void test_sampling_rule(void)
 static void test_point_sampling(void)
 {
     uint32_t dim[3] = { 8, 8, 8 };
-    double sp[3] = { 1.0, 1.0, 1.0 }, bmin[3], bmax[3];
+    double sp[3] = { 1.0, 1.0, 1.0 };
     vdi_volume *v;
     vdi_tf tf;
-    vdi_orbit orb;
     vdi_header cam;
     vdi_raycast_options o;
     vdi_raycast_output out;
@@ -440,14 +424,7 @@ static void test_point_sampling(void)
     v->vmin = 0.0f;   /* normalise over 0..1, so the value is itself */
     v->vmax = 1.0f;
     vdi_tf_parse(tfs[0], "shell", &tf, NULL);
-    vdi_volume_bounds(v, bmin, bmax);
-    vdi_orbit_defaults(&orb);
-    orb.azimuth_deg = 0.0;
-    orb.elevation_deg = 0.0;
-    orb.ortho = 1;
-    memset(&cam, 0, sizeof cam);
-    vdi_camera_orbit(&orb, bmin, bmax, 5, 5, &cam);
-    cam.width = cam.height = 5;
+    camera_axis(v, 5, 5, &cam);
     memset(&o, 0, sizeof o);
     o.step = 0.5;
     o.ert = 1.0;

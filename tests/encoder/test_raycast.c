@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cast.h"
 #include "check.h"
 
 static vdi_volume *load(const char *spec)
@@ -20,35 +21,6 @@ static vdi_volume *load(const char *spec)
         exit(1);
     }
     return v;
-}
-
-static void camera(const vdi_volume *v, uint32_t w, uint32_t h, int ortho, double orbit,
-                   vdi_header *cam)
-{
-    double bmin[3], bmax[3];
-    vdi_orbit o;
-    vdi_volume_bounds(v, bmin, bmax);
-    vdi_orbit_defaults(&o);
-    o.ortho = ortho;
-    o.orbit_deg = orbit;
-    memset(cam, 0, sizeof *cam);
-    if (vdi_camera_orbit(&o, bmin, bmax, w, h, cam) != VDI_OK) {
-        fprintf(stderr, "camera failed\n");
-        exit(1);
-    }
-    cam->width = w;
-    cam->height = h;
-}
-
-static void cast(const vdi_volume *v, const vdi_tf *tf, const vdi_header *cam,
-                 const vdi_raycast_options *o, vdi_raycast_output *out)
-{
-    vdi_enc_error e;
-    vdi_enc_result r = vdi_raycast(v, tf, cam, o, out, &e);
-    if (r != VDI_ENC_OK) {
-        fprintf(stderr, "raycast failed: %s\n", e.message);
-        exit(1);
-    }
 }
 
 static double max_diff(const float *a, const float *b, size_t n)
@@ -227,8 +199,6 @@ static void test_opacity_correction(void)
     vdi_header cam;
     vdi_raycast_options o;
     vdi_raycast_output out;
-    double bmin[3], bmax[3];
-    vdi_orbit orb;
     size_t i;
     CHECK(vdi_volume_create(dim, sp, NULL, &v, &e) == VDI_ENC_OK, "create");
     for (i = 0; i < (size_t)17 * 9 * 9; i++)
@@ -236,14 +206,7 @@ static void test_opacity_correction(void)
     vdi_volume_update_range(v);
     CHECK(vdi_tf_parse("units data\n0 1 1 1 0.05\n", "const", &tf, &e) == VDI_ENC_OK, "tf: %s",
           e.message);
-    vdi_volume_bounds(v, bmin, bmax);
-    vdi_orbit_defaults(&orb);
-    orb.azimuth_deg = 0.0;
-    orb.elevation_deg = 0.0;
-    orb.ortho = 1;
-    memset(&cam, 0, sizeof cam);
-    vdi_camera_orbit(&orb, bmin, bmax, 9, 9, &cam);
-    cam.width = cam.height = 9;
+    camera_axis(v, 9, 9, &cam);
     memset(&o, 0, sizeof o);
     o.step = 0.5;
     cast(v, &tf, &cam, &o, &out);

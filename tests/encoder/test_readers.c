@@ -16,27 +16,7 @@
 #include <zlib.h>
 
 #include "check.h"
-static char dir[256];
-
-static const char *path(const char *name)
-{
-    static char buf[8][512];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
-    return buf[k];
-}
-
-static void write_bytes(const char *p, const char *mode, const void *data, size_t n)
-{
-    FILE *f = fopen(p, mode);
-    if (!f || fwrite(data, 1, n, f) != n) {
-        fprintf(stderr, "cannot write %s\n", p);
-        exit(1);
-    }
-    fclose(f);
-}
-
+#include "files.h"
 static void append_gzip(const char *p, const void *data, size_t n)
 {
     gzFile g = gzopen(p, "ab");
@@ -516,21 +496,14 @@ static void test_tf(void)
 
 int main(void)
 {
-    char tmpl[] = "/tmp/vdi_test_readers.XXXXXX";
-    char cmd[600];
-    if (!mkdtemp(tmpl)) {
-        fprintf(stderr, "mkdtemp failed\n");
+    if (!files_open("vdi_test_readers"))
         return 1;
-    }
-    snprintf(dir, sizeof dir, "%s", tmpl);
     test_nrrd();
     test_nrrd_hostile();
     test_nifti();
     test_raw_and_phantoms();
     test_tf();
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
-        fprintf(stderr, "could not remove %s\n", dir);
+    files_close();
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
         return 1;

@@ -21,35 +21,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cast.h"
 #include "check.h"
-
-static void camera(const vdi_volume *v, uint32_t w, uint32_t h, int ortho, double orbit,
-                   vdi_header *cam)
-{
-    double bmin[3], bmax[3];
-    vdi_orbit o;
-    vdi_volume_bounds(v, bmin, bmax);
-    vdi_orbit_defaults(&o);
-    o.ortho = ortho;
-    o.orbit_deg = orbit;
-    memset(cam, 0, sizeof *cam);
-    if (vdi_camera_orbit(&o, bmin, bmax, w, h, cam) != VDI_OK) {
-        fprintf(stderr, "camera failed\n");
-        exit(1);
-    }
-    cam->width = w;
-    cam->height = h;
-}
-
-static void cast(const vdi_volume *v, const vdi_tf *tf, const vdi_header *cam,
-                 const vdi_raycast_options *o, vdi_raycast_output *out)
-{
-    vdi_enc_error e;
-    if (vdi_raycast(v, tf, cam, o, out, &e) != VDI_ENC_OK) {
-        fprintf(stderr, "raycast failed: %s\n", e.message);
-        exit(1);
-    }
-}
 
 static int finite_all(const float *a, size_t n)
 {

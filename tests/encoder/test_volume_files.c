@@ -22,45 +22,7 @@
 #include <zlib.h>
 
 #include "check.h"
-
-static char dir[256];
-
-static const char *path(const char *name)
-{
-    static char buf[8][512];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
-    return buf[k];
-}
-
-static void write_bytes(const char *p, const char *mode, const void *data, size_t n)
-{
-    FILE *f = fopen(p, mode);
-    if (!f || fwrite(data, 1, n, f) != n) {
-        fprintf(stderr, "cannot write %s\n", p);
-        exit(1);
-    }
-    fclose(f);
-}
-
-static vdi_volume *load(const char *input, vdi_enc_result want, const char *field)
-{
-    vdi_volume *v = NULL;
-    vdi_enc_error e;
-    vdi_enc_result r;
-    memset(&e, 0, sizeof e);
-    r = vdi_volume_load(input, NULL, &v, &e);
-    CHECK(r == want, "%s: got %d (%s), want %d", input, r, r ? e.message : "", want);
-    if (want != VDI_ENC_OK && r != VDI_ENC_OK)
-        CHECK(strstr(e.message, field) != NULL, "%s: '%s' does not name '%s'", input,
-              e.message, field);
-    if (r != VDI_ENC_OK) {
-        vdi_volume_destroy(v);
-        return NULL;
-    }
-    return v;
-}
+#include "files.h"
 
 /* ---- the stored types ---------------------------------------------------- */
 
@@ -796,12 +758,8 @@ static void hu_presets(void)
 
 int main(void)
 {
-    char cmd[300];
-    snprintf(dir, sizeof dir, "/tmp/vdi_test_volume_files.XXXXXX");
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
+    if (!files_open("vdi_test_volume_files"))
         return 1;
-    }
     nrrd_types_and_encodings();
     nrrd_skips_and_files();
     nrrd_axes();
@@ -809,9 +767,7 @@ int main(void)
     nifti_types();
     nifti_orientation_and_hu();
     hu_presets();
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
-        fprintf(stderr, "could not remove %s\n", dir);
+    files_close();
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
         return 1;

@@ -20,18 +20,9 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "files.h"
 
-static char dir[256];
 static const char *unu;
-
-static const char *path(const char *name)
-{
-    static char buf[8][512];
-    static int k;
-    k = (k + 1) % 8;
-    snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
-    return buf[k];
-}
 
 static int have(const char *tool)
 {
@@ -57,28 +48,10 @@ static int sh(const char *fmt, ...)
     return 1;
 }
 
-static vdi_volume *load(const char *name, vdi_enc_result want, const char *field)
-{
-    vdi_volume *v = NULL;
-    vdi_enc_error e;
-    vdi_enc_result r;
-    memset(&e, 0, sizeof e);
-    r = vdi_volume_load(path(name), NULL, &v, &e);
-    CHECK(r == want, "%s: got %d (%s), want %d", name, r, r ? e.message : "", want);
-    if (want != VDI_ENC_OK && r != VDI_ENC_OK)
-        CHECK(strstr(e.message, field) != NULL, "%s: '%s' does not name '%s'", name,
-              e.message, field);
-    if (r != VDI_ENC_OK) {
-        vdi_volume_destroy(v);
-        return NULL;
-    }
-    return v;
-}
-
 /* Same size, spacing and voxels. */
 static void same(const vdi_volume *a, const char *name)
 {
-    vdi_volume *b = load(name, VDI_ENC_OK, "");
+    vdi_volume *b = load(path(name), VDI_ENC_OK, "");
     uint64_t i, n;
     int k;
     if (!a || !b) {
@@ -127,7 +100,7 @@ static void nrrd_oracle(void)
     if (!sh("%s make -i src.raw -t short -s 5 4 3 -e raw -en little -spc LPS "
             "-dirs '(0.5,0,0) (0,2,0) (0,0,3)' -o base.nrrd", unu))
         return;
-    base = load("base.nrrd", VDI_ENC_OK, "");
+    base = load(path("base.nrrd"), VDI_ENC_OK, "");
     if (!base)
         return;
     for (i = 0; i < 60; i++)
@@ -171,11 +144,11 @@ static void nrrd_oracle(void)
     if (sh("%s axinsert -a 3 -i base.nrrd -o ax3.nrrd", unu))
         same(base, "ax3.nrrd");
     if (sh("%s join -a 0 -incr -i base.nrrd base.nrrd base.nrrd -o vec.nrrd", unu))
-        load("vec.nrrd", VDI_ENC_ERR_UNSUPPORTED, "");
+        load(path("vec.nrrd"), VDI_ENC_ERR_UNSUPPORTED, "");
     /* An oblique orientation is refused, naming the field. */
     if (sh("%s make -i src.raw -t short -s 5 4 3 -e raw -en little -spc RAS "
            "-dirs '(0.5,0,0) (0,1.2,1.6) (0,0,3)' -o obl.nrrd", unu))
-        load("obl.nrrd", VDI_ENC_ERR_UNSUPPORTED, "space directions");
+        load(path("obl.nrrd"), VDI_ENC_ERR_UNSUPPORTED, "space directions");
     /* Line and byte skips, and a LIST of data files, by unu make -h. */
     f = fopen(path("skip.raw"), "wb");
     if (f) {
@@ -299,7 +272,7 @@ static void nifti_oracle(void)
     /* scl: DICOM CT's rescale makes Hounsfield units */
     if (sh("nifti_tool -mod_hdr -mod_field scl_slope 1 -mod_field scl_inter -1024 "
            "-prefix hu.nii -infiles one.nii >/dev/null")) {
-        vdi_volume *v = load("hu.nii", VDI_ENC_OK, "");
+        vdi_volume *v = load(path("hu.nii"), VDI_ENC_OK, "");
         CHECK(v && v->hu == 1, "scl_inter -1024: HU");
         vdi_volume_destroy(v);
         nifti_compare("hu.nii", id, no, 1, -1024);
@@ -313,7 +286,7 @@ static void nifti_oracle(void)
     }
     if (sh("nifti_tool -mod_hdr -mod_field sform_code 1 -mod_field srow_x '0.5 0.1 0 0' "
            "-mod_field srow_y '0 0.75 0 0' -mod_field srow_z '0 0 2 0' -prefix sobl.nii -infiles one.nii >/dev/null"))
-        load("sobl.nii", VDI_ENC_ERR_UNSUPPORTED, "srow");
+        load(path("sobl.nii"), VDI_ENC_ERR_UNSUPPORTED, "srow");
     /* the real templates of mricron-data, where installed */
     {
         static const char *const real[] = {
@@ -333,18 +306,14 @@ static void nifti_oracle(void)
 
 int main(void)
 {
-    char cmd[300];
     int nt = have("nifti_tool");
     unu = have("unu") ? "unu" : have("teem-unu") ? "teem-unu" : NULL;
     if (!unu && !nt) {
         printf("neither unu/teem-unu (teem-apps) nor nifti_tool (nifti-bin) installed\n");
         return 77;
     }
-    snprintf(dir, sizeof dir, "/tmp/vdi_test_volume_oracle.XXXXXX");
-    if (!mkdtemp(dir)) {
-        perror("mkdtemp");
+    if (!files_open("vdi_test_volume_oracle"))
         return 1;
-    }
     if (unu)
         nrrd_oracle();
     else
@@ -353,9 +322,7 @@ int main(void)
         nifti_oracle();
     else
         printf("nifti_tool absent (nifti-bin): the NIfTI part is not run\n");
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
-        fprintf(stderr, "could not remove %s\n", dir);
+    files_close();
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
         return 1;
