@@ -17,22 +17,13 @@
 #include <string.h>
 #include <zlib.h>
 
-static uint64_t rdn(const unsigned char *p, unsigned size, int big)
-{
-    uint64_t u = 0;
-    unsigned k;
-    for (k = 0; k < size; k++)
-        u |= (uint64_t)p[big ? size - 1 - k : k] << (8 * k);
-    return u;
-}
-
-static int16_t rd16(const unsigned char *p, int big) { return (int16_t)(uint16_t)rdn(p, 2, big); }
-static int32_t rd32(const unsigned char *p, int big) { return (int32_t)(uint32_t)rdn(p, 4, big); }
-static int64_t rd64(const unsigned char *p, int big) { return (int64_t)rdn(p, 8, big); }
+static int16_t rd16(const unsigned char *p, int big) { return (int16_t)(uint16_t)vdi__load_bits(p, 2, big); }
+static int32_t rd32(const unsigned char *p, int big) { return (int32_t)(uint32_t)vdi__load_bits(p, 4, big); }
+static int64_t rd64(const unsigned char *p, int big) { return (int64_t)vdi__load_bits(p, 8, big); }
 
 static double rdf(const unsigned char *p, int big)
 {
-    uint32_t u = (uint32_t)rdn(p, 4, big);
+    uint32_t u = (uint32_t)vdi__load_bits(p, 4, big);
     float f;
     memcpy(&f, &u, sizeof f);
     return (double)f;
@@ -40,7 +31,7 @@ static double rdf(const unsigned char *p, int big)
 
 static double rdd(const unsigned char *p, int big)
 {
-    uint64_t u = rdn(p, 8, big);
+    uint64_t u = vdi__load_bits(p, 8, big);
     double d;
     memcpy(&d, &u, sizeof d);
     return d;

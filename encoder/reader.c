@@ -53,16 +53,6 @@ unsigned vdi__voxel_size(int type)
     return type >= 0 && type < VDI__NTYPES ? sizes[type] : 0;
 }
 
-/* One stored element as the unsigned integer of its bytes. */
-static uint64_t load_bits(const unsigned char *p, unsigned size, int big)
-{
-    uint64_t u = 0;
-    unsigned k;
-    for (k = 0; k < size; k++)
-        u |= (uint64_t)p[big ? size - 1 - k : k] << (8 * k);
-    return u;
-}
-
 void vdi__convert_voxels(const unsigned char *src, uint64_t n, int type,
                          int big_endian, float *dst)
 {
@@ -74,7 +64,7 @@ void vdi__convert_voxels(const unsigned char *src, uint64_t n, int type,
         return;
     }
     for (i = 0; i < n; i++) {
-        uint64_t u = load_bits(src + es * i, es, big_endian);
+        uint64_t u = vdi__load_bits(src + es * i, es, big_endian);
         double d;
         float f;
         switch (type) {

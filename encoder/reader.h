@@ -21,6 +21,17 @@ enum {
     VDI__U8 = 0, VDI__I16, VDI__U16, VDI__F32, VDI__I8, VDI__I32, VDI__U32,
     VDI__I64, VDI__U64, VDI__F64, VDI__NTYPES
 };
+/* One stored element of size bytes as the unsigned integer of its bytes,
+ * little- or big-endian. */
+static inline uint64_t vdi__load_bits(const unsigned char *p, unsigned size, int big)
+{
+    uint64_t u = 0;
+    unsigned k;
+    for (k = 0; k < size; k++)
+        u |= (uint64_t)p[big ? size - 1 - k : k] << (8 * k);
+    return u;
+}
+
 /* Converts n little-endian (or big-endian when big_endian) elements of a
  * voxel type (VDI__U8 ...) to floats; 64-bit integers round to the nearest
  * float, non-finite floats become 0. */
