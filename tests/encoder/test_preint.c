@@ -217,10 +217,9 @@ static void test_segments(void)
 
 /* ---- the raycaster on a linear field ----------------------------------- */
 
-/* 64 x 9 x 9 voxels of value x / 63 (normalised: the value itself): the
- * scalar is linear along every ray, so pre-integration is exact at any
- * step. The camera looks along x (orthographic). */
-static vdi_volume *linear_field(vdi_header *cam)
+/* 64 x 9 x 9 voxels of value f(x), the camera looking along x
+ * (orthographic): a field that varies along every ray. */
+static vdi_volume *field_along_x(double (*f)(uint32_t), vdi_header *cam)
 {
     uint32_t dim[3] = { 64, 9, 9 }, x, y, z;
     double sp[3] = { 1.0, 1.0, 1.0 };
@@ -230,17 +229,26 @@ static vdi_volume *linear_field(vdi_header *cam)
     for (z = 0; z < 9; z++)
         for (y = 0; y < 9; y++)
             for (x = 0; x < 64; x++)
-                v->data[((size_t)z * 9 + y) * 64 + x] = (float)x / 63.0f;
+                v->data[((size_t)z * 9 + y) * 64 + x] = (float)f(x);
     vdi_volume_update_range(v);
+    v->vmin = 0.0f;   /* normalise over 0..1, so the value is itself */
+    v->vmax = 1.0f;
     camera_axis(v, 9, 9, cam);
     return v;
+}
+
+/* x / 63 (normalised: the value itself): the scalar is linear along every
+ * ray, so pre-integration is exact at any step. */
+static double ramp(uint32_t x)
+{
+    return (double)((float)x / 63.0f);
 }
 
 static void test_raycast_linear(void)
 {
     static const double steps[] = { 1.0, 0.5, 0.3, 0.0625 };
     vdi_header cam;
-    vdi_volume *v = linear_field(&cam);
+    vdi_volume *v = field_along_x(ramp, &cam);
     size_t t, s;
     for (t = 0; t < sizeof tfs / sizeof tfs[0]; t++) {
         vdi_tf tf;
@@ -305,25 +313,6 @@ static void test_raycast_linear(void)
     vdi_volume_destroy(v);
 }
 
-/* 64 x 9 x 9 voxels of value f(x), the camera looking along x
- * (orthographic): a field that varies along every ray. */
-static vdi_volume *field_along_x(double (*f)(uint32_t), vdi_header *cam)
-{
-    uint32_t dim[3] = { 64, 9, 9 }, x, y, z;
-    double sp[3] = { 1.0, 1.0, 1.0 };
-    vdi_volume *v;
-    if (vdi_volume_create(dim, sp, NULL, &v, NULL) != VDI_ENC_OK)
-        exit(1);
-    for (z = 0; z < 9; z++)
-        for (y = 0; y < 9; y++)
-            for (x = 0; x < 64; x++)
-                v->data[((size_t)z * 9 + y) * 64 + x] = (float)f(x);
-    vdi_volume_update_range(v);
-    v->vmin = 0.0f;   /* normalise over 0..1, so the value is itself */
-    v->vmax = 1.0f;
-    camera_axis(v, 9, 9, cam);
-    return v;
-}
 
 static double wave(uint32_t x)
 {
@@ -449,7 +438,7 @@ static void test_point_sampling(void)
 static void test_divisibility(void)
 {
     vdi_header cam;
-    vdi_volume *v = linear_field(&cam);
+    vdi_volume *v = field_along_x(ramp, &cam);
     double bmin[3], bmax[3];
     vdi_orbit orb;
     size_t t;
