@@ -99,7 +99,7 @@ vdi_gles2_result vdi__probe(vdi_gles2 *r)
         r->half = 0;
     r->gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &r->max_tex);
     r->gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, r->max_viewport);
-    /* the box path pushes its corners out by 16 times the rasterizer's
+    /* the box path pushes its corners out by 4 times the rasterizer's
      * snapping (box.vert); ES 2.0 promises 4 bits at least */
     r->subpixel_bits = 4;
     r->gl.GetIntegerv(GL_SUBPIXEL_BITS, &r->subpixel_bits);

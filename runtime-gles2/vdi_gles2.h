@@ -28,7 +28,10 @@
  *   4. vdi_gles2_get_stats() for timings, bytes and the paths chosen.
  *   5. Context lost: vdi_gles2_release(r, 1) (no GL call is made), recreate
  *      the context, vdi_gles2_restore(r): every GPU object is rebuilt from
- *      the CPU-side copy of the codes.
+ *      the CPU-side copy of the codes, and the context probed again. On
+ *      WebGL, enable the extensions that GL_EXTENSIONS lists again first:
+ *      a restored WebGL context has none enabled, and the runtime takes
+ *      that list as what it may use (samples/web/web.c).
  *   6. vdi_gles2_destroy() with the context current (or after release).
  *
  * What it does not do: create contexts or windows, read PNGs, print, exit,

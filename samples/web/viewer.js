@@ -199,16 +199,9 @@
     if (M._web_draw(w, h) !== 0 || M._web_draw(w, h) !== 0)
       return fail(M.UTF8ToString(M._web_error()));
     let frameMs = info()[INFO.frameMs];
-    const p = M._web_read_rgba(w, h);
-    if (!p)
+    const png = framePng(w, h);
+    if (!png)
       return fail('The browser has no memory left to read the frame back.');
-    const c2 = document.createElement('canvas');
-    c2.width = w;
-    c2.height = h;
-    const g = c2.getContext('2d');
-    const img = g.createImageData(w, h);
-    img.data.set(M.HEAPU8.subarray(p, p + w * h * 4));
-    g.putImageData(img, 0, 0);
     /* &frames=N (bench/web, beyond the contract): then N frames moving 1°
      * per frame from D, as `vdi render --repeat N`; frame_ms is their
      * median and frames_ms each one. */
@@ -224,9 +217,51 @@
       const s = series.slice().sort(function (x, y) { return x - y; });
       frameMs = s.length % 2 ? s[s.length >> 1] : 0.5 * (s[s.length / 2 - 1] + s[s.length / 2]);
     }
-    writeReport(Object.assign({ ok: true, path: PATH_NAMES[info()[INFO.path]], frame_ms: frameMs,
-      load_ms: loadMs, width: w, height: h, png: c2.toDataURL('image/png') },
-      series.length ? { frames_ms: series } : {}));
+    const result = Object.assign({ ok: true, path: PATH_NAMES[info()[INFO.path]],
+      frame_ms: frameMs, load_ms: loadMs, width: w, height: h, png: png },
+      series.length ? { frames_ms: series } : {});
+    if (params.get('lose') === '1')
+      return loseAndRestore(w, h, result);
+    writeReport(result);
+  }
+
+  /* The drawing buffer as a PNG data URL (8-bit RGB over black), or null. */
+  function framePng(w, h) {
+    const p = M._web_read_rgba(w, h);
+    if (!p)
+      return null;
+    const c2 = document.createElement('canvas');
+    c2.width = w;
+    c2.height = h;
+    const g = c2.getContext('2d');
+    const img = g.createImageData(w, h);
+    img.data.set(M.HEAPU8.subarray(p, p + w * h * 4));
+    g.putImageData(img, 0, 0);
+    return c2.toDataURL('image/png');
+  }
+
+  /* &lose=1 (tests/web, beyond the contract): after the frame, the context
+   * is lost and restored through WEBGL_lose_context, as a phone's browser
+   * does to a page it sends to the background. The report adds
+   * draw_while_lost (web_draw's result then: 0, nothing drawn) and
+   * png_restored, the view drawn again once web.c has rebuilt the GPU
+   * objects (vdi_gles2_restore). */
+  function loseAndRestore(w, h, result) {
+    const gl = canvas.getContext('webgl');
+    const ext = gl && gl.getExtension('WEBGL_lose_context');
+    if (!ext)
+      return fail('This browser has no WEBGL_lose_context to test a lost context with.');
+    canvas.addEventListener('webglcontextlost', function () {
+      result.draw_while_lost = M._web_draw(w, h);
+      setTimeout(function () { ext.restoreContext(); }, 0);
+    }, { once: true });
+    canvas.addEventListener('webglcontextrestored', function () {
+      if (M._web_draw(w, h) !== 0)
+        return fail(M.UTF8ToString(M._web_error()));
+      result.png_restored = framePng(w, h);
+      writeReport(result);
+    }, { once: true });
+    ext.loseContext();
   }
 
   /* ---- gestures -------------------------------------------------------- */

@@ -42,6 +42,7 @@ static struct web {
     size_t rgb_size;
     double frame_ms;           /* of the last web_draw */
     int lost;                  /* the context is lost: draw nothing */
+    vdi_gles2_result restore_result; /* of a failed restore, for web_draw */
 } W;
 
 static vdi_gles2_proc get_proc(void *user, const char *name)
@@ -116,15 +117,53 @@ static EM_BOOL on_context_lost(int type, const void *reserved, void *user)
     return EM_TRUE;
 }
 
+/* A restored WebGL context has none of the extensions enabled that were
+ * enabled on it before the loss (each needs getExtension again), and
+ * emscripten enables them once, at creation (enableExtensionsByDefault).
+ * The runtime takes GL_EXTENSIONS as what it may use, so each is enabled
+ * again here as at creation: all but WEBGL_lose_context and the debug
+ * ones. Without this, the box path's 32-bit indices drew nothing but
+ * GL_INVALID_ENUM after a restore, and the walk on SwiftShader lost its
+ * half-float target (tests/web/test_web_hook.sh, lose=1). */
+static int has_part(const char *s, size_t n, const char *part)
+{
+    size_t i, k = strlen(part);
+    for (i = 0; i + k <= n; i++)
+        if (memcmp(s + i, part, k) == 0)
+            return 1;
+    return 0;
+}
+
+static void enable_extensions(void)
+{
+    char *list = emscripten_webgl_get_supported_extensions(), *p = list;
+    while (p && *p) {
+        size_t n = strcspn(p, " ");
+        if (n && !has_part(p, n, "lose_context") && !has_part(p, n, "debug")) {
+            char c = p[n];
+            p[n] = '\0';
+            emscripten_webgl_enable_extension(W.ctx, p);
+            p[n] = c;
+        }
+        p += n + (p[n] == ' ');
+    }
+    free(list);
+}
+
 static EM_BOOL on_context_restored(int type, const void *reserved, void *user)
 {
+    vdi_gles2_result gr;
     (void)type;
     (void)reserved;
     (void)user;
     W.lost = 0;
     emscripten_webgl_make_context_current(W.ctx);
-    if (W.sc.r && vdi_gles2_restore(W.sc.r) != VDI_GLES2_OK)
+    enable_extensions();
+    if (W.sc.r && (gr = vdi_gles2_restore(W.sc.r)) != VDI_GLES2_OK) {
+        /* the page learns it at its next web_draw */
         scene_free(&W.sc);
+        W.restore_result = gr;
+    }
     return EM_TRUE;
 }
 
@@ -208,6 +247,13 @@ EMSCRIPTEN_KEEPALIVE int web_draw(int width, int height)
     static unsigned char px[4];
     char detail[256];
     double t0;
+    if (W.restore_result != VDI_GLES2_OK) {
+        snprintf(detail, sizeof detail, "restore after a lost context: %s",
+                 vdi_gles2_result_string(W.restore_result));
+        runtime_error(W.restore_result, detail);
+        W.restore_result = VDI_GLES2_OK;
+        return -1;
+    }
     if (W.lost || width <= 0 || height <= 0)
         return 0;
     t0 = emscripten_get_now();

@@ -7,7 +7,7 @@
 #                              GL = swiftshader | llvmpipe (ANGLE over which)
 #   web_report DOM OUT.json    the JSON of <pre id="report"> in a dumped DOM
 #   web_field JSON KEY         one field of that JSON (strings bare)
-#   web_png JSON OUT.png       its "png" data URL as a file
+#   web_png JSON OUT.png [KEY] its "png" (or KEY's) data URL as a file
 #   web_site DIR FILE…         the page, tests/web/*.html and FILE… in DIR
 #   web_hook GL QUERY OUT.json the test hook's report for index.html?QUERY
 #   web_phantom N WxH OUT.vdi  an encoded Shepp–Logan phantom
@@ -97,11 +97,11 @@ print("" if v is None else (str(v).lower() if isinstance(v, bool) else v))' "$1"
 
 web_png() {
     python3 -c 'import base64, json, sys
-u = json.load(open(sys.argv[1]))["png"]
+u = json.load(open(sys.argv[1]))[sys.argv[3]]
 p = "data:image/png;base64,"
 assert u.startswith(p)
-open(sys.argv[2], "wb").write(base64.b64decode(u[len(p):]))' "$1" "$2" ||
-        fail "no PNG in $1"
+open(sys.argv[2], "wb").write(base64.b64decode(u[len(p):]))' "$1" "$2" "${3:-png}" ||
+        fail "no ${3:-png} in $1"
 }
 
 # web_site DIR FILE…: DIR holds the page (links to $WEB_DIR's files), the

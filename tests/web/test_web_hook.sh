@@ -8,6 +8,10 @@
 # Configurations (GL:path): WEB_HOOK_CONFIGS; the box path on SwiftShader
 # passes since its fix for 4 sub-pixel bits (docs/runtime-gles2.md,
 # "Sub-pixel snapping"): 69.6 dB, worst pixel 1/255.
+# Each run also loses and restores the WebGL context after its frame
+# (lose=1, beyond the contract: WEBGL_lose_context, as a phone's browser
+# does to a page in the background): web_draw draws nothing while it is
+# lost, and the same view drawn after the restore is the same image.
 set -eu
 BUILD=${BUILD:-build}
 . tests/web/lib.sh
@@ -21,7 +25,7 @@ web_site "$t/site" "$t/p.vdi"
 web_serve "$t/site"
 for c in $CONFIGS; do
     gl=${c%%:*} path=${c#*:}
-    web_hook "$gl" "vdi=p.vdi&orbit=30&path=$path" "$t/r.json"
+    web_hook "$gl" "vdi=p.vdi&orbit=30&path=$path&lose=1" "$t/r.json"
     [ "$(web_field "$t/r.json" ok)" = true ] || fail "$c: $(cat "$t/r.json")"
     [ "$(web_field "$t/r.json" path)" = "$path" ] || fail "$c: path $(web_field "$t/r.json" path)"
     [ "$(web_field "$t/r.json" width)x$(web_field "$t/r.json" height)" = 96x80 ] ||
@@ -38,5 +42,12 @@ for c in $CONFIGS; do
     [ "$m" -le 8 ] || fail "$c: worst pixel $m/255 against vdi render --orbit 30"
     # the orbit turned the camera: far from the generating view's image
     at_least "$(psnr "$t/cpu0.png" "$t/$gl-$path.png")" 35 && fail "$c: orbit=30 shows the view of 0"
+    [ "$(web_field "$t/r.json" draw_while_lost)" = 0 ] ||
+        fail "$c: web_draw with the context lost gave $(web_field "$t/r.json" draw_while_lost)"
+    web_png "$t/r.json" "$t/$gl-$path-restored.png" png_restored
+    d=$("$VDI" diff "$t/$gl-$path.png" "$t/$gl-$path-restored.png" --json) || fail "$c: vdi diff: $d"
+    m=$(echo "$d" | sed -n 's/.*"max_abs":\([0-9]*\).*/\1/p')
+    echo "$c: after a lost and restored context, worst pixel $m/255 against the frame before"
+    [ "$m" -eq 0 ] || fail "$c: the frame after a lost and restored context differs ($m/255)"
 done
 echo "test hook: $CONFIGS"
