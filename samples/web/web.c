@@ -122,9 +122,9 @@ static EM_BOOL on_context_lost(int type, const void *reserved, void *user)
  * emscripten enables them once, at creation (enableExtensionsByDefault).
  * The runtime takes GL_EXTENSIONS as what it may use, so each is enabled
  * again here as at creation: all but WEBGL_lose_context and the debug
- * ones. Without this, the box path's 32-bit indices drew nothing but
- * GL_INVALID_ENUM after a restore, and the walk on SwiftShader lost its
- * half-float target (tests/web/test_web_hook.sh, lose=1). */
+ * ones. Without this, the box path's draw with 32-bit indices failed
+ * with a GL error after a restore, and the walk lost its RGBA16F target
+ * (an image 1/255 off on SwiftShader; tests/web/test_web_hook.sh, lose=1). */
 static int has_part(const char *s, size_t n, const char *part)
 {
     size_t i, k = strlen(part);
