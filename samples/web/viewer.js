@@ -23,7 +23,8 @@
   const PATH_NAMES = ['auto', 'boxes', 'walk'];
   /* web.c's INFO_* indices */
   const INFO = { width: 0, height: 1, supersegments: 2, path: 3, scale: 4, frameMs: 5,
-    loadMs: 6, yaw: 7, pitch: 8, zoom: 9, panX: 10, panY: 11, loaded: 14, count: 15 };
+    loadMs: 6, yaw: 7, pitch: 8, zoom: 9, panX: 10, panY: 11, halfFloat: 13, loaded: 14,
+    count: 15 };
   const MAX_FILE = 1 << 30;   /* as scene.c: the runtime's own limits do the rest */
   const COARSE = 2;           /* the divisor while moving */
   const TAP_MS = 300, TAP_PX = 12, DOUBLE_TAP_MS = 350, DOUBLE_TAP_PX = 40;
@@ -243,14 +244,16 @@
   /* &lose=1 (tests/web, beyond the contract): after the frame, the context
    * is lost and restored through WEBGL_lose_context, as a phone's browser
    * does to a page it sends to the background. The report adds
-   * draw_while_lost (web_draw's result then: 0, nothing drawn) and
+   * draw_while_lost (web_draw's result then: 0, nothing drawn),
    * png_restored, the view drawn again once web.c has rebuilt the GPU
-   * objects (vdi_gles2_restore). */
+   * objects (vdi_gles2_restore), and half_float / half_float_restored,
+   * whether the RGBA16F target drew each frame. */
   function loseAndRestore(w, h, result) {
     const gl = canvas.getContext('webgl');
     const ext = gl && gl.getExtension('WEBGL_lose_context');
     if (!ext)
       return fail('This browser has no WEBGL_lose_context to test a lost context with.');
+    result.half_float = info()[INFO.halfFloat];
     canvas.addEventListener('webglcontextlost', function () {
       result.draw_while_lost = M._web_draw(w, h);
       setTimeout(function () { ext.restoreContext(); }, 0);
@@ -259,6 +262,7 @@
       if (M._web_draw(w, h) !== 0)
         return fail(M.UTF8ToString(M._web_error()));
       result.png_restored = framePng(w, h);
+      result.half_float_restored = info()[INFO.halfFloat];
       writeReport(result);
     }, { once: true });
     ext.loseContext();

@@ -11,7 +11,8 @@
 # Each run also loses and restores the WebGL context after its frame
 # (lose=1, beyond the contract: WEBGL_lose_context, as a phone's browser
 # does to a page in the background): web_draw draws nothing while it is
-# lost, and the same view drawn after the restore is the same image.
+# lost, and the same view drawn after the restore is the same image, drawn
+# with the same target (RGBA16F or not).
 set -eu
 BUILD=${BUILD:-build}
 . tests/web/lib.sh
@@ -49,5 +50,7 @@ for c in $CONFIGS; do
     m=$(echo "$d" | sed -n 's/.*"max_abs":\([0-9]*\).*/\1/p')
     echo "$c: after a lost and restored context, worst pixel $m/255 against the frame before"
     [ "$m" -eq 0 ] || fail "$c: the frame after a lost and restored context differs ($m/255)"
+    h0=$(web_field "$t/r.json" half_float) h1=$(web_field "$t/r.json" half_float_restored)
+    [ "$h0" = "$h1" ] || fail "$c: the RGBA16F target was $h0 before the loss, $h1 after it"
 done
 echo "test hook: $CONFIGS"
