@@ -117,14 +117,8 @@ static EM_BOOL on_context_lost(int type, const void *reserved, void *user)
     return EM_TRUE;
 }
 
-/* A restored WebGL context has none of the extensions enabled that were
- * enabled on it before the loss (each needs getExtension again), and
- * emscripten enables them once, at creation (enableExtensionsByDefault).
- * The runtime takes GL_EXTENSIONS as what it may use, so each is enabled
- * again here as at creation: all but WEBGL_lose_context and the debug
- * ones. Without this, the box path's draw with 32-bit indices failed
- * with a GL error after a restore, and the walk lost its RGBA16F target
- * (an image 1/255 off on SwiftShader; tests/web/test_web_hook.sh, lose=1). */
+/* Whether the n bytes at s hold part: in place of strstr, whose libc code
+ * adds 974 bytes (gzip -9) to vdi.wasm. */
 static int has_part(const char *s, size_t n, const char *part)
 {
     size_t i, k = strlen(part);
@@ -134,18 +128,26 @@ static int has_part(const char *s, size_t n, const char *part)
     return 0;
 }
 
+/* A restored WebGL context has none of the extensions enabled that were
+ * enabled on it before the loss (each needs getExtension again), and
+ * emscripten enables them once, at creation (enableExtensionsByDefault).
+ * The runtime takes GL_EXTENSIONS as what it may use, so each is enabled
+ * again here as at creation: all but WEBGL_lose_context and the debug
+ * ones. Without this, the box path's draw with 32-bit indices failed
+ * with a GL error after a restore, and the walk lost its RGBA16F target
+ * (an image 1/255 off on SwiftShader; tests/web/test_web_hook.sh, lose=1). */
 static void enable_extensions(void)
 {
     char *list = emscripten_webgl_get_supported_extensions(), *p = list;
     while (p && *p) {
         size_t n = strcspn(p, " ");
+        char c = p[n];
         if (n && !has_part(p, n, "lose_context") && !has_part(p, n, "debug")) {
-            char c = p[n];
-            p[n] = '\0';
+            p[n] = '\0';   /* the name alone */
             emscripten_webgl_enable_extension(W.ctx, p);
             p[n] = c;
         }
-        p += n + (p[n] == ' ');
+        p += n + (c == ' ');
     }
     free(list);
 }
