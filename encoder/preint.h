@@ -140,8 +140,6 @@ static inline void vdi__preint_psichi(double e, double l, double *psi, double *c
     }
 }
 
-/* The TF at x (the TF's units). NaN and infinities (a caller's volume may
- * hold them) are clamped to the ends of the range. */
 /* x clamped to the range (NaN and infinities, which a caller's volume may
  * hold, to its ends) and the piece that holds it. */
 static inline uint32_t vdi__preint_piece(const vdi__preint *pi, double *x)
